@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.18)
+project(cfid VERSION 0.1.0 LANGUAGES C CXX)
+
+# cfid: contact formation identification from force/torque readings.
+# Every dependency comes from Debian's packages (scripts/setup.sh installs them);
+# nothing is vendored or downloaded at build time.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Java REQUIRED COMPONENTS Development)
+find_package(PkgConfig REQUIRED)
+# Debian's LCM 1.3.1 ships no CMake package: use its pkg-config file.
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java REQUIRED)
+
+# octomap's config exports variables, not targets.
+add_library(cfid_octomap INTERFACE)
+target_include_directories(cfid_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(cfid_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+
+include(CTest)
+enable_testing()
+
+# Sources include headers by their path from the repository root: "estimator/model/task.h".
+include_directories(${CMAKE_SOURCE_DIR})
+
+# Every library adds itself here; the `cfid` tool and the benchmarks link all of them.
+add_library(cfid_all INTERFACE)
+
+add_subdirectory(lcmtypes)
+add_subdirectory(common)
+add_subdirectory(estimator)
+add_subdirectory(drivers)
+add_subdirectory(planner_export)
+add_subdirectory(tools)
+add_subdirectory(tests)
+add_subdirectory(benchmarks)

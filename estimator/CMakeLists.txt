@@ -1,0 +1,7 @@
+# The contact model (offline), the filter and decoders (no I/O), the simulator,
+# and the cfid-estimator process.
+add_subdirectory(model)
+add_subdirectory(filter)
+add_subdirectory(decode)
+add_subdirectory(simulate)
+add_subdirectory(process)

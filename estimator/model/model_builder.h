@@ -1,0 +1,27 @@
+// From a task to a Model: enumerate the CFs and graph, sample poses, find contacts by
+// voxmap-pointshell, compute wrench cones and similarities. Offline, deterministic for a
+// given task and params.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "estimator/model/model.h"
+
+namespace cfid::model {
+
+struct BuildParams {
+  int poses_per_cf = 24;        // n_x: pose samples per CF
+  int search_samples = 0;       // poses tried while enumerating; 0: a default by dim
+  double voxel_size = 0;        // 0: the task's, else a default from the geometry's scale
+  int pose_neighbours = 4;      // pose samples linked for the filter's random walk
+  uint64_t seed = 1;
+};
+
+// Called once per stage with a short line ("enumerate: 9 CFs, 16 edges (1.2 s)").
+using ProgressFn = std::function<void(const std::string& line)>;
+
+Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress = {});
+
+}  // namespace cfid::model

@@ -1,0 +1,41 @@
+# The LCM wire types: C++ headers and a Java jar (for lcm-spy), generated at build time.
+file(GLOB CFID_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
+set(LCM_CPP_DIR ${CMAKE_CURRENT_BINARY_DIR}/cpp)
+set(LCM_JAVA_DIR ${CMAKE_CURRENT_BINARY_DIR}/java)
+set(CFID_LCM_HEADERS "")
+set(CFID_LCM_JAVA "")
+foreach(lcm_file ${CFID_LCM_TYPES})
+  get_filename_component(base ${lcm_file} NAME_WE)
+  string(REGEX REPLACE "^cfid_" "" short ${base})
+  list(APPEND CFID_LCM_HEADERS ${LCM_CPP_DIR}/cfid/${short}.hpp)
+  list(APPEND CFID_LCM_JAVA ${LCM_JAVA_DIR}/cfid/${short}.java)
+endforeach()
+
+add_custom_command(
+  OUTPUT ${CFID_LCM_HEADERS}
+  COMMAND ${LCM_GEN} --cpp --cpp-std=c++11 --cpp-hpath ${LCM_CPP_DIR} ${CFID_LCM_TYPES}
+  DEPENDS ${CFID_LCM_TYPES}
+  COMMENT "lcm-gen: C++ types")
+add_custom_command(
+  OUTPUT ${CFID_LCM_JAVA}
+  COMMAND ${LCM_GEN} --java --jpath ${LCM_JAVA_DIR} ${CFID_LCM_TYPES}
+  DEPENDS ${CFID_LCM_TYPES}
+  COMMENT "lcm-gen: Java types")
+
+set(CFID_TYPES_JAR ${CMAKE_BINARY_DIR}/share/java/cfid_lcmtypes.jar)
+add_custom_command(
+  OUTPUT ${CFID_TYPES_JAR}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/classes
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/classes ${CMAKE_BINARY_DIR}/share/java
+  COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -source 8 -target 8 -cp ${LCM_JAR} -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${CFID_LCM_JAVA}
+  COMMAND ${Java_JAR_EXECUTABLE} cf ${CFID_TYPES_JAR} -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
+  DEPENDS ${CFID_LCM_JAVA}
+  COMMENT "javac + jar: ${CFID_TYPES_JAR}")
+
+add_custom_target(cfid_lcmtypes_gen DEPENDS ${CFID_LCM_HEADERS})
+add_custom_target(cfid_lcmtypes_jar ALL DEPENDS ${CFID_TYPES_JAR})
+
+add_library(cfid_lcmtypes INTERFACE)
+add_dependencies(cfid_lcmtypes cfid_lcmtypes_gen)
+target_include_directories(cfid_lcmtypes INTERFACE ${LCM_CPP_DIR})
+target_link_libraries(cfid_lcmtypes INTERFACE PkgConfig::LCM)
