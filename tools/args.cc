@@ -1,5 +1,6 @@
 #include "tools/args.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -48,8 +49,11 @@ bool ArgParser::parse(const std::vector<std::string>& args) {
       std::fputs(help().c_str(), stdout);
       return false;
     }
-    if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
-      std::string name = a.substr(2), value;
+    // "--name", "--name=value", or a one-letter "-o" (not a negative number).
+    const bool long_option = a.size() > 2 && a.compare(0, 2, "--") == 0;
+    const bool short_option = a.size() == 2 && a[0] == '-' && std::isalpha(static_cast<unsigned char>(a[1]));
+    if (long_option || short_option) {
+      std::string name = a.substr(long_option ? 2 : 1), value;
       bool inline_value = false;
       auto eq = name.find('=');
       if (eq != std::string::npos) {

@@ -1,1 +1,9 @@
-# (empty until this library lands)
+# cfid_filter: the particle filter and the exact reference filter over a const Model
+# (no I/O, no allocation per step).
+file(GLOB CFID_FILTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(cfid_filter ${CFID_FILTER_SOURCES})
+target_link_libraries(cfid_filter PUBLIC cfid_model cfid_common Eigen3::Eigen yaml-cpp)
+target_link_libraries(cfid_all INTERFACE cfid_filter)
+if(EXISTS ${CMAKE_SOURCE_DIR}/estimator/model/model_builder.cc)
+  target_compile_definitions(cfid_filter PRIVATE CFID_HAVE_MODEL_BUILDER=1)
+endif()

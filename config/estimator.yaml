@@ -1,0 +1,38 @@
+# cfid estimator configuration: the filter (estimator/filter/filter_params.h) and the sequence
+# decoder (estimator/decode/decoder.h). Read by `cfid identify`, `cfid eval` and
+# cfid-estimator. Unknown keys are refused; every value is checked before anything runs.
+filter:
+  particles: 10000          # particles over hybrid (CF, pose sample) states
+  seed: 1
+  # System model (paper eq. 10), per 1 kHz step; the three sum to 1.
+  p_stay: 0.995             # stay in the CF
+  p_neighbour: 0.004        # move to a neighbour in the CF graph
+  p_through_none: 0.001     # lose and regain contact between two samples: any CF
+  pose_move: 0.05           # step to a neighbouring pose sample of the same CF
+  # Measurement model: paper (eq. 12: exp(-d), zero outside the friction cone) or
+  # noise_aware (distance in sensor-noise units, normalised by the wrench magnitude,
+  # soft friction-cone gate, outlier floor).
+  measurement: noise_aware
+  use_resulting_cone: false # true: each CF's resulting cone instead of its poses' own cones
+  force_threshold: -1       # N; below is "no contact"; -1: the task's force_threshold
+  friction_cone_margin: 0.0 # paper: angular slack (rad) of the friction-cone gate
+  sigma_force: 0.05         # N, sensor noise per axis
+  sigma_torque: 0.002       # N m, sensor noise per axis
+  torque_scale: noise       # noise: torque / sigma_torque; length: torque / (sigma_force * L)
+  characteristic_length: 0.05  # m, L for torque_scale: length
+  relative_error: 0.05      # model error as a fraction of the wrench magnitude
+  gate_width: 0.1           # soft gate: sine of the angle outside the friction cone at 1 sigma
+  outlier_probability: 1.0e-6  # likelihood floor: no state is ever ruled out by one sample
+  occam: true               # noise_aware: likelihood as a density over each cone (narrow cones win ties)
+  occam_samples: 2000       # Monte Carlo directions per state for the cones' solid angles
+  resampling: systematic    # systematic | stratified
+  resample_threshold: 0.5   # resample when ESS / N falls below this
+  roughening: 0.0           # after resampling, P(a particle takes one extra pose step)
+  memory_budget: 64MiB      # tables + workspace; the filter refuses to start above it
+decoder:
+  method: viterbi           # paper | viterbi | fixed-lag
+  min_step_s: 0.03          # steps shorter than this are merged into their neighbours
+  transition_penalty: 8.0   # viterbi / fixed-lag: cost (nats) of each CF change
+  belief_floor: 1.0e-4      # smallest probability a decoder takes the log of
+  lag_s: 0.5                # fixed-lag: a step is final this long after it ends
+  window_s: 4.0             # fixed-lag: memory bound of the smoother (>= lag_s)

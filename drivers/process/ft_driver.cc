@@ -1,0 +1,334 @@
+#include "drivers/process/ft_driver.h"
+
+#include <cfid/ft_command_t.hpp>
+#include <cfid/ft_raw_t.hpp>
+#include <cfid/ft_status_t.hpp>
+#include <cfid/robot_state_t.hpp>
+#include <cfid/wrench_t.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "common/errors.h"
+#include "drivers/sensor/wrench_flags.h"
+#include "drivers/transport/sim_transport.h"
+
+namespace cfid::drivers {
+
+static_assert(flags::kSaturated == cfid::wrench_t::SATURATED, "wrench_t flags");
+static_assert(flags::kStale == cfid::wrench_t::STALE, "wrench_t flags");
+static_assert(flags::kBiased == cfid::wrench_t::BIASED, "wrench_t flags");
+static_assert(flags::kCompensated == cfid::wrench_t::COMPENSATED, "wrench_t flags");
+static_assert(flags::kSensorError == cfid::wrench_t::SENSOR_ERROR, "wrench_t flags");
+static_assert(flags::kIncomplete == cfid::wrench_t::INCOMPLETE, "wrench_t flags");
+
+std::unique_ptr<CanTransport> make_transport(const DriverParams& p) {
+  if (p.transport_kind == "slcan") return std::make_unique<SlcanTransport>(p.slcan);
+  if (p.transport_kind == "socketcan") return std::make_unique<SocketCanTransport>(p.socketcan);
+  if (p.transport_kind == "candump") return std::make_unique<CandumpTransport>(p.candump);
+  if (p.transport_kind == "sim") {
+    std::vector<WrenchSample> samples = read_demo_csv(p.transport_target);
+    // The sim sensor reads what the configured compensation turns back into the CSV's
+    // wrench, plus its own bias (the tare at start removes it).
+    CompensatorParams cp = p.compensator();
+    cp.bias = p.sim_bias;
+    auto inverse = std::make_shared<Compensator>(cp);
+    MotionState motion;
+    motion.gravity = p.sim_gravity;
+    return std::make_unique<SimTransport>(p.sim, std::move(samples),
+                                          [inverse, motion](const Wrench& contact_b) {
+                                            return inverse->reading_for(contact_b, motion);
+                                          });
+  }
+  throw InputError("transport '" + p.transport_url + "': unknown kind");
+}
+
+FtDriver::FtDriver(const DriverParams& params, lcm::LCM& lcm, std::unique_ptr<CanTransport> transport)
+    : params_(params),
+      lcm_(lcm),
+      transport_(std::move(transport)),
+      decoder_(params.base_id),
+      compensator_(params.compensator()) {
+  if (!lcm_.good()) throw IoError("LCM: cannot initialise (check --lcm-url and the network)");
+  fixed_motion_.gravity = params_.fixed_gravity;
+  raw_buffer_.resize(static_cast<size_t>(cfid::ft_raw_t().getEncodedSize()));
+  wrench_buffer_.resize(static_cast<size_t>(cfid::wrench_t().getEncodedSize()));
+  command_sub_ = lcm_.subscribe(params_.channels.command, &FtDriver::on_command, this);
+  if (params_.gravity_from_robot) {
+    state_sub_ = lcm_.subscribe(params_.robot_state_channel, &FtDriver::on_robot_state, this);
+  }
+}
+
+FtDriver::~FtDriver() {
+  if (command_sub_) lcm_.unsubscribe(command_sub_);
+  if (state_sub_) lcm_.unsubscribe(state_sub_);
+  if (transport_) transport_->close();
+}
+
+void FtDriver::log(const std::string& line) { std::fprintf(stderr, "cfid-ft-driver: %s\n", line.c_str()); }
+
+void FtDriver::note_error(const std::string& what) {
+  last_error_ = what;
+  const int64_t now = monotonic_us();
+  if (what != last_logged_error_ || now - last_error_log_us_ > 5000000) {
+    if (now - last_error_log_us_ > 200000 || what != last_logged_error_) log(what);
+    last_logged_error_ = what;
+    last_error_log_us_ = now;
+  }
+}
+
+void FtDriver::start() {
+  transport_->open();
+  log("transport " + transport_->describe() + " open");
+  AtiCalibration calibration = params_.calibration;
+  if (params_.poll) {
+    AtiReadOptions o;
+    o.base_id = params_.base_id;
+    o.timeout_ms = params_.info_timeout_ms;
+    o.retries = params_.info_retries;
+    o.read_calibration = params_.calibration_from_sensor;
+    o.active_calibration = params_.active_calibration;
+    try {
+      AtiDeviceInfo info = read_ati_device_info(*transport_, o);
+      sensor_description_ = info.describe();
+      if (info.calibration_read) calibration = info.calibration;
+    } catch (const IoError& e) {
+      if (params_.calibration_from_sensor) throw;
+      sensor_description_ = "ATI Net CAN OEM (identity not read: " + std::string(e.what()) + ")";
+    }
+  } else {
+    sensor_description_ = "ATI Net CAN OEM (listen only)";
+  }
+  decoder_.set_calibration(calibration);
+  log("sensor: " + sensor_description_ + "; calibration " +
+      (params_.calibration_from_sensor ? "read from the sensor" : "from the config") +
+      " (CpF " + std::to_string(calibration.counts_per_force) + ", CpT " +
+      std::to_string(calibration.counts_per_torque) + ")");
+  if (params_.tare_at_start) compensator_.start_tare(params_.tare_samples);
+  last_reconnects_ = transport_->counters().reconnects;
+}
+
+const MotionState* FtDriver::current_motion(bool* fresh) {
+  *fresh = true;
+  if (!params_.gravity_from_robot) return &fixed_motion_;
+  if (!have_robot_state_) {
+    *fresh = false;
+    return nullptr;
+  }
+  if (monotonic_us() - robot_state_us_ > static_cast<int64_t>(params_.robot_state_timeout_s * 1e6)) {
+    *fresh = false;
+  }
+  return &robot_motion_;
+}
+
+void FtDriver::handle_sample(const RawSample& raw) {
+  ++seq_;
+  ++published_since_reset_;
+  ++rate_window_samples_;
+  if (raw.flags & flags::kSaturated) ++saturation_count_;
+  if (raw.flags & flags::kSensorError) ++sensor_errors_;
+
+  bool fresh = true;
+  const MotionState* motion = current_motion(&fresh);
+  if (compensator_.tare_active() && !(raw.flags & (flags::kStale | flags::kIncomplete | flags::kSaturated))) {
+    if (compensator_.add_tare_sample(raw.wrench, fresh ? motion : nullptr)) {
+      const Wrench& b = compensator_.bias();
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "tare done: bias [%.4f %.4f %.4f N, %.5f %.5f %.5f N m]", b[0], b[1],
+                    b[2], b[3], b[4], b[5]);
+      log(buf);
+    }
+  }
+
+  cfid::ft_raw_t r;
+  r.utime = raw.host_utime;
+  r.sensor_utime = raw.sensor_utime;
+  r.seq = seq_;
+  for (int i = 0; i < 6; ++i) r.gauges[i] = raw.gauges[i];
+  r.status = raw.status;
+  for (int i = 0; i < 3; ++i) {
+    r.force[i] = raw.wrench[i];
+    r.torque[i] = raw.wrench[i + 3];
+  }
+  r.flags = raw.flags;
+  r.encode(raw_buffer_.data(), 0, static_cast<int>(raw_buffer_.size()));
+  lcm_.publish(params_.channels.raw, raw_buffer_.data(), static_cast<unsigned>(raw_buffer_.size()));
+
+  int32_t status = raw.flags;
+  const Wrench w = compensator_.contact(raw.wrench, motion, &status);
+  if (!fresh && params_.payload_enabled) {
+    status &= ~flags::kCompensated;  // gravity unknown or old: not trustworthy
+    ++stale_robot_state_;
+  }
+  cfid::wrench_t m;
+  m.utime = raw.host_utime;
+  m.seq = seq_;
+  for (int i = 0; i < 3; ++i) {
+    m.force[i] = w[i];
+    m.torque[i] = w[i + 3];
+  }
+  m.status = status;
+  m.encode(wrench_buffer_.data(), 0, static_cast<int>(wrench_buffer_.size()));
+  lcm_.publish(params_.channels.wrench, wrench_buffer_.data(), static_cast<unsigned>(wrench_buffer_.size()));
+}
+
+void FtDriver::publish_status() {
+  const int64_t now = monotonic_us();
+  if (rate_window_start_us_ == 0) rate_window_start_us_ = now;
+  if (now - rate_window_start_us_ >= 1000000) {
+    sample_rate_hz_ = rate_window_samples_ * 1e6 / static_cast<double>(now - rate_window_start_us_);
+    rate_window_samples_ = 0;
+    rate_window_start_us_ = now;
+  }
+  const SensorCounters& s = decoder_.counters();
+  const TransportCounters& t = transport_->counters();
+  cfid::ft_status_t st;
+  st.utime = wall_utime();
+  st.transport = transport_->describe();
+  st.sensor = sensor_description_;
+  st.sample_rate_hz = sample_rate_hz_;
+  st.samples = published_since_reset_;
+  st.frames_received = t.frames_received;
+  st.frames_dropped = t.frames_dropped + s.frames_missing;
+  st.frames_malformed = t.malformed + s.malformed();
+  st.sequence_gaps = s.sequence_gaps;
+  st.saturation_count = saturation_count_;
+  st.sensor_errors = sensor_errors_;
+  st.last_status_word = s.last_status;
+  for (int i = 0; i < 6; ++i) st.bias[i] = compensator_.bias()[i];
+  st.biased = compensator_.biased();
+  st.connected = transport_->connected();
+  st.reconnects = t.reconnects;
+  std::string err = last_error_;
+  if (err.empty()) err = transport_->last_error();
+  st.last_error = err;
+  st.stale_samples = s.stale;
+  st.incomplete_samples = s.incomplete;
+  st.wrong_dlc = s.wrong_dlc;
+  st.unknown_opcodes = s.unknown_opcodes;
+  st.stray_ids = s.stray_ids;
+  st.transport_errors = t.errors;
+  st.bus_off = t.bus_off;
+  st.restarts = t.restarts;
+  lcm_.publish(params_.channels.status, &st);
+}
+
+void FtDriver::reset_counters() {
+  decoder_.reset_counters();
+  transport_->reset_counters();
+  published_since_reset_ = 0;
+  saturation_count_ = 0;
+  sensor_errors_ = 0;
+  stale_robot_state_ = 0;
+  last_reconnects_ = 0;
+  last_error_.clear();
+}
+
+void FtDriver::on_command(const lcm::ReceiveBuffer*, const std::string&, const cfid::ft_command_t* msg) {
+  try {
+    switch (msg->command) {
+      case cfid::ft_command_t::TARE: {
+        const int n = msg->tare_samples > 0 ? msg->tare_samples : params_.tare_samples;
+        compensator_.start_tare(n);
+        log("FT_COMMAND: tare over " + std::to_string(n) + " samples");
+        break;
+      }
+      case cfid::ft_command_t::SET_PAYLOAD:
+        compensator_.set_payload(msg->mass, Eigen::Vector3d(msg->com[0], msg->com[1], msg->com[2]));
+        log("FT_COMMAND: payload set to " + std::to_string(msg->mass) + " kg");
+        break;
+      case cfid::ft_command_t::RESET_COUNTERS:
+        reset_counters();
+        log("FT_COMMAND: counters reset");
+        break;
+      default:
+        note_error("FT_COMMAND: unknown command " + std::to_string(msg->command) + " ignored");
+    }
+  } catch (const InputError& e) {
+    note_error(std::string("FT_COMMAND refused: ") + e.what());
+  }
+}
+
+void FtDriver::on_robot_state(const lcm::ReceiveBuffer*, const std::string&, const cfid::robot_state_t* msg) {
+  const Eigen::Quaterniond q(msg->orientation[0], msg->orientation[1], msg->orientation[2], msg->orientation[3]);
+  const double norm = q.norm();
+  if (!std::isfinite(norm) || std::abs(norm - 1) > 0.01) {
+    note_error(params_.robot_state_channel + ": orientation is not a unit quaternion (norm " +
+               std::to_string(norm) + "): ignored");
+    return;
+  }
+  const Eigen::Vector3d lin(msg->linear_acceleration[0], msg->linear_acceleration[1], msg->linear_acceleration[2]);
+  const Eigen::Vector3d om(msg->angular_velocity[0], msg->angular_velocity[1], msg->angular_velocity[2]);
+  const Eigen::Vector3d al(msg->angular_acceleration[0], msg->angular_acceleration[1], msg->angular_acceleration[2]);
+  const bool acc = msg->has_accelerations && lin.allFinite() && om.allFinite() && al.allFinite();
+  robot_motion_ = motion_from_flange(params_.mount, q, acc, lin, om, al);
+  have_robot_state_ = true;
+  robot_state_us_ = monotonic_us();
+}
+
+DriverOutcome FtDriver::run(const std::atomic<bool>& stop, double max_seconds, int64_t max_samples) {
+  DriverOutcome out;
+  const int64_t period_us = static_cast<int64_t>(std::llround(1e6 / params_.poll_rate_hz));
+  const int64_t status_period_us = static_cast<int64_t>(std::llround(1e6 / params_.status_rate_hz));
+  const int64_t t0 = monotonic_us();
+  int64_t next_poll = t0;
+  int64_t next_status = t0;
+  const int lcm_fd = lcm_.getFileno();
+  CanFrame frames[64];
+  RawSample samples[2];
+  const CanFrame request = decoder_.gauge_request();
+  publish_status();
+  while (!stop.load(std::memory_order_relaxed)) {
+    int64_t now = monotonic_us();
+    if (max_seconds > 0 && now - t0 >= static_cast<int64_t>(max_seconds * 1e6)) {
+      out.end_reason = "duration reached";
+      break;
+    }
+    if (max_samples > 0 && seq_ >= max_samples) {
+      out.end_reason = "sample count reached";
+      break;
+    }
+    if (transport_->finished()) {
+      out.end_reason = "end of " + transport_->describe();
+      break;
+    }
+    if (transport_->counters().reconnects != last_reconnects_) {
+      last_reconnects_ = transport_->counters().reconnects;
+      RawSample discard[1];
+      decoder_.on_poll(0, discard);  // the poll in flight died with the device
+      decoder_.on_poll(0, discard);
+    }
+    if (params_.poll && now >= next_poll) {
+      if (transport_->connected()) {
+        const int n = decoder_.on_poll(wall_utime(), samples);
+        for (int i = 0; i < n; ++i) handle_sample(samples[i]);
+        if (!transport_->send(request)) note_error(transport_->last_error());
+      }
+      next_poll += period_us;
+      if (next_poll < now) next_poll = now + period_us;  // fell behind: do not burst
+    }
+    if (now >= next_status) {
+      publish_status();
+      next_status += status_period_us;
+      if (next_status < now) next_status = now + status_period_us;
+    }
+    now = monotonic_us();
+    int64_t timeout = std::min(next_status - now, static_cast<int64_t>(100000));
+    if (params_.poll) timeout = std::min(timeout, next_poll - now);
+    const int n = transport_->receive(frames, 64, std::max<int64_t>(0, timeout), lcm_fd);
+    for (int i = 0; i < n; ++i) {
+      const int k = decoder_.on_frame(frames[i], samples);
+      for (int j = 0; j < k; ++j) handle_sample(samples[j]);
+    }
+    if (wait_readable(lcm_fd, -1, 0) & 1) {
+      for (int guard = 0; guard < 64 && lcm_.handleTimeout(0) > 0; ++guard) {
+      }
+    }
+  }
+  if (out.end_reason.empty()) out.end_reason = "stopped";
+  publish_status();
+  out.samples = seq_;
+  return out;
+}
+
+}  // namespace cfid::drivers

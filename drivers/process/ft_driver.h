@@ -1,0 +1,92 @@
+// The driver loop: transport -> ATI protocol -> compensation -> LCM (FT_RAW, FT_WRENCH at
+// the sensor rate, FT_STATUS at 10 Hz), obeying FT_COMMAND and reading the robot's flange
+// state for gravity. One thread; the hot path (frame to published wrench) does not allocate:
+// messages are encoded into buffers sized at start and published as raw bytes.
+#pragma once
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drivers/compensation/compensator.h"
+#include "drivers/process/driver_params.h"
+#include "drivers/sensor/ati_netcan.h"
+#include "drivers/transport/transport.h"
+
+namespace cfid { class ft_command_t; class robot_state_t; }
+
+namespace cfid::drivers {
+
+// Builds the transport a configuration names (the sim loads its CSV here).
+std::unique_ptr<CanTransport> make_transport(const DriverParams& params);
+
+struct DriverOutcome {
+  int64_t samples = 0;
+  std::string end_reason;  // "stopped", "end of recording", "duration reached"
+};
+
+class FtDriver {
+ public:
+  FtDriver(const DriverParams& params, lcm::LCM& lcm, std::unique_ptr<CanTransport> transport);
+  ~FtDriver();
+
+  // Opens the transport, reads the sensor's identity and calibration (or takes them from
+  // the config). Throws IoError / InputError with what failed.
+  void start();
+  // Runs until `stop` is set, the transport finishes (recording or sim at its end),
+  // `max_seconds` pass (> 0) or `max_samples` are published (> 0).
+  DriverOutcome run(const std::atomic<bool>& stop, double max_seconds = 0, int64_t max_samples = 0);
+
+  // One loop iteration's pieces, public for tests and benchmarks.
+  void handle_sample(const RawSample& raw);
+  void publish_status();
+  const std::string& sensor_description() const { return sensor_description_; }
+  const Compensator& compensator() const { return compensator_; }
+  int64_t samples() const { return seq_; }
+
+ private:
+  void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::ft_command_t* msg);
+  void on_robot_state(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::robot_state_t* msg);
+  void note_error(const std::string& what);
+  void log(const std::string& line);
+  const MotionState* current_motion(bool* fresh);
+  void reset_counters();
+
+  DriverParams params_;
+  lcm::LCM& lcm_;
+  std::unique_ptr<CanTransport> transport_;
+  AtiNetCanDecoder decoder_;
+  Compensator compensator_;
+  std::string sensor_description_;
+
+  // gravity
+  MotionState fixed_motion_;
+  MotionState robot_motion_;
+  bool have_robot_state_ = false;
+  int64_t robot_state_us_ = 0;  // monotonic receipt time
+
+  // publishing (buffers sized once)
+  std::vector<uint8_t> raw_buffer_, wrench_buffer_;
+  int64_t seq_ = 0;
+  int64_t published_since_reset_ = 0;
+  int64_t saturation_count_ = 0;
+  int64_t sensor_errors_ = 0;
+  int64_t stale_robot_state_ = 0;
+  int64_t last_reconnects_ = 0;
+  std::string last_error_;
+  std::string last_logged_error_;
+  int64_t last_error_log_us_ = 0;
+
+  // sample rate over about one second
+  int64_t rate_window_start_us_ = 0;
+  int64_t rate_window_samples_ = 0;
+  double sample_rate_hz_ = 0;
+  lcm::Subscription* command_sub_ = nullptr;
+  lcm::Subscription* state_sub_ = nullptr;
+};
+
+}  // namespace cfid::drivers

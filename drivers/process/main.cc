@@ -1,0 +1,83 @@
+// cfid-ft-driver: a six-axis F/T sensor (ATI Net CAN OEM over SocketCAN or slcan, or the
+// simulated sensor) to FT_RAW, FT_WRENCH and FT_STATUS on LCM.
+//   cfid-ft-driver --config config/ft_driver.yaml [--lcm-url URL] [--transport URL]
+//                  [--realtime] [--duration S] [--check]
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "common/errors.h"
+#include "common/realtime.h"
+#include "drivers/process/driver_params.h"
+#include "drivers/process/ft_driver.h"
+#include "tools/args.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace cfid;
+  return tools::run_guarded("cfid-ft-driver", [&]() -> int {
+    tools::ArgParser args("cfid-ft-driver",
+                          "cfid-ft-driver --config FILE [options]\n"
+                          "Reads a force/torque sensor and publishes FT_RAW, FT_WRENCH and FT_STATUS on LCM.");
+    args.option("config", "driver configuration (YAML), e.g. config/ft_driver.yaml");
+    args.option("lcm-url", "LCM URL (default: the config's lcm.url, $LCM_DEFAULT_URL, udpm://239.255.76.67:7667?ttl=0)");
+    args.option("transport", "override transport.url (slcan:DEV, socketcan:IFACE, sim:CSV, candump:LOG)");
+    args.flag("realtime", "SCHED_FIFO, mlockall and CPU pinning (realtime: section of the config)");
+    args.option("rt-priority", "SCHED_FIFO priority with --realtime (overrides the config)");
+    args.option("rt-cpu", "CPU to pin to with --realtime (overrides the config)");
+    args.option("duration", "stop after this many seconds (0: run until SIGINT/SIGTERM)", "0");
+    args.flag("check", "validate the configuration and exit");
+    std::vector<std::string> a(argv + 1, argv + argc);
+    if (!args.parse(a)) return kExitOk;
+    if (!args.has("config")) throw InputError("--config FILE is required (see --help)");
+
+    drivers::DriverParams params = drivers::load_driver_params(args.get("config"));
+    if (args.has("transport")) {
+      drivers::set_transport_url(params, args.get("transport"), "--transport", ".");
+    }
+    if (params.transport_kind == "candump" && params.poll) params.poll = false;
+    const double duration = args.get_double("duration");
+    if (!(duration >= 0)) throw InputError("--duration must be >= 0");
+    params.realtime.enabled = args.has("realtime");
+    if (args.has("rt-priority")) params.realtime.priority = static_cast<int>(args.get_int("rt-priority"));
+    if (args.has("rt-cpu")) params.realtime.cpu = static_cast<int>(args.get_int("rt-cpu"));
+    // Build the transport now so that a bad sim CSV is reported as bad input.
+    std::unique_ptr<drivers::CanTransport> transport = drivers::make_transport(params);
+    if (args.has("check")) {
+      std::printf("%s: configuration ok (transport %s)\n", args.get("config").c_str(), transport->describe().c_str());
+      return kExitOk;
+    }
+
+    std::string url = params.lcm_url;
+    if (args.has("lcm-url")) url = args.get("lcm-url");
+    if (url.empty()) {
+      const char* env = std::getenv("LCM_DEFAULT_URL");
+      url = env && *env ? env : "udpm://239.255.76.67:7667?ttl=0";
+    }
+    lcm::LCM lcm(url);
+    if (!lcm.good()) throw IoError("LCM: cannot open '" + url + "'");
+
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
+
+    drivers::FtDriver driver(params, lcm, std::move(transport));
+    driver.start();
+    apply_realtime(params.realtime, "cfid-ft-driver");
+    const drivers::DriverOutcome out = driver.run(g_stop, duration);
+    std::fprintf(stderr, "cfid-ft-driver: %s after %lld samples\n", out.end_reason.c_str(),
+                 static_cast<long long>(out.samples));
+    return kExitOk;
+  });
+}

@@ -1,0 +1,225 @@
+#include "estimator/filter/cone_hrep.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace cfid::filter {
+
+namespace {
+
+constexpr double kTol = 1e-9;
+constexpr double kPi = 3.14159265358979323846;
+
+// Unit columns, near-duplicates removed.
+Eigen::MatrixXd unit_columns(const Eigen::MatrixXd& g) {
+  std::vector<Eigen::VectorXd> kept;
+  for (int j = 0; j < g.cols(); ++j) {
+    const double n = g.col(j).norm();
+    if (!(n > 1e-12)) continue;
+    Eigen::VectorXd u = g.col(j) / n;
+    bool dup = false;
+    for (const auto& k : kept) dup = dup || (k - u).squaredNorm() < 1e-20;
+    if (!dup) kept.push_back(u);
+  }
+  Eigen::MatrixXd out(g.rows(), static_cast<int>(kept.size()));
+  for (size_t j = 0; j < kept.size(); ++j) out.col(static_cast<int>(j)) = kept[j];
+  return out;
+}
+
+Eigen::MatrixXd rows_of(const std::vector<Eigen::VectorXd>& rows, int n) {
+  Eigen::MatrixXd out(static_cast<int>(rows.size()), n);
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<int>(i)) = rows[i].transpose();
+  return out;
+}
+
+void add_unique(std::vector<Eigen::VectorXd>& rows, const Eigen::VectorXd& r) {
+  for (const auto& k : rows)
+    if (k.dot(r) > 1 - 1e-9) return;
+  rows.push_back(r);
+}
+
+// Facets (in r-dim coordinates) of a cone given by unit columns c (r x m), r = its rank.
+std::vector<Eigen::VectorXd> facets_in_span(const Eigen::MatrixXd& c) {
+  const int r = static_cast<int>(c.rows());
+  const int m = static_cast<int>(c.cols());
+  std::vector<Eigen::VectorXd> out;
+  if (r == 1) {
+    const double lo = c.minCoeff(), hi = c.maxCoeff();
+    if (lo >= -kTol) out.push_back(Eigen::VectorXd::Constant(1, -1.0));
+    else if (hi <= kTol) out.push_back(Eigen::VectorXd::Constant(1, 1.0));
+    return out;
+  }
+  if (r == 2) {
+    std::vector<double> a(m);
+    for (int j = 0; j < m; ++j) a[j] = std::atan2(c(1, j), c(0, j));
+    std::sort(a.begin(), a.end());
+    // The largest angular gap between consecutive generators (cyclically).
+    double gap = a[0] + 2 * kPi - a[m - 1];
+    double start = a[0], end = a[m - 1];  // the cone runs counter-clockwise start -> end
+    for (int j = 0; j + 1 < m; ++j) {
+      const double g = a[j + 1] - a[j];
+      if (g > gap) {
+        gap = g;
+        start = a[j + 1];
+        end = a[j];
+      }
+    }
+    if (gap < kPi - 1e-9) return out;  // the whole plane
+    Eigen::Vector2d n_start(std::sin(start), -std::cos(start));
+    out.push_back(n_start);
+    if (gap > kPi + 1e-9) out.push_back(Eigen::Vector2d(-std::sin(end), std::cos(end)));
+    return out;
+  }
+  // r == 3
+  Eigen::Vector3d mean = c.rowwise().sum();
+  bool pointed = mean.norm() > kTol;
+  Eigen::Vector3d axis = pointed ? Eigen::Vector3d(mean.normalized()) : Eigen::Vector3d::UnitZ();
+  if (pointed) pointed = (axis.transpose() * c).minCoeff() > 1e-6;
+  if (pointed) {
+    // Gnomonic projection onto the plane tangent at `axis`, then a 2D convex hull: each hull
+    // edge is a facet through the origin.
+    Eigen::Vector3d u = axis.unitOrthogonal();
+    Eigen::Vector3d v = axis.cross(u);
+    struct P {
+      double x, y;
+      int j;
+    };
+    std::vector<P> pts(m);
+    for (int j = 0; j < m; ++j) {
+      const double h = axis.dot(c.col(j));
+      pts[j] = {u.dot(c.col(j)) / h, v.dot(c.col(j)) / h, j};
+    }
+    std::sort(pts.begin(), pts.end(),
+              [](const P& p, const P& q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
+    auto cross = [](const P& o, const P& a, const P& b) {
+      return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    };
+    std::vector<P> hull(2 * m);
+    int k = 0;
+    for (int i = 0; i < m; ++i) {
+      while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 1e-15) --k;
+      hull[k++] = pts[i];
+    }
+    for (int i = m - 2, t = k + 1; i >= 0; --i) {
+      while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i]) <= 1e-15) --k;
+      hull[k++] = pts[i];
+    }
+    hull.resize(std::max(k - 1, 1));
+    const Eigen::Vector3d inside = axis;
+    for (size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector3d gi = c.col(hull[i].j);
+      const Eigen::Vector3d gj = c.col(hull[(i + 1) % hull.size()].j);
+      Eigen::Vector3d n = gi.cross(gj);
+      if (n.norm() < 1e-12) continue;
+      n.normalize();
+      if (n.dot(inside) > 0) n = -n;
+      add_unique(out, n);
+    }
+    return out;
+  }
+  // Not pointed (contains a line): a plane through two generators is a facet when every
+  // generator lies on one side of it.
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) {
+      Eigen::Vector3d n = Eigen::Vector3d(c.col(i)).cross(Eigen::Vector3d(c.col(j)));
+      if (n.norm() < 1e-9) continue;
+      n.normalize();
+      const Eigen::RowVectorXd s = n.transpose() * c;
+      if (s.maxCoeff() <= kTol) add_unique(out, n);
+      else if (s.minCoeff() >= -kTol) add_unique(out, -n);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ConeHRep low_dim_cone_facets(const Eigen::MatrixXd& generators) {
+  const int n = static_cast<int>(generators.rows());
+  ConeHRep out;
+  const Eigen::MatrixXd g = unit_columns(generators);
+  if (g.cols() == 0) {
+    out.facets.resize(0, n);
+    out.complement = Eigen::MatrixXd::Identity(n, n);
+    return out;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(g, Eigen::ComputeFullU);
+  const Eigen::VectorXd s = svd.singularValues();
+  int r = 0;
+  for (int i = 0; i < s.size(); ++i) r += s[i] > 1e-9 ? 1 : 0;
+  const Eigen::MatrixXd basis = svd.matrixU().leftCols(r);
+  out.complement = svd.matrixU().rightCols(n - r).transpose();
+  const Eigen::MatrixXd coords = basis.transpose() * g;
+  Eigen::MatrixXd unit_coords = coords;
+  for (int j = 0; j < coords.cols(); ++j) unit_coords.col(j).normalize();
+  std::vector<Eigen::VectorXd> f;
+  for (const auto& fr : facets_in_span(unit_coords)) f.push_back((basis * fr).normalized());
+  out.facets = rows_of(f, n);
+  return out;
+}
+
+double facet_distance(const double* facets, int k, const double* complement, int e, int n,
+                      const double* w) {
+  double off = 0;
+  for (int i = 0; i < e; ++i) {
+    double d = 0;
+    for (int j = 0; j < n; ++j) d += complement[i * n + j] * w[j];
+    off += d * d;
+  }
+  double worst = 0;
+  for (int i = 0; i < k; ++i) {
+    double d = 0;
+    for (int j = 0; j < n; ++j) d += facets[i * n + j] * w[j];
+    worst = std::max(worst, d);
+  }
+  return std::sqrt(off + worst * worst);
+}
+
+double exact_cone_distance(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+  const int m = static_cast<int>(a.cols());
+  if (m == 0) return b.norm();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(m);
+  std::vector<bool> passive(m, false);
+  const double tol = 1e-12 * std::max(1.0, b.norm()) * std::max(1.0, a.norm());
+  for (int outer = 0; outer < 3 * m + 10; ++outer) {
+    Eigen::VectorXd w = a.transpose() * (b - a * x);
+    int best = -1;
+    for (int j = 0; j < m; ++j)
+      if (!passive[j] && w[j] > tol && (best < 0 || w[j] > w[best])) best = j;
+    if (best < 0) break;
+    passive[best] = true;
+    for (int inner = 0; inner < 3 * m + 10; ++inner) {
+      std::vector<int> p;
+      for (int j = 0; j < m; ++j)
+        if (passive[j]) p.push_back(j);
+      Eigen::MatrixXd ap(a.rows(), static_cast<int>(p.size()));
+      for (size_t i = 0; i < p.size(); ++i) ap.col(static_cast<int>(i)) = a.col(p[i]);
+      const Eigen::VectorXd sp = ap.completeOrthogonalDecomposition().solve(b);
+      bool all_positive = true;
+      for (int i = 0; i < sp.size(); ++i) all_positive = all_positive && sp[i] > 0;
+      if (all_positive) {
+        x.setZero();
+        for (size_t i = 0; i < p.size(); ++i) x[p[i]] = sp[static_cast<int>(i)];
+        break;
+      }
+      double alpha = 1;
+      for (size_t i = 0; i < p.size(); ++i) {
+        const double s = sp[static_cast<int>(i)];
+        if (s <= 0) alpha = std::min(alpha, x[p[i]] / (x[p[i]] - s));
+      }
+      for (size_t i = 0; i < p.size(); ++i) {
+        x[p[i]] += alpha * (sp[static_cast<int>(i)] - x[p[i]]);
+        if (x[p[i]] <= 1e-15) {
+          x[p[i]] = 0;
+          passive[p[i]] = false;
+        }
+      }
+    }
+  }
+  return (a * x - b).norm();
+}
+
+}  // namespace cfid::filter

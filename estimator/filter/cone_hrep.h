@@ -1,0 +1,35 @@
+// Facet form (H-representation) of small polyhedral cones, and the distance from a point to a
+// cone in facet form. The filter needs force cones (dim 2 or 3) in facet form to apply the
+// friction-cone gate of the measurement model, and tests use the same routine to write down
+// the 3-dimensional wrench cones of planar tasks.
+//
+// A cone { G a : a >= 0 } becomes { w : F w <= 0, E w = 0 }, with F's rows unit outward facet
+// normals lying in the cone's span and E's rows an orthonormal basis of the span's orthogonal
+// complement (as model.h's WrenchCone).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace cfid::filter {
+
+struct ConeHRep {
+  Eigen::MatrixXd facets;      // k x n
+  Eigen::MatrixXd complement;  // e x n
+};
+
+// For generators with at most 3 rows (any rank: rays, wedges, half-planes, pointed or not).
+// Columns shorter than 1e-12 are ignored; no columns gives the cone {0}.
+ConeHRep low_dim_cone_facets(const Eigen::MatrixXd& generators);
+
+// The distance from w to the cone, approximated by its facets: sqrt(|E w|^2 + max(0, max_k
+// F_k w)^2). Exact when w lies inside, or its nearest point lies in the relative interior of
+// one facet (or the cone is a subspace); a lower bound otherwise. `facets`/`complement` are
+// row-major arrays of k (e) rows of n numbers.
+double facet_distance(const double* facets, int k, const double* complement, int e, int n,
+                      const double* w);
+
+// The exact Euclidean distance from w to { G a : a >= 0 } by non-negative least squares
+// (Lawson-Hanson). Slow; used as a reference in tests and tools, not on the filter's hot path.
+double exact_cone_distance(const Eigen::MatrixXd& generators, const Eigen::VectorXd& w);
+
+}  // namespace cfid::filter

@@ -1,0 +1,175 @@
+#include "estimator/filter/filter_params.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "common/errors.h"
+#include "common/yaml_params.h"
+
+namespace cfid::filter {
+
+namespace {
+
+const char* const kContext = "filter";
+
+std::string key_where(const YAML::Node& node, const char* key, const std::string& file) {
+  return cfid::yaml::where(file, node[key]) + ": key 'filter." + key + "'";
+}
+
+// "67108864", "64MiB", "512 KiB", "1GB".
+size_t parse_bytes(const YAML::Node& node, const char* key, const std::string& file) {
+  const YAML::Node n = node[key];
+  if (!n.IsScalar()) throw InputError(key_where(node, key, file) + ": expected a size in bytes");
+  const std::string text = n.Scalar();
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  std::string unit(end);
+  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
+  double scale = 0;
+  if (unit.empty() || unit == "B") scale = 1;
+  else if (unit == "KiB") scale = 1024.0;
+  else if (unit == "MiB") scale = 1024.0 * 1024;
+  else if (unit == "GiB") scale = 1024.0 * 1024 * 1024;
+  else if (unit == "kB" || unit == "KB") scale = 1e3;
+  else if (unit == "MB") scale = 1e6;
+  else if (unit == "GB") scale = 1e9;
+  if (end == text.c_str() || scale == 0 || !std::isfinite(v) || v < 0) {
+    throw InputError(key_where(node, key, file) + ": '" + text +
+                     "' is not a size (bytes, or a number with B, KiB, MiB, GiB, kB, MB, GB)");
+  }
+  return static_cast<size_t>(v * scale);
+}
+
+uint64_t parse_seed(const YAML::Node& node, const char* key, const std::string& file) {
+  const YAML::Node n = node[key];
+  const std::string text = n.IsScalar() ? n.Scalar() : std::string();
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || text[0] == '-') {
+    throw InputError(key_where(node, key, file) + ": expected a non-negative integer");
+  }
+  return static_cast<uint64_t>(v);
+}
+
+template <typename E>
+E parse_choice(const YAML::Node& node, const char* key, const std::string& file,
+               std::initializer_list<std::pair<const char*, E>> choices, E fallback) {
+  if (!node[key]) return fallback;
+  const std::string v = cfid::yaml::get_string(node, key, file, kContext);
+  std::string list;
+  for (const auto& c : choices) {
+    if (v == c.first) return c.second;
+    list += (list.empty() ? "" : ", ") + std::string(c.first);
+  }
+  throw InputError(key_where(node, key, file) + ": '" + v + "' is not one of " + list);
+}
+
+}  // namespace
+
+FilterParams parse_filter_params(const YAML::Node& document, const std::string& file) {
+  YAML::Node node = document;
+  if (document.IsMap() && document["filter"]) node = document["filter"];
+  FilterParams p;
+  if (node.IsNull()) return p;
+  cfid::yaml::check_keys(
+      node, file, kContext,
+      {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "pose_move",
+       "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
+       "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
+       "gate_width", "outlier_probability", "occam", "occam_samples", "resampling", "resample_threshold", "roughening",
+       "memory_budget"});
+  using cfid::yaml::read;
+  read(node, "particles", p.particles, file, kContext);
+  if (node["seed"]) p.seed = parse_seed(node, "seed", file);
+  read(node, "p_stay", p.p_stay, file, kContext);
+  read(node, "p_neighbour", p.p_neighbour, file, kContext);
+  read(node, "p_through_none", p.p_through_none, file, kContext);
+  read(node, "pose_move", p.pose_move, file, kContext);
+  p.measurement = parse_choice<MeasurementModel>(
+      node, "measurement", file,
+      {{"paper", MeasurementModel::kPaper}, {"noise_aware", MeasurementModel::kNoiseAware}},
+      p.measurement);
+  read(node, "use_resulting_cone", p.use_resulting_cone, file, kContext);
+  read(node, "force_threshold", p.force_threshold, file, kContext);
+  read(node, "friction_cone_margin", p.friction_cone_margin, file, kContext);
+  read(node, "sigma_force", p.sigma_force, file, kContext);
+  read(node, "sigma_torque", p.sigma_torque, file, kContext);
+  p.torque_scale = parse_choice<TorqueScale>(
+      node, "torque_scale", file, {{"noise", TorqueScale::kNoise}, {"length", TorqueScale::kLength}},
+      p.torque_scale);
+  read(node, "characteristic_length", p.characteristic_length, file, kContext);
+  read(node, "relative_error", p.relative_error, file, kContext);
+  read(node, "gate_width", p.gate_width, file, kContext);
+  read(node, "outlier_probability", p.outlier_probability, file, kContext);
+  read(node, "occam", p.occam, file, kContext);
+  read(node, "occam_samples", p.occam_samples, file, kContext);
+  p.resampling = parse_choice<Resampling>(
+      node, "resampling", file,
+      {{"systematic", Resampling::kSystematic}, {"stratified", Resampling::kStratified}},
+      p.resampling);
+  read(node, "resample_threshold", p.resample_threshold, file, kContext);
+  read(node, "roughening", p.roughening, file, kContext);
+  if (node["memory_budget"]) p.memory_budget = parse_bytes(node, "memory_budget", file);
+  validate(p, file);
+  return p;
+}
+
+FilterParams load_filter_params(const std::string& path) {
+  const YAML::Node doc = cfid::yaml::load_file(path);
+  if (!doc.IsMap()) throw InputError(path + ": expected a mapping with a 'filter:' key");
+  if (!doc["filter"]) throw InputError(path + ": no 'filter:' section");
+  return parse_filter_params(doc, path);
+}
+
+void validate(const FilterParams& p, const std::string& where) {
+  std::string problems;
+  auto need = [&](bool ok, const std::string& what) {
+    if (!ok) problems += (problems.empty() ? "" : "; ") + what;
+  };
+  auto num = [](double v) { return std::to_string(v); };
+  auto probability = [&](double v, const char* name) {
+    need(std::isfinite(v) && v >= 0 && v <= 1,
+         std::string("filter.") + name + ": must be in [0, 1], got " + num(v));
+  };
+  need(p.particles >= 1, "filter.particles: must be >= 1, got " + std::to_string(p.particles));
+  probability(p.p_stay, "p_stay");
+  probability(p.p_neighbour, "p_neighbour");
+  probability(p.p_through_none, "p_through_none");
+  const double sum = p.p_stay + p.p_neighbour + p.p_through_none;
+  need(std::abs(sum - 1) < 1e-9,
+       "filter.p_stay + p_neighbour + p_through_none: must sum to 1, got " + num(sum));
+  probability(p.pose_move, "pose_move");
+  need(std::isfinite(p.force_threshold),
+       "filter.force_threshold: must be finite (< 0 means the task's)");
+  need(std::isfinite(p.friction_cone_margin) && p.friction_cone_margin >= 0 &&
+           p.friction_cone_margin < 1.5,
+       "filter.friction_cone_margin: must be in [0, 1.5) rad, got " + num(p.friction_cone_margin));
+  need(std::isfinite(p.sigma_force) && p.sigma_force > 0,
+       "filter.sigma_force: must be > 0, got " + num(p.sigma_force));
+  need(std::isfinite(p.sigma_torque) && p.sigma_torque > 0,
+       "filter.sigma_torque: must be > 0, got " + num(p.sigma_torque));
+  need(std::isfinite(p.characteristic_length) && p.characteristic_length > 0,
+       "filter.characteristic_length: must be > 0, got " + num(p.characteristic_length));
+  need(std::isfinite(p.relative_error) && p.relative_error >= 0,
+       "filter.relative_error: must be >= 0, got " + num(p.relative_error));
+  need(std::isfinite(p.gate_width) && p.gate_width > 0,
+       "filter.gate_width: must be > 0, got " + num(p.gate_width));
+  need(std::isfinite(p.outlier_probability) && p.outlier_probability > 0 &&
+           p.outlier_probability < 1,
+       "filter.outlier_probability: must be in (0, 1), got " + num(p.outlier_probability));
+  need(p.occam_samples >= 10 && p.occam_samples <= 1000000,
+       "filter.occam_samples: must be in 10..1000000, got " + std::to_string(p.occam_samples));
+  probability(p.resample_threshold, "resample_threshold");
+  probability(p.roughening, "roughening");
+  need(p.memory_budget > 0, "filter.memory_budget: must be > 0");
+  if (!problems.empty()) throw InputError(where + ": " + problems);
+}
+
+const char* to_string(MeasurementModel m) {
+  return m == MeasurementModel::kPaper ? "paper" : "noise_aware";
+}
+const char* to_string(Resampling r) {
+  return r == Resampling::kSystematic ? "systematic" : "stratified";
+}
+
+}  // namespace cfid::filter

@@ -1,0 +1,78 @@
+// The estimator's parameters (`filter:` in config/estimator.yaml), shared by the particle
+// filter, the exact reference filter, `cfid identify` and the cfid-estimator process.
+// Loaded with unknown-key refusal and file:line:col messages; validated as a whole before
+// anything runs (validate() lists every problem, not only the first).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+namespace cfid::filter {
+
+enum class MeasurementModel {
+  kPaper,       // eq. 12: exp(-d), d the Euclidean wrench distance; 0 outside the friction cone
+  kNoiseAware,  // d scaled by the sensor noise, normalised by the wrench magnitude, soft gate
+};
+enum class Resampling { kSystematic, kStratified };
+enum class TorqueScale {
+  kNoise,   // torques divided by sigma_torque, forces by sigma_force
+  kLength,  // torques divided by sigma_force * characteristic_length
+};
+
+struct FilterParams {
+  int particles = 10000;
+  uint64_t seed = 1;
+
+  // System model (paper eq. 10), per step of an in-contact particle; the three sum to 1.
+  double p_stay = 0.995;           // stay in its CF
+  double p_neighbour = 0.004;      // move to a graph neighbour (uniform among them)
+  double p_through_none = 0.001;   // lose and regain contact unseen: any CF (uniform)
+  // Pose walk inside a CF: per step, move to a uniformly chosen PoseSample::neighbours entry.
+  double pose_move = 0.05;
+
+  // Measurement model.
+  MeasurementModel measurement = MeasurementModel::kNoiseAware;
+  bool use_resulting_cone = false;  // the CF's resulting cone instead of each pose's own
+  double force_threshold = -1;      // N; |f| below is "no contact"; < 0: the task's value
+  // paper: angular margin (rad) of the friction-cone gate (0 = the paper's hard zero).
+  double friction_cone_margin = 0.0;
+  // noise_aware:
+  double sigma_force = 0.05;            // N, sensor noise per axis
+  double sigma_torque = 0.002;          // N m, sensor noise per axis
+  TorqueScale torque_scale = TorqueScale::kNoise;
+  double characteristic_length = 0.05;  // m, for torque_scale: length
+  double relative_error = 0.05;         // model error as a fraction of |wrench| (normalisation)
+  double gate_width = 0.1;              // soft friction-cone gate: sine of the angle at 1 sigma
+  double outlier_probability = 1e-6;    // floor of the likelihood: no state ever gets zero
+  // Normalise each state's likelihood as a density over its own wrench cone (an Occam factor:
+  // of two cones that both contain the wrench, the narrower or lower-dimensional one explains
+  // it better), instead of exp(-d) alone, which favours the widest cone.
+  bool occam = true;
+  int occam_samples = 2000;             // Monte Carlo directions per state for the cone's solid angle
+
+  // Resampling.
+  Resampling resampling = Resampling::kSystematic;
+  double resample_threshold = 0.5;  // resample when ESS / N falls below
+  double roughening = 0.0;          // after resampling, P(a particle takes one extra pose step)
+
+  size_t memory_budget = 64u << 20;  // bytes for the filter's workspace (incl. state tables)
+};
+
+// Reads the `filter:` map of a YAML document (or the whole document when it has no `filter:`
+// key); `file` names the source in messages. Unknown keys are InputError.
+FilterParams parse_filter_params(const YAML::Node& node, const std::string& file);
+// Loads `filter:` from a file (config/estimator.yaml); other top-level keys are left to
+// their owners (e.g. `process:`), unknown keys inside `filter:` are refused.
+FilterParams load_filter_params(const std::string& path);
+
+// Throws cfid::InputError listing every inconsistent or out-of-range value ("filter.particles:
+// must be >= 1, got 0; filter.p_stay + ...").  `where` prefixes the message (a file name).
+void validate(const FilterParams& params, const std::string& where = "filter");
+
+const char* to_string(MeasurementModel m);
+const char* to_string(Resampling r);
+
+}  // namespace cfid::filter

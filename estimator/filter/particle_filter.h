@@ -1,0 +1,116 @@
+// The particle filter over hybrid (CF, pose sample) states (paper section V), as one code path
+// for `cfid identify` (offline) and the cfid-estimator process (online).
+//
+// Pinocchio style: the filter reads a `const Model&` through StateSpace tables built once, and
+// writes only into a FilterWorkspace sized once at construction: step() never allocates.
+// The constructor refuses to start (cfid::BudgetError) when the tables and the workspace
+// would exceed params.memory_budget, saying by how much.
+//
+// Each step: invalid input (NaN / inf) is counted and skipped; below force_threshold the
+// belief is "no contact"; otherwise predict (system model), update (log-domain weights; the
+// likelihood is evaluated once per distinct state and cached), normalise, and resample
+// (systematic or stratified) when ESS / N < resample_threshold, then roughening.
+// If every particle's likelihood vanishes (the paper's hard zero), the particles restart
+// from the likelihood itself; if no state admits the measurement, the update is skipped.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/demo_csv.h"
+#include "estimator/filter/filter_params.h"
+#include "estimator/filter/rng.h"
+#include "estimator/filter/state_space.h"
+#include "estimator/model/model.h"
+
+namespace cfid::filter {
+
+struct StepStatus {
+  uint64_t step = 0;          // 1-based count of step() calls
+  bool invalid_input = false; // NaN or infinite sample: skipped, belief unchanged
+  bool in_contact = false;    // |f| >= force_threshold
+  int most_likely = -1;       // CF index of the largest marginal; -1: no contact
+  double p_most_likely = 1;
+  double ess = 0;             // effective sample size after the update
+  bool resampled = false;
+  bool restarted = false;        // every weight vanished: restarted from the likelihood
+  bool no_state_admits = false;  // no state has a positive likelihood: update skipped
+};
+
+struct FilterCounters {
+  uint64_t steps = 0;
+  uint64_t invalid = 0;
+  uint64_t in_contact = 0;
+  uint64_t resamples = 0;
+  uint64_t restarts = 0;
+  uint64_t no_state_admits = 0;
+};
+
+struct MemoryReport {
+  size_t state_tables = 0;  // StateSpace
+  size_t workspace = 0;     // particles, caches, beliefs
+  size_t total = 0;
+  size_t budget = 0;
+  std::string describe() const;  // "filter memory: 1.2 MiB (tables 0.3 MiB, ...) of 64 MiB"
+};
+
+// What the filter needs for this model and params (builds the tables to measure them).
+MemoryReport memory_report(const model::Model& model, const FilterParams& params);
+size_t required_bytes(const model::Model& model, const FilterParams& params);
+
+// Everything a step writes. Sized once; its vectors never grow.
+struct FilterWorkspace {
+  std::vector<int32_t> state, state_next;  // per particle
+  std::vector<double> log_w, w;            // per particle: log weight, normalised weight
+  std::vector<double> ll_cache;            // per state: log-likelihood of this step
+  std::vector<uint32_t> ll_stamp;          // per state: step stamp of ll_cache
+  std::vector<double> state_mass;          // per state: for restarts (likelihood mass)
+  Eigen::VectorXd cf_belief;               // per CF: marginal posterior
+  double p_none = 1;
+  uint32_t stamp = 0;
+
+  void allocate(int particles, int n_states, int n_cf);
+  size_t bytes() const;
+  static size_t bytes_for(int particles, int n_states, int n_cf);
+};
+
+class ParticleFilter {
+ public:
+  // Throws cfid::InputError (params do not fit the model) or cfid::BudgetError.
+  ParticleFilter(const model::Model& model, const FilterParams& params);
+
+  // All particles to "no contact", the RNG to params.seed.
+  void reset();
+  StepStatus step(const Wrench& z);
+
+  const Eigen::VectorXd& cf_belief() const { return ws_.cf_belief; }  // n_cf
+  double p_none() const { return ws_.p_none; }
+  const FilterCounters& counters() const { return counters_; }
+  const StateSpace& states() const { return space_; }
+  const FilterWorkspace& workspace() const { return ws_; }
+  const model::Model& model() const { return model_; }
+  const FilterParams& params() const { return space_.params(); }
+  const MemoryReport& memory() const { return memory_; }
+  int particles() const { return n_; }
+
+ private:
+  int transition(int s);
+  void pose_step(int32_t& s);
+  void resample();
+  void restart_from_likelihood(const Measurement& m, StepStatus& status);
+  void marginals(StepStatus& status);
+
+  const model::Model& model_;
+  StateSpace space_;
+  int n_ = 0;
+  FilterWorkspace ws_;
+  MemoryReport memory_;
+  Rng rng_;
+  FilterCounters counters_;
+};
+
+}  // namespace cfid::filter

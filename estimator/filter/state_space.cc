@@ -1,0 +1,284 @@
+#include "estimator/filter/state_space.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "common/errors.h"
+#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/rng.h"
+
+namespace cfid::filter {
+
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+std::string where_cf(const model::Model& m, int c, int pose) {
+  std::string s = "model: CF " + std::to_string(c) + " '" + m.cfs[c].name + "'";
+  if (pose >= 0) s += " pose " + std::to_string(pose);
+  return s;
+}
+
+void append_rows(std::vector<double>& out, const Eigen::MatrixXd& rows) {
+  for (int i = 0; i < rows.rows(); ++i)
+    for (int j = 0; j < rows.cols(); ++j) out.push_back(rows(i, j));
+}
+
+// The cone {F w <= 0, E w = 0} mapped through v = S w (S diagonal): E S^-1 orthonormalised,
+// F S^-1 projected into the new span and normalised.
+void scale_cone(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, const Eigen::VectorXd& s,
+                Eigen::MatrixXd& f_out, Eigen::MatrixXd& e_out) {
+  const int n = static_cast<int>(s.size());
+  const Eigen::MatrixXd s_inv = s.cwiseInverse().asDiagonal();
+  if (e.rows() > 0) {
+    const Eigen::MatrixXd es = e * s_inv;
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(es, Eigen::ComputeFullV);
+    int r = 0;
+    const Eigen::VectorXd sv = svd.singularValues();
+    for (int i = 0; i < sv.size(); ++i) r += sv[i] > 1e-12 * sv[0] ? 1 : 0;
+    e_out = svd.matrixV().leftCols(r).transpose();
+  } else {
+    e_out.resize(0, n);
+  }
+  Eigen::MatrixXd fs = f * s_inv;
+  if (e_out.rows() > 0) fs -= (fs * e_out.transpose()) * e_out;
+  std::vector<int> keep;
+  for (int i = 0; i < fs.rows(); ++i)
+    if (fs.row(i).norm() > 1e-12) keep.push_back(i);
+  f_out.resize(static_cast<int>(keep.size()), n);
+  for (size_t i = 0; i < keep.size(); ++i)
+    f_out.row(static_cast<int>(i)) = fs.row(keep[i]).normalized();
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Area of the unit sphere S^(r-1) in R^r.
+double log_sphere_area(int r) {
+  static const double area[7] = {1, 2, 2 * kPi, 4 * kPi, 2 * kPi * kPi, 8 * kPi * kPi / 3,
+                                 kPi * kPi * kPi};
+  return std::log(area[r < 0 ? 0 : (r > 6 ? 6 : r)]);
+}
+
+// Fraction of the unit sphere of the cone's span that lies inside the cone (facets `f`,
+// span orthogonal to the rows of `e`), by Monte Carlo with a fixed seed.
+double solid_angle_fraction(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, int samples) {
+  const int n = static_cast<int>(f.cols() ? f.cols() : e.cols());
+  if (f.rows() == 0) return 1.0;
+  Eigen::MatrixXd basis;
+  if (e.rows() > 0) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(e, Eigen::ComputeFullV);
+    basis = svd.matrixV().rightCols(n - static_cast<int>(e.rows()));
+  } else {
+    basis = Eigen::MatrixXd::Identity(n, n);
+  }
+  const int r = static_cast<int>(basis.cols());
+  if (r == 0) return 1.0;
+  Rng rng(12345);
+  int inside = 0;
+  Eigen::VectorXd x(r);
+  for (int k = 0; k < samples; ++k) {
+    for (int i = 0; i < r; ++i) {  // Box-Muller
+      const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+      x[i] = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+    }
+    const Eigen::VectorXd u = basis * x;
+    if ((f * u).maxCoeff() <= 0) ++inside;
+  }
+  return std::max(0.5, static_cast<double>(inside)) / samples;
+}
+
+}  // namespace
+
+StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : params_(params) {
+  validate(params);
+  n_cf_ = model.n_cf();
+  dim_ = model.wrench_dim();
+  force_dim_ = dim_ == 3 ? 2 : 3;
+  if (n_cf_ < 1) throw InputError("model: has no contact formations");
+  force_threshold_ = params.force_threshold >= 0 ? params.force_threshold
+                                                 : model.task.force_threshold;
+  if (!(force_threshold_ >= 0) || !std::isfinite(force_threshold_))
+    throw InputError("model: task force_threshold must be >= 0");
+
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(dim_);
+  if (params.measurement == MeasurementModel::kNoiseAware) {
+    const double sigma_t = params.torque_scale == TorqueScale::kNoise
+                               ? params.sigma_torque
+                               : params.sigma_force * params.characteristic_length;
+    for (int i = 0; i < dim_; ++i) scale[i] = 1.0 / (i < force_dim_ ? params.sigma_force : sigma_t);
+  }
+  for (int i = 0; i < dim_; ++i) scale_[i] = scale[i];
+  gate_sine_ = std::sin(params.friction_cone_margin);
+
+  log_sphere_full_ = log_sphere_area(dim_);
+  rank_.push_back(dim_);         // state 0 ("no contact") has no cone
+  log_extent_.push_back(0.0);
+  // State layout.
+  cf_of_.push_back(-1);
+  pose_of_.push_back(-1);
+  cf_first_.resize(n_cf_ + 1);
+  for (int c = 0; c < n_cf_; ++c) {
+    const auto& cf = model.cfs[c];
+    const int n = params.use_resulting_cone || cf.poses.empty() ? 1 : static_cast<int>(cf.poses.size());
+    cf_first_[c] = static_cast<int>(cf_of_.size());
+    for (int p = 0; p < n; ++p) {
+      cf_of_.push_back(c);
+      pose_of_.push_back(params.use_resulting_cone || cf.poses.empty() ? -1 : p);
+    }
+  }
+  cf_first_[n_cf_] = static_cast<int>(cf_of_.size());
+  const int n_states = static_cast<int>(cf_of_.size());
+
+  // Graph and pose walk.
+  cn_offset_.push_back(0);
+  for (int c = 0; c < n_cf_; ++c) {
+    for (int j : model.cfs[c].neighbours) {
+      if (j < 0 || j >= n_cf_ || j == c)
+        throw InputError(where_cf(model, c, -1) + ": neighbour index " + std::to_string(j) +
+                         " out of range");
+      cf_nb_.push_back(j);
+    }
+    cn_offset_.push_back(static_cast<int>(cf_nb_.size()));
+  }
+  pn_offset_.push_back(0);
+  for (int s = 0; s < n_states; ++s) {
+    if (s > 0 && pose_of_[s] >= 0) {
+      const int c = cf_of_[s];
+      const auto& pose = model.cfs[c].poses[pose_of_[s]];
+      for (int j : pose.neighbours) {
+        if (j < 0 || j >= n_poses(c))
+          throw InputError(where_cf(model, c, pose_of_[s]) + ": pose neighbour " +
+                           std::to_string(j) + " out of range");
+        if (j != pose_of_[s]) pose_nb_.push_back(first_state(c) + j);
+      }
+    }
+    pn_offset_.push_back(static_cast<int>(pose_nb_.size()));
+  }
+
+  // Cones in the measurement's coordinates, and force cones.
+  f_off_.push_back(0);
+  e_off_.push_back(0);
+  ff_off_.push_back(0);
+  fe_off_.push_back(0);
+  for (int s = 0; s < n_states; ++s) {
+    if (s > 0) {
+      const int c = cf_of_[s];
+      const model::WrenchCone& cone =
+          pose_of_[s] < 0 ? model.cfs[c].resulting_cone : model.cfs[c].poses[pose_of_[s]].cone;
+      const std::string w = where_cf(model, c, pose_of_[s]) +
+                            (pose_of_[s] < 0 ? ": resulting cone" : ": cone");
+      if (cone.generators.cols() == 0 || cone.generators.rows() != dim_)
+        throw InputError(w + ": needs generators with " + std::to_string(dim_) + " rows, got " +
+                         std::to_string(cone.generators.rows()) + " x " +
+                         std::to_string(cone.generators.cols()));
+      if ((cone.facets.rows() > 0 && cone.facets.cols() != dim_) ||
+          (cone.complement.rows() > 0 && cone.complement.cols() != dim_))
+        throw InputError(w + ": facet or complement matrix has the wrong number of columns");
+      if (!cone.generators.allFinite() || !cone.facets.allFinite() || !cone.complement.allFinite())
+        throw InputError(w + ": non-finite numbers");
+      Eigen::MatrixXd facets = cone.facets.rows() ? cone.facets : Eigen::MatrixXd(0, dim_);
+      Eigen::MatrixXd complement =
+          cone.complement.rows() ? cone.complement : Eigen::MatrixXd(0, dim_);
+      Eigen::MatrixXd fs, es;
+      scale_cone(facets, complement, scale, fs, es);
+      const int rank = dim_ - static_cast<int>(es.rows());
+      rank_.push_back(rank);
+      log_extent_.push_back(
+          params.occam ? std::log(solid_angle_fraction(fs, es, params.occam_samples)) +
+                             log_sphere_area(rank)
+                       : 0.0);
+      append_rows(f_, fs);
+      append_rows(e_, es);
+      const ConeHRep force = low_dim_cone_facets(cone.generators.topRows(force_dim_));
+      append_rows(ff_, force.facets);
+      append_rows(fe_, force.complement);
+    }
+    f_off_.push_back(static_cast<int>(f_.size()) / dim_);
+    e_off_.push_back(static_cast<int>(e_.size()) / dim_);
+    ff_off_.push_back(static_cast<int>(ff_.size()) / force_dim_);
+    fe_off_.push_back(static_cast<int>(fe_.size()) / force_dim_);
+  }
+  // Tables are final: release any slack so that bytes() is what stays allocated.
+  for (auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_, &cf_nb_,
+                  &f_off_, &e_off_, &ff_off_, &fe_off_})
+    v->shrink_to_fit();
+  for (auto* v : {&f_, &e_, &ff_, &fe_, &log_extent_}) v->shrink_to_fit();
+  rank_.shrink_to_fit();
+}
+
+bool StateSpace::valid(const Wrench& z) { return z.allFinite(); }
+
+bool StateSpace::in_contact(const Wrench& z) const {
+  double f2 = 0;
+  for (int i = 0; i < force_dim_; ++i) f2 += z[i] * z[i];
+  return std::sqrt(f2) >= force_threshold_ && f2 > 0;
+}
+
+void StateSpace::prepare(const Wrench& z, Measurement& m) const {
+  double raw[6];
+  if (dim_ == 3) {
+    raw[0] = z[0];
+    raw[1] = z[1];
+    raw[2] = z[5];
+  } else {
+    for (int i = 0; i < 6; ++i) raw[i] = z[i];
+  }
+  double f2 = 0, v2 = 0;
+  for (int i = 0; i < force_dim_; ++i) f2 += raw[i] * raw[i];
+  m.force_norm = std::sqrt(f2);
+  for (int i = 0; i < force_dim_; ++i) m.f_unit[i] = m.force_norm > 0 ? raw[i] / m.force_norm : 0;
+  for (int i = 0; i < dim_; ++i) {
+    m.v[i] = raw[i] * scale_[i];
+    v2 += m.v[i] * m.v[i];
+  }
+  m.v_norm = std::sqrt(v2);
+}
+
+double StateSpace::log_likelihood(int s, const Measurement& m) const {
+  if (s == 0) return kNegInf;
+  // Friction-cone violation: the largest facet value of the force direction (the sine of the
+  // angle outside one facet) and its distance from the force cone's span.
+  const double* ff = ff_.data() + static_cast<size_t>(ff_off_[s]) * force_dim_;
+  const double* fe = fe_.data() + static_cast<size_t>(fe_off_[s]) * force_dim_;
+  const double gate = facet_distance(ff, ff_off_[s + 1] - ff_off_[s], fe,
+                                     fe_off_[s + 1] - fe_off_[s], force_dim_, m.f_unit);
+  const double* f = f_.data() + static_cast<size_t>(f_off_[s]) * dim_;
+  const double* e = e_.data() + static_cast<size_t>(e_off_[s]) * dim_;
+  const double d = facet_distance(f, f_off_[s + 1] - f_off_[s], e, e_off_[s + 1] - e_off_[s],
+                                  dim_, m.v);
+  if (params_.measurement == MeasurementModel::kPaper) {
+    if (gate > gate_sine_ + 1e-9) return kNegInf;
+    return -d;
+  }
+  const double k = params_.relative_error * m.v_norm;
+  const double r2 = d * d / (1 + k * k);
+  const double g = gate / params_.gate_width;
+  double main = -0.5 * (r2 + g * g);
+  double floor = std::log(params_.outlier_probability);
+  if (params_.occam) {
+    // Densities in scaled wrench units at radius rho = |z_s|.
+    constexpr double kLogSqrt2Pi = 0.91893853320467274178;
+    const double log_rho = std::log(m.v_norm > 1 ? m.v_norm : 1.0);
+    const int missing = dim_ - rank_[s];
+    main -= missing * (kLogSqrt2Pi + 0.5 * std::log1p(k * k)) + log_extent_[s] +
+            (rank_[s] - 1) * log_rho;
+    floor -= log_sphere_full_ + (dim_ - 1) * log_rho;
+  }
+  const double hi = main > floor ? main : floor;
+  const double lo = main > floor ? floor : main;
+  return hi + std::log1p(std::exp(lo - hi));
+}
+
+size_t StateSpace::bytes() const {
+  size_t b = sizeof(*this);
+  for (const auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_,
+                        &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_})
+    b += v->capacity() * sizeof(int);
+  for (const auto* v : {&f_, &e_, &ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);
+  return b;
+}
+
+}  // namespace cfid::filter

@@ -1,0 +1,108 @@
+// The filter's discrete state space and its system and measurement models, as plain tables
+// derived once from a `const Model&` (Pinocchio style: the Model stays untouched; this is the
+// filter's constant data, the particles live in the workspace).
+//
+// States: 0 is "no contact"; then, CF by CF, one state per pose sample (the hybrid state
+// (CF, pose)), or one state per CF with `use_resulting_cone`.
+//
+// System model (paper eq. 10), per in-contact step, from a CF state s of CF c:
+//   p_stay:          stay in c; with pose_move, step to a uniform PoseSample::neighbours entry
+//   p_neighbour:     a uniform graph neighbour c' of c, a uniform pose of c' (stay if none)
+//   p_through_none:  contact lost and regained between samples: a uniform CF, a uniform pose
+// and from "no contact" to a uniform CF and pose. Below force_threshold the state is "no
+// contact" with certainty, so those steps reset the belief to "no contact".
+//
+// Measurement model, log p(z | s) for an in-contact z (section V-C):
+//   paper:        -d(z, cone_s) when z's force lies in the friction (force) cone of s, else -inf
+//                 (eq. 12), d the Euclidean wrench distance.
+//   noise_aware:  d_s is the distance with forces divided by sigma_force and torques by
+//                 sigma_torque (or sigma_force * characteristic_length); normalised by the
+//                 wrench magnitude, r^2 = d_s^2 / (1 + (relative_error |z_s|)^2); the friction
+//                 cone as a soft gate g = (sine of the angle outside it) / gate_width;
+//                 log p = log(exp(-(r^2 + g^2) / 2) / Z_s + outlier_probability / Z_0).
+//                 With `occam`, Z_s normalises the likelihood into a density over the state's
+//                 cone (scaled coordinates): Gaussian across the cone's span, sqrt(2 pi)
+//                 sigma_eff per missing dimension (sigma_eff^2 = 1 + (relative_error |z_s|)^2),
+//                 uniform over the cone's slice at radius |z_s| inside its span (solid-angle
+//                 fraction Omega_s by Monte Carlo at start); Z_0 is the uniform density over
+//                 the whole sphere of radius |z_s|. Without `occam`, Z = 1.
+// Distances use the cones' facet form (cone_hrep.h facet_distance).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "common/demo_csv.h"
+#include "estimator/filter/filter_params.h"
+#include "estimator/model/model.h"
+
+namespace cfid::filter {
+
+// One measurement prepared for the likelihoods of many states (no allocation).
+struct Measurement {
+  double v[6] = {0, 0, 0, 0, 0, 0};  // the wrench in the measurement's coordinates
+  double f_unit[3] = {0, 0, 0};      // force direction
+  double force_norm = 0;             // |f| in N
+  double v_norm = 0;
+};
+
+class StateSpace {
+ public:
+  // Throws cfid::InputError when the params do not fit the model (a CF without poses or
+  // cones, cone matrices of the wrong size, a neighbour index out of range).
+  StateSpace(const model::Model& model, const FilterParams& params);
+
+  int n_states() const { return static_cast<int>(cf_of_.size()); }
+  int n_cf() const { return n_cf_; }
+  int wrench_dim() const { return dim_; }
+  int cf_of(int state) const { return cf_of_[state]; }  // -1 for "no contact"
+  int pose_of(int state) const { return pose_of_[state]; }
+  int first_state(int cf) const { return cf_first_[cf]; }
+  int n_poses(int cf) const { return cf_first_[cf + 1] - cf_first_[cf]; }
+  int state_of(int cf, int pose) const { return cf_first_[cf] + pose; }
+  const int* pose_neighbours(int state, int& count) const {
+    count = pn_offset_[state + 1] - pn_offset_[state];
+    return pose_nb_.data() + pn_offset_[state];
+  }
+  const int* cf_neighbours(int cf, int& count) const {
+    count = cn_offset_[cf + 1] - cn_offset_[cf];
+    return cf_nb_.data() + cn_offset_[cf];
+  }
+  double force_threshold() const { return force_threshold_; }
+  const FilterParams& params() const { return params_; }
+
+  // False for a sample with a NaN or infinite component.
+  static bool valid(const Wrench& z);
+  bool in_contact(const Wrench& z) const;
+  void prepare(const Wrench& z, Measurement& m) const;
+  // log p(z | state) for an in-contact measurement; -inf for "no contact".
+  double log_likelihood(int state, const Measurement& m) const;
+
+  // Bytes held by the tables.
+  size_t bytes() const;
+
+ private:
+  FilterParams params_;
+  int n_cf_ = 0;
+  int dim_ = 3;        // wrench dimension: 3 (fx, fy, tz) or 6
+  int force_dim_ = 2;  // 2 or 3
+  double force_threshold_ = 1;
+  double scale_[6] = {1, 1, 1, 1, 1, 1};
+  double gate_sine_ = 0;  // paper: sine of friction_cone_margin
+  std::vector<int> cf_of_, pose_of_, cf_first_;
+  std::vector<int> pn_offset_, pose_nb_;  // pose neighbours as state indices
+  std::vector<int> cn_offset_, cf_nb_;
+  // Per state: facet rows (dim_ numbers each), complement rows, force-cone facets and
+  // complement (force_dim_ numbers each); offsets are row counts.
+  std::vector<int> f_off_, e_off_, ff_off_, fe_off_;
+  std::vector<double> f_, e_, ff_, fe_;
+  // Occam factor per state: log(Omega_s * area of the unit sphere in its span) and the rank.
+  std::vector<double> log_extent_;
+  std::vector<int> rank_;
+  double log_sphere_full_ = 0;  // log area of the unit sphere in dim_ dimensions
+};
+
+}  // namespace cfid::filter

@@ -1,0 +1,192 @@
+#include "estimator/model/model_builder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <numeric>
+
+#include <Eigen/Geometry>
+
+#include "common/demand.h"
+#include "common/errors.h"
+#include "estimator/model/cf_enumeration.h"
+#include "estimator/model/cone_facets.h"
+#include "estimator/model/similarity.h"
+#include "estimator/model/voxmap_pointshell.h"
+#include "estimator/model/wrench_space.h"
+
+namespace cfid::model {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
+}
+
+// Radius of B about its origin: weighs rotation against translation in pose distances.
+double body_radius(const Task& task) {
+  double r = 0;
+  for (const auto& v : task.b.polygon) r = std::max(r, v.norm());
+  for (const auto& v : task.b.polyhedron.vertices) r = std::max(r, v.norm());
+  return r > 0 ? r : 1.0;
+}
+
+double pose_distance(const Task& task, double radius, const Pose& a, const Pose& b) {
+  if (task.dim == 2) {
+    double dth = std::remainder(a[2] - b[2], 2 * M_PI);
+    return std::hypot((a.head<2>() - b.head<2>()).norm(), radius * dth);
+  }
+  Eigen::Quaterniond qa(a[3], a[4], a[5], a[6]), qb(b[3], b[4], b[5], b[6]);
+  double angle = qa.angularDistance(qb);
+  return std::hypot((a.head<3>() - b.head<3>()).norm(), radius * angle);
+}
+
+// Links each pose sample of a CF to its k nearest others (symmetrised), so the filter's pose
+// index can random-walk through nearby poses instead of jumping across the CF.
+void link_pose_neighbours(const Task& task, int k, ContactFormation& cf) {
+  const int n = static_cast<int>(cf.poses.size());
+  const double radius = body_radius(task);
+  std::vector<std::vector<int>> links(n);
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::pair<double, int>> d;
+    for (int j = 0; j < n; ++j)
+      if (j != i) d.emplace_back(pose_distance(task, radius, cf.poses[i].pose, cf.poses[j].pose), j);
+    std::sort(d.begin(), d.end());
+    for (int m = 0; m < std::min<int>(k, static_cast<int>(d.size())); ++m) {
+      links[i].push_back(d[m].second);
+      links[d[m].second].push_back(i);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    auto& l = links[i];
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+    cf.poses[i].neighbours = l;
+  }
+}
+
+}  // namespace
+
+Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress) {
+  auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  if (params.poses_per_cf < 1) throw InputError("build: poses_per_cf must be >= 1");
+  if (params.pose_neighbours < 0) throw InputError("build: pose_neighbours must be >= 0");
+  if (params.voxel_size < 0) throw InputError("build: voxel_size must be >= 0");
+
+  const auto t_start = Clock::now();
+  Model model;
+  model.task = task;
+
+  // 1. Which CFs B can reach, the graph, and pose samples per CF (FCL).
+  auto t0 = Clock::now();
+  EnumerationParams ep;
+  ep.poses_per_cf = params.poses_per_cf;
+  ep.search_samples = params.search_samples;
+  ep.seed = params.seed;
+  CfGraph graph = enumerate_contact_formations(task, ep);
+  if (graph.cfs.empty()) {
+    throw InputError((task.path.empty() ? task.name : task.path) +
+                     ": no contact formation is reachable within pose_limits");
+  }
+  say(fmt("enumerate: %zu CFs, %zu edges (%.2f s)", graph.cfs.size(), graph.edges.size(),
+          seconds_since(t0)));
+
+  // 2. Contacts of every pose sample by voxmap-pointshell (OctoMap).
+  t0 = Clock::now();
+  const double voxel = params.voxel_size > 0 ? params.voxel_size : task.voxel_size;
+  VoxmapPointshell vps(task, voxel);
+  say(fmt("voxmap: voxel %.2f mm, %zu shell points (%.2f s)", 1e3 * vps.voxel_size(),
+          vps.shell_points(), seconds_since(t0)));
+
+  t0 = Clock::now();
+  size_t n_poses = 0, n_points = 0, n_dropped = 0;
+  model.cfs.resize(graph.cfs.size());
+  for (size_t i = 0; i < graph.cfs.size(); ++i) {
+    const EnumeratedCf& e = graph.cfs[i];
+    ContactFormation& cf = model.cfs[i];
+    cf.name = e.name;
+    cf.contacts = e.contacts;
+    for (const Pose& pose : e.poses) {
+      PoseSample sample;
+      sample.pose = pose;
+      sample.contacts = vps.contacts(pose, cf.contacts);
+      // A pose whose voxel contacts miss one of its principal contacts would give a cone of
+      // another CF: drop it rather than mislabel wrenches.
+      std::vector<bool> seen(cf.contacts.size(), false);
+      for (const auto& c : sample.contacts)
+        if (c.principal >= 0 && c.principal < static_cast<int>(seen.size())) seen[c.principal] = true;
+      if (std::find(seen.begin(), seen.end(), false) != seen.end()) {
+        ++n_dropped;
+        continue;
+      }
+      n_points += sample.contacts.size();
+      cf.poses.push_back(std::move(sample));
+    }
+    if (cf.poses.empty()) {
+      throw Error("build: voxmap-pointshell found no complete contact set for any pose of CF '" +
+                  cf.name + "' (voxel " + std::to_string(vps.voxel_size()) +
+                  " m: try a smaller voxel_size)");
+    }
+    n_poses += cf.poses.size();
+  }
+  for (const auto& [a, b] : graph.edges) {
+    CFID_DEMAND(a >= 0 && b >= 0 && a < model.n_cf() && b < model.n_cf() && a != b);
+    model.cfs[a].neighbours.push_back(b);
+    model.cfs[b].neighbours.push_back(a);
+  }
+  for (auto& cf : model.cfs) {
+    std::sort(cf.neighbours.begin(), cf.neighbours.end());
+    cf.neighbours.erase(std::unique(cf.neighbours.begin(), cf.neighbours.end()), cf.neighbours.end());
+  }
+  say(fmt("contacts: %zu poses, %zu contact points, %zu poses dropped (%.2f s)", n_poses, n_points,
+          n_dropped, seconds_since(t0)));
+
+  // 3. Wrench cones per pose and per CF, in generator and facet form (qhull).
+  t0 = Clock::now();
+  size_t max_facets = 0, sum_facets = 0;
+  for (auto& cf : model.cfs) {
+    for (auto& p : cf.poses) {
+      p.cone = pose_wrench_cone(p.contacts, task);
+      if (p.cone.facets.size() == 0 && p.cone.complement.size() == 0) compute_facets(p.cone);
+      max_facets = std::max<size_t>(max_facets, p.cone.facets.rows());
+      sum_facets += p.cone.facets.rows();
+    }
+    ResultingCone rc = resulting_cone(cf, task);
+    cf.resulting_cone = std::move(rc.cone);
+    if (cf.resulting_cone.facets.size() == 0 && cf.resulting_cone.complement.size() == 0)
+      compute_facets(cf.resulting_cone);
+    cf.phi_res = rc.phi_res;
+    cf.omega_ratio = rc.omega_ratio;
+    link_pose_neighbours(task, params.pose_neighbours, cf);
+  }
+  say(fmt("cones: %zu pose cones, facets mean %.1f max %zu (%.2f s)", n_poses,
+          n_poses ? double(sum_facets) / n_poses : 0.0, max_facets, seconds_since(t0)));
+
+  // 4. Similarity between neighbouring CFs.
+  t0 = Clock::now();
+  Similarity sim = compute_similarity(model.cfs, task);
+  model.gamma_f = std::move(sim.gamma_f);
+  model.gamma = std::move(sim.gamma);
+  model.gamma_iou = std::move(sim.gamma_iou);
+  say(fmt("similarity: %d x %d (%.2f s)", model.n_cf(), model.n_cf(), seconds_since(t0)));
+  say(fmt("model: %d CFs built in %.2f s", model.n_cf(), seconds_since(t_start)));
+  return model;
+}
+
+}  // namespace cfid::model

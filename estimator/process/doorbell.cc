@@ -1,0 +1,34 @@
+#include "estimator/process/doorbell.h"
+
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <time.h>
+#include <unistd.h>
+
+namespace cfid::process {
+
+namespace {
+long futex(std::atomic<uint32_t>* addr, int op, uint32_t value, const timespec* timeout) {
+  static_assert(sizeof(std::atomic<uint32_t>) == sizeof(uint32_t), "futex needs a plain word");
+  return syscall(SYS_futex, reinterpret_cast<uint32_t*>(addr), op, value, timeout, nullptr, 0);
+}
+}  // namespace
+
+void Doorbell::ring() {
+  count_.fetch_add(1, std::memory_order_acq_rel);
+  if (waiters_.load(std::memory_order_acquire) > 0) futex(&count_, FUTEX_WAKE_PRIVATE, 1, nullptr);
+}
+
+void Doorbell::wait(uint32_t seen, int64_t timeout_ns) {
+  if (timeout_ns <= 0) return;
+  waiters_.fetch_add(1, std::memory_order_acq_rel);
+  if (count_.load(std::memory_order_acquire) == seen) {
+    timespec ts;
+    ts.tv_sec = static_cast<time_t>(timeout_ns / 1000000000);
+    ts.tv_nsec = static_cast<long>(timeout_ns % 1000000000);
+    futex(&count_, FUTEX_WAIT_PRIVATE, seen, &ts);
+  }
+  waiters_.fetch_sub(1, std::memory_order_acq_rel);
+}
+
+}  // namespace cfid::process

@@ -1,0 +1,515 @@
+#include "estimator/process/estimator.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include <cfid/wrench_t.hpp>
+
+#include "common/demand.h"
+#include "common/errors.h"
+#include "common/realtime.h"
+
+namespace cfid::process {
+namespace {
+
+int64_t mono_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+int64_t wall_utime() {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+constexpr size_t kErrorCapacity = 255;
+constexpr size_t kDecoderNameCapacity = 31;
+constexpr size_t kLargeSlots = 16;
+
+size_t mib_text(char* buf, size_t n, size_t bytes) {
+  return static_cast<size_t>(std::snprintf(buf, n, "%.2f MiB", bytes / (1024.0 * 1024.0)));
+}
+
+std::string mib(size_t bytes) {
+  char buf[64];
+  mib_text(buf, sizeof buf, bytes);
+  return buf;
+}
+
+template <typename Matrix>
+size_t matrix_bytes(const Matrix& m) {
+  return static_cast<size_t>(m.size()) * sizeof(typename Matrix::Scalar);
+}
+
+// Message objects with their containers at the largest size they will have.
+cfid::cf_belief_t sized_belief(const model::Model& m) {
+  cfid::cf_belief_t b{};
+  b.model_hash = m.hash;
+  b.n_cf = m.n_cf();
+  b.probability.assign(m.n_cf(), 0.f);
+  return b;
+}
+
+cfid::cf_status_t sized_status(const model::Model& m) {
+  cfid::cf_status_t s{};
+  s.model_hash = m.hash;
+  s.last_error.assign(kErrorCapacity, ' ');
+  return s;
+}
+
+cfid::cf_path_t sized_path(const model::Model& m, const ProcessParams& p) {
+  cfid::cf_path_t path{};
+  path.model_hash = m.hash;
+  path.decoder.assign(kDecoderNameCapacity, ' ');
+  path.n_steps = p.path_max_steps;
+  path.steps.resize(p.path_max_steps);
+  return path;
+}
+
+cfid::cf_model_t model_message(const model::Model& m) {
+  cfid::cf_model_t msg{};
+  msg.model_hash = m.hash;
+  msg.task = m.task.name;
+  msg.dim = m.task.dim;
+  msg.n_cf = m.n_cf();
+  for (const auto& cf : m.cfs) msg.cf_names.push_back(cf.name);
+  for (int i = 0; i < m.n_cf(); ++i) {
+    for (int j : m.cfs[i].neighbours) {
+      if (j < 0 || j >= m.n_cf() || j == i) continue;
+      const int a = std::min(i, j), b = std::max(i, j);
+      bool seen = false;
+      for (size_t k = 0; k < msg.edge_from.size(); ++k)
+        seen = seen || (msg.edge_from[k] == a && msg.edge_to[k] == b);
+      if (!seen) msg.edge_from.push_back(a), msg.edge_to.push_back(b);
+    }
+  }
+  msg.n_edges = static_cast<int32_t>(msg.edge_from.size());
+  return msg;
+}
+
+size_t round_up(size_t n) { return (n + 63) / 64 * 64; }
+
+size_t small_slot_bytes(const model::Model& m) {
+  return round_up(std::max<size_t>(sized_belief(m).getEncodedSize(), sized_status(m).getEncodedSize()));
+}
+
+size_t large_slot_bytes(const model::Model& m, const ProcessParams& p) {
+  return round_up(std::max<size_t>(sized_path(m, p).getEncodedSize(), model_message(m).getEncodedSize()));
+}
+
+size_t step_time_slots(const ProcessParams& p) {
+  return std::max<size_t>(64, static_cast<size_t>(4 * p.nominal_rate_hz / p.status_rate_hz));
+}
+
+}  // namespace
+
+std::string resolve_lcm_url(const std::string& flag_value) {
+  if (!flag_value.empty()) return flag_value;
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  if (env && *env) return env;
+  return kDefaultLcmUrl;
+}
+
+size_t model_bytes(const model::Model& m) {
+  size_t n = sizeof(model::Model) + m.task.name.size() + m.hash.size();
+  auto cone = [](const model::WrenchCone& c) {
+    return matrix_bytes(c.generators) + matrix_bytes(c.facets) + matrix_bytes(c.complement);
+  };
+  for (const auto& cf : m.cfs) {
+    n += sizeof(cf) + cf.name.capacity() + cf.neighbours.capacity() * sizeof(int) + cone(cf.resulting_cone);
+    for (const auto& c : cf.contacts) n += sizeof(c) + c.capacity();
+    for (const auto& p : cf.poses)
+      n += sizeof(p) + p.contacts.capacity() * sizeof(model::ContactPoint) +
+           p.neighbours.capacity() * sizeof(int) + cone(p.cone);
+  }
+  n += matrix_bytes(m.gamma_f) + matrix_bytes(m.gamma) + matrix_bytes(m.gamma_iou);
+  return n;
+}
+
+std::string MemoryPlan::describe() const {
+  return "memory: " + mib(total) + " of a " + mib(budget) + " budget (filter " + mib(filter) +
+         ", model " + mib(model) + ", input ring " + mib(input_ring) + ", output rings " +
+         mib(output_rings) + ", decoder " + mib(decoder) + ", messages " + mib(messages) + ")";
+}
+
+MemoryPlan plan_memory(const model::Model& m, const filter::FilterParams& fp,
+                       const ProcessParams& p, size_t decoder_bytes) {
+  MemoryPlan plan;
+  plan.model = model_bytes(m);
+  plan.filter = filter::required_bytes(m, fp);
+  plan.input_ring = (static_cast<size_t>(p.ring_capacity) + 1) * sizeof(InputWrench);
+  plan.output_rings = static_cast<size_t>(p.out_queue_slots) * small_slot_bytes(m) +
+                      kLargeSlots * large_slot_bytes(m, p);
+  plan.decoder = decoder_bytes;
+  plan.messages = static_cast<size_t>(p.path_max_steps) * sizeof(cfid::cf_path_step_t) +
+                  static_cast<size_t>(m.n_cf()) * (sizeof(float) + 64) +
+                  step_time_slots(p) * sizeof(float) + 4096;
+  plan.total = plan.model + plan.filter + plan.input_ring + plan.output_rings + plan.decoder +
+               plan.messages;
+  plan.budget = fp.memory_budget;
+  return plan;
+}
+
+void check_budget(const MemoryPlan& plan) {
+  if (plan.total <= plan.budget) return;
+  throw BudgetError("memory budget: need " + mib(plan.total) + " (filter " + mib(plan.filter) +
+                    ", model " + mib(plan.model) + ", buffers " +
+                    mib(plan.input_ring + plan.output_rings + plan.messages) + ", decoder " +
+                    mib(plan.decoder) + "), budget " + mib(plan.budget) + " (filter.memory_budget): over by " +
+                    mib(plan.total - plan.budget) + " (" + std::to_string(plan.total - plan.budget) +
+                    " bytes); lower filter.particles or raise filter.memory_budget");
+}
+
+Estimator::Estimator(const model::Model& model, const filter::FilterParams& filter_params,
+                     const ProcessParams& params, lcm::LCM& lcm, std::unique_ptr<PathSource> path)
+    : model_(model),
+      params_(params),
+      lcm_(lcm),
+      path_(std::move(path)),
+      plan_(plan_memory(model, filter_params, params, path_ ? path_->bytes() : 0)),
+      filter_((check_budget(plan_), model), filter_params),
+      input_(static_cast<size_t>(params.ring_capacity)),
+      small_out_(static_cast<size_t>(params.out_queue_slots), small_slot_bytes(model)),
+      large_out_(kLargeSlots, large_slot_bytes(model, params)) {
+  validate(params_);
+  channel_names_[kBelief] = params_.channels.belief;
+  channel_names_[kStatus] = params_.channels.status;
+  channel_names_[kPath] = params_.channels.path;
+  channel_names_[kModel] = params_.channels.model;
+
+  belief_msg_ = sized_belief(model_);
+  status_msg_ = sized_status(model_);
+  status_msg_.last_error.clear();  // capacity stays
+  status_msg_.queue_capacity = params_.ring_capacity;
+  status_msg_.particles = filter_.particles();
+  status_msg_.memory_budget = static_cast<int64_t>(plan_.budget);
+  status_msg_.memory_in_use = static_cast<int64_t>(plan_.total);
+  model_msg_ = model_message(model_);
+  path_msg_ = sized_path(model_, params_);
+  path_msg_.decoder.assign(path_ ? path_->name() : "none");
+  if (path_msg_.decoder.size() > kDecoderNameCapacity) path_msg_.decoder.resize(kDecoderNameCapacity);
+  path_msg_.steps.clear();  // capacity stays
+  path_msg_.n_steps = 0;
+  step_times_.assign(step_time_slots(params_), 0.f);
+
+  status_period_ns_ = static_cast<int64_t>(1e9 / params_.status_rate_hz);
+  model_period_ns_ = static_cast<int64_t>(1e9 / params_.model_rate_hz);
+  stale_timeout_ns_ = static_cast<int64_t>(params_.stale_timeout_s * 1e9);
+  deadline_us_ = 1e6 / params_.nominal_rate_hz;
+
+  if (!lcm_.good()) throw IoError("LCM: not connected (bad URL, or no multicast route for udpm)");
+  lcm::Subscription* sub = lcm_.subscribe(params_.channels.wrench, &Estimator::on_wrench, this);
+  if (!sub) throw IoError("LCM: cannot subscribe to " + params_.channels.wrench);
+  sub->setQueueCapacity(params_.lcm_queue_capacity);
+  subscription_ = sub;
+}
+
+Estimator::~Estimator() {
+  if (subscription_) lcm_.unsubscribe(subscription_);
+}
+
+void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  cfid::wrench_t msg{};  // fixed-size fields only: decoding does not allocate
+  const int n = msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size));
+  if (n < 0 || static_cast<uint32_t>(n) != rbuf->data_size) {
+    decode_errors_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  InputWrench in;
+  in.utime = msg.utime;
+  in.seq = msg.seq;
+  in.w << msg.force[0], msg.force[1], msg.force[2], msg.torque[0], msg.torque[1], msg.torque[2];
+  in.status = msg.status;
+  in.received_ns = mono_ns();
+  if (getenv("CFID_DEBUG_SEQ") && in.seq == atoi(getenv("CFID_DEBUG_SEQ"))) fprintf(stderr, "recv seq %lld msg %g w %g\n", (long long)in.seq, msg.force[0], in.w[0]);
+  received_.fetch_add(1, std::memory_order_relaxed);
+  input_.push(in);  // a full ring counts an overflow and drops the wrench
+  input_bell_.ring();
+}
+
+void Estimator::receive_loop(bool realtime) {
+  try {
+    apply_realtime(realtime_for_io(params_, realtime), "cfid-lcm-recv");
+  } catch (const std::exception& e) {
+    io_error_ = std::string("receive thread: ") + e.what();
+    io_failed_ = true;
+    input_bell_.ring();
+    return;
+  }
+  while (!threads_stop_.load(std::memory_order_acquire)) {
+    if (lcm_.handleTimeout(20) < 0) {
+      io_error_ = "LCM: receive failed (lcm_handle)";
+      io_failed_ = true;
+      input_bell_.ring();
+      return;
+    }
+  }
+}
+
+void Estimator::publish_loop(bool realtime) {
+  try {
+    apply_realtime(realtime_for_io(params_, realtime), "cfid-lcm-pub");
+  } catch (const std::exception& e) {
+    io_error_ = std::string("publish thread: ") + e.what();
+    io_failed_ = true;
+    input_bell_.ring();
+    return;
+  }
+  for (;;) {
+    const uint32_t seen = output_bell_.value();
+    bool any = false;
+    for (MessageRing* ring : {&small_out_, &large_out_}) {
+      int channel;
+      const uint8_t* data;
+      size_t length;
+      while (ring->peek(channel, data, length)) {
+        if (lcm_.publish(channel_names_[channel], data, static_cast<unsigned>(length)) == 0)
+          published_.fetch_add(1, std::memory_order_relaxed);
+        else
+          publish_errors_.fetch_add(1, std::memory_order_relaxed);
+        ring->release();
+        any = true;
+      }
+    }
+    if (any) continue;
+    if (threads_stop_.load(std::memory_order_acquire)) return;
+    output_bell_.wait(seen, 20000000);
+  }
+}
+
+template <typename Msg>
+bool Estimator::enqueue(MessageRing& ring, int channel, const Msg& msg, bool wait_for_room) {
+  while (wait_for_room && ring.full() && !io_failed_.load()) {
+    output_bell_.ring();
+    timespec ts{0, 200000};
+    nanosleep(&ts, nullptr);
+  }
+  uint8_t* slot = ring.begin_write();
+  if (!slot) return false;  // counted by the ring; the next message carries newer state
+  const int n = msg.encode(slot, 0, static_cast<int>(ring.slot_bytes()));
+  CFID_DEMAND(n > 0);  // slots are sized for the largest message at start
+  ring.commit(channel, static_cast<size_t>(n));
+  output_bell_.ring();
+  return true;
+}
+
+void Estimator::set_error(const char* text) {
+  std::strncpy(error_text_, text, kErrorCapacity);
+  error_text_[kErrorCapacity] = '\0';
+  status_msg_.last_error.assign(error_text_);  // fits the reserved capacity: no allocation
+}
+
+void Estimator::publish_belief(bool stale) {
+  belief_msg_.stale = stale;
+  enqueue(small_out_, kBelief, belief_msg_);
+}
+
+void Estimator::publish_model() {
+  model_msg_.utime = wall_utime();
+  enqueue(large_out_, kModel, model_msg_);
+}
+
+void Estimator::publish_path(bool wait_for_room) {
+  if (!path_) return;
+  const int n = path_->n_steps();
+  const int first = std::max(0, n - params_.path_max_steps);
+  path_msg_.steps.resize(static_cast<size_t>(n - first));  // within the reserved capacity
+  for (int i = first; i < n; ++i) {
+    const PathStep s = path_->step(i);
+    cfid::cf_path_step_t& out = path_msg_.steps[static_cast<size_t>(i - first)];
+    out.cf = s.cf;
+    out.t_start = s.t_start;
+    out.t_end = s.t_end;
+    out.confidence = s.confidence;
+    for (int k = 0; k < 6; ++k) out.wrench_mean[k] = s.wrench_mean[k];
+    out.is_final = s.is_final;
+  }
+  path_msg_.n_steps = n - first;
+  path_msg_.utime = wall_utime();
+  path_msg_.t_now = last_input_.utime * 1e-6;
+  path_msg_.t_last_contact = path_->t_last_contact();
+  path_msg_.in_contact = path_->in_contact();
+  enqueue(large_out_, kPath, path_msg_, wait_for_room);
+}
+
+void Estimator::publish_status() {
+  const int64_t now = mono_ns();
+  cfid::cf_status_t& s = status_msg_;
+  s.utime = wall_utime();
+  const uint64_t received = received_.load(std::memory_order_relaxed);
+  const double dt = (now - (last_status_ns_ ? last_status_ns_ : start_ns_)) * 1e-9;
+  s.input_rate_hz = dt > 0 ? (received - received_at_last_status_) / dt : 0;
+  received_at_last_status_ = received;
+  last_status_ns_ = now;
+  s.steps = static_cast<int64_t>(steps_);
+  s.deadline_misses = static_cast<int64_t>(deadline_misses_);
+  s.queue_depth = static_cast<int32_t>(input_.size());
+  s.queue_overflows = static_cast<int64_t>(input_.overflows());
+  s.stale_input = stale_;
+  s.invalid_inputs = static_cast<int64_t>(invalid_);
+  s.decode_errors = static_cast<int64_t>(decode_errors_.load(std::memory_order_relaxed));
+  if (step_time_count_ > 0) {
+    auto* begin = step_times_.data();
+    auto* end = begin + step_time_count_;
+    s.step_time_max_us = *std::max_element(begin, end);
+    std::nth_element(begin, begin + step_time_count_ / 2, end);
+    s.step_time_median_us = begin[step_time_count_ / 2];
+  }
+  step_time_count_ = 0;
+  enqueue(small_out_, kStatus, s);
+}
+
+void Estimator::handle(const InputWrench& in) {
+  const int64_t t0 = mono_ns();
+  last_input_ns_ = in.received_ns;
+  stale_ = false;  // fresh input resumes by itself
+  char text[kErrorCapacity + 1];
+  bool finite = true;
+  for (int k = 0; k < 6; ++k) finite = finite && std::isfinite(in.w[k]);
+  if (!finite) {
+    ++invalid_;
+    std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: NaN or infinite value, skipped",
+                  static_cast<long long>(in.seq));
+    set_error(text);
+    return;
+  }
+  constexpr int32_t kUntrusted = cfid::wrench_t::SATURATED | cfid::wrench_t::SENSOR_ERROR |
+                                 cfid::wrench_t::INCOMPLETE;
+  if (params_.skip_flagged && (in.status & kUntrusted)) {
+    ++invalid_;
+    std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: flagged %s%s%s, skipped",
+                  static_cast<long long>(in.seq),
+                  (in.status & cfid::wrench_t::SATURATED) ? "SATURATED " : "",
+                  (in.status & cfid::wrench_t::SENSOR_ERROR) ? "SENSOR_ERROR " : "",
+                  (in.status & cfid::wrench_t::INCOMPLETE) ? "INCOMPLETE " : "");
+    set_error(text);
+    return;
+  }
+  last_input_ = in;
+  const filter::StepStatus st = filter_.step(in.w);
+  if (getenv("CFID_DEBUG_SEQ") && in.seq == atoi(getenv("CFID_DEBUG_SEQ"))) fprintf(stderr, "seq %lld w %g %g %g in_contact %d ml %d\n", (long long)in.seq, in.w[0], in.w[1], in.w[5], (int)st.in_contact, st.most_likely);
+  const int64_t t1 = mono_ns();
+  ++steps_;
+  const float step_us = static_cast<float>((t1 - t0) * 1e-3);
+  if (step_time_count_ < step_times_.size()) step_times_[step_time_count_++] = step_us;
+
+  const Eigen::VectorXd& belief = filter_.cf_belief();
+  belief_msg_.utime = in.utime;
+  belief_msg_.wrench_seq = in.seq;
+  for (int j = 0; j < belief_msg_.n_cf; ++j) belief_msg_.probability[j] = static_cast<float>(belief[j]);
+  belief_msg_.p_none = static_cast<float>(filter_.p_none());
+  belief_msg_.most_likely = st.most_likely;
+  belief_msg_.effective_sample_size = static_cast<float>(st.ess);
+  belief_msg_.step_time_us = step_us;
+  publish_belief(false);
+  have_belief_ = true;
+
+  if (path_ && path_->push(in.utime * 1e-6, belief, filter_.p_none(), st.in_contact, in.w))
+    publish_path(false);
+  if ((mono_ns() - t0) * 1e-3 > deadline_us_) ++deadline_misses_;
+}
+
+void Estimator::housekeeping(int64_t now) {
+  const uint64_t decode_errors = decode_errors_.load(std::memory_order_relaxed);
+  if (decode_errors != last_decode_errors_seen_) {
+    char text[kErrorCapacity + 1];
+    std::snprintf(text, sizeof text, "%s: %llu message(s) failed to decode as cfid.wrench_t, skipped",
+                  params_.channels.wrench.c_str(), static_cast<unsigned long long>(decode_errors));
+    set_error(text);
+    last_decode_errors_seen_ = decode_errors;
+  }
+  const int64_t since = last_input_ns_ ? last_input_ns_ : start_ns_;
+  if (!stale_ && now - since > stale_timeout_ns_) {
+    stale_ = true;
+    if (have_belief_) publish_belief(true);  // the belief is held
+    next_stale_belief_ns_ = now + status_period_ns_;
+  } else if (stale_ && have_belief_ && now >= next_stale_belief_ns_) {
+    publish_belief(true);
+    next_stale_belief_ns_ = now + status_period_ns_;
+  }
+  if (now >= next_status_ns_) {
+    publish_status();
+    next_status_ns_ = std::max(next_status_ns_ + status_period_ns_, now - status_period_ns_ / 2);
+  }
+  if (now >= next_model_ns_) {
+    publish_model();
+    next_model_ns_ = std::max(next_model_ns_ + model_period_ns_, now - model_period_ns_ / 2);
+  }
+}
+
+RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
+  apply_realtime(realtime_for_filter(params_, realtime), "cfid-filter");
+  start_ns_ = mono_ns();
+  next_status_ns_ = start_ns_ + status_period_ns_;
+  next_model_ns_ = start_ns_ + model_period_ns_;
+  publish_model();  // at start
+
+  // The LCM threads never see SIGINT / SIGTERM (a signal must not fail lcm_handle with EINTR);
+  // the filter thread gets them and its waits return early.
+  sigset_t block, previous;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &block, &previous);
+  std::thread publisher([this, realtime] { publish_loop(realtime); });
+  std::thread receiver([this, realtime] { receive_loop(realtime); });
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+
+  while (!stop.load(std::memory_order_acquire) && !io_failed_.load(std::memory_order_acquire)) {
+    const uint32_t seen = input_bell_.value();
+    InputWrench in;
+    if (input_.pop(in)) {
+      handle(in);
+      housekeeping(mono_ns());
+      continue;
+    }
+    const int64_t now = mono_ns();
+    housekeeping(now);
+    int64_t next = std::min(next_status_ns_, next_model_ns_);
+    if (!stale_) next = std::min(next, (last_input_ns_ ? last_input_ns_ : start_ns_) + stale_timeout_ns_ + 1000);
+    else if (have_belief_) next = std::min(next, next_stale_belief_ns_);
+    input_bell_.wait(seen, std::clamp<int64_t>(next - now, 50000, 10000000));
+  }
+
+  RunReport report;
+  report.dropped_at_stop = input_.size();
+  // All steps final, flushed before the threads end.
+  if (path_) {
+    path_->finish();
+    publish_path(true);
+  }
+  while (small_out_.full() && !io_failed_.load()) {
+    output_bell_.ring();
+    timespec ts{0, 200000};
+    nanosleep(&ts, nullptr);
+  }
+  publish_status();
+  threads_stop_.store(true, std::memory_order_release);
+  output_bell_.ring();
+  publisher.join();
+  receiver.join();
+
+  report.wrenches_received = received_.load();
+  report.steps = steps_;
+  report.invalid_inputs = invalid_;
+  report.decode_errors = decode_errors_.load();
+  report.queue_overflows = input_.overflows();
+  report.deadline_misses = deadline_misses_;
+  report.messages_published = published_.load();
+  report.messages_dropped = small_out_.overflows() + large_out_.overflows();
+  report.publish_errors = publish_errors_.load();
+  report.io_failed = io_failed_.load();
+  report.error = io_error_;
+  return report;
+}
+
+}  // namespace cfid::process

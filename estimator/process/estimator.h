@@ -1,0 +1,177 @@
+// The cfid-estimator process core: LCM in, ring buffer, filter thread, LCM out.
+//
+//   LCM thread ──FT_WRENCH decode──▶ SpscRing<InputWrench> ──▶ filter thread (run())
+//        ▲                                                        │ filter step, decoder,
+//        │ lcm.handle()                                           │ encode into preallocated
+//        │                                                        ▼ slots
+//   publisher thread ◀── MessageRing (CF_BELIEF, CF_STATUS) / MessageRing (CF_PATH, CF_MODEL)
+//
+// - The filter thread never blocks on I/O and never allocates after start: it pops wrenches,
+//   steps the filter, and encodes messages into fixed slots that the publisher thread sends.
+//   When idle it sleeps on a futex doorbell (with a timeout for its timers).
+// - CF_BELIEF per wrench (with the wrench's utime and seq); CF_PATH when the decoder's path
+//   changes; CF_MODEL at start and at model_rate_hz; CF_STATUS at status_rate_hz.
+// - Stale input (no wrench for stale_timeout_s): CF_STATUS says so and the last belief is
+//   republished with `stale` set at status_rate_hz; the next wrench resumes.
+// - Wrenches with NaN or infinite values (and, with skip_flagged, SATURATED / SENSOR_ERROR /
+//   INCOMPLETE ones) are counted as invalid inputs and skipped; messages that fail to decode
+//   are counted as decode errors. Both are reported in CF_STATUS.last_error.
+// - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, the decoder finishes
+//   (all steps final), CF_PATH and CF_STATUS are flushed, the threads end.
+#pragma once
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <cfid/cf_belief_t.hpp>
+#include <cfid/cf_model_t.hpp>
+#include <cfid/cf_path_t.hpp>
+#include <cfid/cf_status_t.hpp>
+
+#include "estimator/filter/particle_filter.h"
+#include "estimator/model/model.h"
+#include "estimator/process/doorbell.h"
+#include "estimator/process/path_source.h"
+#include "estimator/process/process_params.h"
+#include "estimator/process/spsc_ring.h"
+
+namespace cfid::process {
+
+// The LCM URL: --lcm-url if given, else $LCM_DEFAULT_URL, else the project's default.
+constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+std::string resolve_lcm_url(const std::string& flag_value);
+
+struct InputWrench {
+  int64_t utime = 0;
+  int64_t seq = 0;
+  Wrench w = Wrench::Zero();
+  int32_t status = 0;
+  int64_t received_ns = 0;  // monotonic clock at decode
+};
+
+// Everything sized at start, in bytes; the total must fit memory_budget.
+struct MemoryPlan {
+  size_t model = 0;           // the const Model (estimate from its containers)
+  size_t filter = 0;          // filter tables + workspace (filter::MemoryReport::total)
+  size_t input_ring = 0;
+  size_t output_rings = 0;
+  size_t decoder = 0;
+  size_t messages = 0;        // the message objects reused every step
+  size_t total = 0;
+  size_t budget = 0;
+  std::string describe() const;  // one line with every part, in MiB
+};
+
+// Bytes held by a Model's containers (matrices, vectors, strings), an estimate from sizes.
+size_t model_bytes(const model::Model& model);
+
+// Computes the plan without allocating the filter; throws cfid::BudgetError when the total
+// exceeds the budget ("memory budget: need 80.2 MiB ..., budget 64.0 MiB: over by 16.2 MiB").
+MemoryPlan plan_memory(const model::Model& model, const filter::FilterParams& filter_params,
+                       const ProcessParams& params, size_t decoder_bytes);
+void check_budget(const MemoryPlan& plan);
+
+struct RunReport {
+  uint64_t wrenches_received = 0;
+  uint64_t steps = 0;
+  uint64_t invalid_inputs = 0;
+  uint64_t decode_errors = 0;
+  uint64_t queue_overflows = 0;
+  uint64_t deadline_misses = 0;
+  uint64_t messages_published = 0;
+  uint64_t messages_dropped = 0;  // output rings full (publisher behind)
+  uint64_t publish_errors = 0;
+  uint64_t dropped_at_stop = 0;   // wrenches still queued when the stop came
+  bool io_failed = false;         // an LCM or realtime failure ended the run
+  std::string error;
+};
+
+class Estimator {
+ public:
+  // `lcm` must outlive the Estimator; it is used by the receive and publish threads only.
+  // `path` may be null (no CF_PATH). Throws InputError (params do not fit the model),
+  // BudgetError (over memory_budget) or IoError (LCM subscription).
+  Estimator(const model::Model& model, const filter::FilterParams& filter_params,
+            const ProcessParams& params, lcm::LCM& lcm, std::unique_ptr<PathSource> path);
+  ~Estimator();
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  const MemoryPlan& memory() const { return plan_; }
+
+  // Runs the filter loop on the calling thread (and the LCM threads) until `stop` becomes
+  // true or an I/O thread fails. `realtime` applies common/realtime.h to each thread.
+  RunReport run(const std::atomic<bool>& stop, bool realtime);
+
+ private:
+  enum Channel { kBelief = 0, kStatus, kPath, kModel, kChannels };
+
+  void receive_loop(bool realtime);
+  void publish_loop(bool realtime);
+  void on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+
+  void handle(const InputWrench& in);
+  void housekeeping(int64_t now_ns);
+  void publish_belief(bool stale);
+  void publish_status();
+  void publish_model();
+  void publish_path(bool wait_for_room);
+  template <typename Msg>
+  bool enqueue(MessageRing& ring, int channel, const Msg& msg, bool wait_for_room = false);
+  void set_error(const char* text);
+
+  const model::Model& model_;
+  ProcessParams params_;
+  lcm::LCM& lcm_;
+  lcm::Subscription* subscription_ = nullptr;
+  std::unique_ptr<PathSource> path_;
+  MemoryPlan plan_;
+  filter::ParticleFilter filter_;
+  std::string channel_names_[kChannels];
+
+  SpscRing<InputWrench> input_;
+  Doorbell input_bell_;
+  MessageRing small_out_;  // CF_BELIEF, CF_STATUS
+  MessageRing large_out_;  // CF_PATH, CF_MODEL
+  Doorbell output_bell_;
+
+  // Reused message objects (their containers sized once).
+  cfid::cf_belief_t belief_msg_;
+  cfid::cf_status_t status_msg_;
+  cfid::cf_model_t model_msg_;
+  cfid::cf_path_t path_msg_;
+
+  // Counters written by the LCM thread.
+  std::atomic<uint64_t> decode_errors_{0};
+  std::atomic<uint64_t> received_{0};
+  std::atomic<uint64_t> published_{0};
+  std::atomic<uint64_t> publish_errors_{0};
+  std::atomic<bool> threads_stop_{false};
+  std::atomic<bool> io_failed_{false};
+  std::string io_error_;  // written once before io_failed_ is set
+
+  // Filter-thread state.
+  bool have_belief_ = false;
+  bool stale_ = false;
+  int64_t start_ns_ = 0;
+  int64_t last_input_ns_ = 0;
+  int64_t next_status_ns_ = 0, next_model_ns_ = 0, next_stale_belief_ns_ = 0;
+  int64_t status_period_ns_ = 0, model_period_ns_ = 0, stale_timeout_ns_ = 0;
+  double deadline_us_ = 0;
+  InputWrench last_input_;
+  uint64_t steps_ = 0, invalid_ = 0, deadline_misses_ = 0;
+  uint64_t received_at_last_status_ = 0;
+  int64_t last_status_ns_ = 0;
+  uint64_t last_decode_errors_seen_ = 0;
+  std::vector<float> step_times_;  // this status period's step times (us), sized once
+  size_t step_time_count_ = 0;
+  char error_text_[256] = {0};
+};
+
+}  // namespace cfid::process

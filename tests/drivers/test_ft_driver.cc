@@ -1,0 +1,165 @@
+// The driver loop in-process on memq://: the simulated sensor playing a CSV with a known
+// contact wrench, bias and payload; FT_WRENCH must give the CSV's wrench back, FT_RAW the
+// raw reading, FT_STATUS the bias and identity; FT_COMMAND tare / payload / reset obeyed.
+#include <catch2/catch.hpp>
+
+#include <cfid/ft_command_t.hpp>
+#include <cfid/ft_raw_t.hpp>
+#include <cfid/ft_status_t.hpp>
+#include <cfid/wrench_t.hpp>
+#include <lcm/lcm-cpp.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+
+#include "drivers/process/driver_params.h"
+#include "drivers/process/ft_driver.h"
+
+using namespace cfid::drivers;
+
+namespace {
+struct Collector {
+  std::vector<cfid::wrench_t> wrenches;
+  std::vector<cfid::ft_raw_t> raws;
+  std::vector<cfid::ft_status_t> statuses;
+  void on_wrench(const lcm::ReceiveBuffer*, const std::string&, const cfid::wrench_t* m) { wrenches.push_back(*m); }
+  void on_raw(const lcm::ReceiveBuffer*, const std::string&, const cfid::ft_raw_t* m) { raws.push_back(*m); }
+  void on_status(const lcm::ReceiveBuffer*, const std::string&, const cfid::ft_status_t* m) { statuses.push_back(*m); }
+  void attach(lcm::LCM& l) {
+    l.subscribe("FT_WRENCH", &Collector::on_wrench, this);
+    l.subscribe("FT_RAW", &Collector::on_raw, this);
+    l.subscribe("FT_STATUS", &Collector::on_status, this);
+  }
+};
+
+// A CSV: `zeros` seconds of no contact, then `hold` seconds of the wrench w, at 1 kHz.
+std::string write_csv(const char* tag, double zeros, double hold, const double w[6]) {
+  const std::string path = "/tmp/cfid-test-ftdriver-" + std::to_string(::getpid()) + "-" + tag + ".csv";
+  std::ofstream out(path);
+  out << "t,fx,fy,fz,tx,ty,tz\n";
+  const int n = static_cast<int>((zeros + hold) * 1000);
+  for (int i = 0; i < n; ++i) {
+    const double t = i * 0.001;
+    out << t;
+    for (int k = 0; k < 6; ++k) out << "," << (t < zeros ? 0.0 : w[k]);
+    out << "\n";
+  }
+  return path;
+}
+
+const double kW[6] = {3.0, -2.0, 5.0, 0.1, 0.05, -0.02};
+}  // namespace
+
+TEST_CASE("the sim sensor's CSV wrench comes back through protocol and compensation") {
+  const std::string csv = write_csv("a", 0.3, 0.5, kW);
+  const DriverParams p = parse_driver_params(
+      "transport: {url: 'sim:" + csv + "'}\n"
+      "sensor: {poll_rate_hz: 1000}\n"
+      "sim: {lead_in_s: 0.1, bias: [0.8, -0.5, 1.2, 0.02, -0.015, 0.01], gravity: [0, -9.81, 0], serial: FTSIM7}\n"
+      "bias: {tare_at_start: true, tare_samples: 100}\n"
+      "payload: {gripper: {mass: 0.6, com: [0, 0, 0.045]}, object: {mass: 0.2, com: [0.01, 0, 0.12]}}\n"
+      "gravity: {source: fixed, fixed: [0, -9.81, 0]}\n"
+      "frames:\n"
+      "  sensor_to_gripper: {translation: [0, 0, 0.03], rpy: [0, 0, 1.5707963267948966]}\n"
+      "  gripper_to_object: {translation: [0.02, 0, 0.09], rpy: [0.3, 0, 0]}\n",
+      "inline.yaml");
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  Collector c;
+  c.attach(lcm);
+  FtDriver d(p, lcm, make_transport(p));
+  d.start();
+  CHECK(d.sensor_description().find("serial FTSIM7") != std::string::npos);
+  std::atomic<bool> stop{false};
+  const DriverOutcome out = d.run(stop, 5.0);
+  CHECK(out.end_reason.find("end of sim:") == 0);
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  REQUIRE(c.wrenches.size() > 700);
+  REQUIRE(c.raws.size() == c.wrenches.size());
+  // seq counts up by one, utime never goes back
+  for (size_t i = 1; i < c.wrenches.size(); ++i) {
+    CHECK(c.wrenches[i].seq == c.wrenches[i - 1].seq + 1);
+    CHECK(c.wrenches[i].utime >= c.wrenches[i - 1].utime);
+  }
+  // The last 300 samples sit inside the constant contact: the CSV's wrench within the
+  // gauges' resolution (0.01 N, 0.0005 N m per count, a few counts through cross coupling).
+  const size_t n = c.wrenches.size();
+  for (size_t i = n - 300; i < n - 20; ++i) {
+    const auto& w = c.wrenches[i];
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(w.force[k] - kW[k]) < 0.03);
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(w.torque[k] - kW[k + 3]) < 0.002);
+    CHECK(w.status == (cfid::wrench_t::BIASED | cfid::wrench_t::COMPENSATED));
+  }
+  // After the tare (100 samples) and before the contact: zero.
+  for (size_t i = 120; i < 180; ++i) {
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(c.wrenches[i].force[k]) < 0.03);
+  }
+  // Before the tare finished, no BIASED bit.
+  CHECK(!(c.wrenches[10].status & cfid::wrench_t::BIASED));
+  // FT_RAW carries the uncompensated reading: in the lead-in, bias + payload weight.
+  const auto& r = c.raws[150];
+  CHECK(r.force[1] == Approx(-0.5 - 0.8 * 9.81).margin(0.03));
+  REQUIRE(!c.statuses.empty());
+  const auto& st = c.statuses.back();
+  CHECK(st.biased);
+  CHECK(st.bias[0] == Approx(0.8).margin(0.02));
+  CHECK(st.bias[2] == Approx(1.2).margin(0.02));
+  CHECK(st.sensor.find("FTSIM7") != std::string::npos);
+  CHECK(st.transport == "sim:" + csv);
+  CHECK(st.frames_malformed == 0);
+  CHECK(st.samples == static_cast<int64_t>(n));
+  std::remove(csv.c_str());
+}
+
+TEST_CASE("FT_COMMAND: tare, set payload and reset counters are obeyed") {
+  const std::string csv = write_csv("b", 0.0, 3.0, kW);
+  const DriverParams p = parse_driver_params(
+      "transport: {url: 'sim:" + csv + "'}\n"
+      "sim: {lead_in_s: 0, bias: [0.5, 0, 0, 0, 0, 0]}\n"
+      "bias: {tare_at_start: false}\n",
+      "inline.yaml");
+  lcm::LCM lcm("memq://");
+  Collector c;
+  c.attach(lcm);
+  FtDriver d(p, lcm, make_transport(p));
+  d.start();
+  std::atomic<bool> stop{false};
+  d.run(stop, 0, 100);
+  // No tare yet: the sim's 0.5 N offset is in the wrench and BIASED is clear.
+  REQUIRE(!c.wrenches.empty());
+  CHECK(c.wrenches.back().force[0] == Approx(kW[0] + 0.5).margin(0.03));
+  CHECK(!(c.wrenches.back().status & cfid::wrench_t::BIASED));
+
+  cfid::ft_command_t cmd{};
+  cmd.command = cfid::ft_command_t::TARE;
+  cmd.tare_samples = 50;
+  lcm.publish("FT_COMMAND", &cmd);
+  d.run(stop, 0, 400);
+  // The tare took the contact in too (as a tare must): now the wrench is zero, and biased.
+  CHECK(std::abs(c.wrenches.back().force[0]) < 0.03);
+  CHECK((c.wrenches.back().status & cfid::wrench_t::BIASED));
+  CHECK(d.compensator().bias()[0] == Approx(kW[0] + 0.5).margin(0.03));
+
+  cmd.command = cfid::ft_command_t::SET_PAYLOAD;
+  cmd.mass = 0.1;
+  cmd.com[0] = 0;
+  cmd.com[1] = 0;
+  cmd.com[2] = 0.05;
+  lcm.publish("FT_COMMAND", &cmd);
+  d.run(stop, 0, 500);
+  // A 0.1 kg payload under the default gravity (0, 0, -9.81): +0.981 N along z compensated.
+  CHECK(c.wrenches.back().force[2] == Approx(0.981).margin(0.03));
+  CHECK((c.wrenches.back().status & cfid::wrench_t::COMPENSATED));
+
+  cmd.command = cfid::ft_command_t::RESET_COUNTERS;
+  lcm.publish("FT_COMMAND", &cmd);
+  d.run(stop, 0, 520);
+  d.publish_status();
+  lcm.handleTimeout(0);
+  REQUIRE(!c.statuses.empty());
+  CHECK(c.statuses.back().samples < 30);
+  std::remove(csv.c_str());
+}

@@ -1,0 +1,85 @@
+// No heap allocation per filter step: malloc, calloc, realloc and operator new are
+// interposed for this whole binary and counted while `g_counting` is set.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <new>
+
+#include "estimator/filter/exact_filter.h"
+#include "estimator/filter/particle_filter.h"
+#include "tests/estimator/filter/small_models.h"
+
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+extern "C" void __libc_free(void*);
+
+namespace {
+volatile bool g_counting = false;
+volatile long g_allocations = 0;
+}  // namespace
+
+extern "C" void* malloc(size_t n) {
+  if (g_counting) g_allocations = g_allocations + 1;
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t a, size_t b) {
+  if (g_counting) g_allocations = g_allocations + 1;
+  return __libc_calloc(a, b);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  if (g_counting) g_allocations = g_allocations + 1;
+  return __libc_realloc(p, n);
+}
+extern "C" void free(void* p) { __libc_free(p); }
+
+void* operator new(size_t n) {
+  if (g_counting) g_allocations = g_allocations + 1;
+  void* p = __libc_malloc(n ? n : 1);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
+
+TEST_CASE("the interposer sees allocations") {
+  g_counting = true;
+  void* volatile p = std::malloc(16);
+  int* volatile q = new int(3);
+  g_counting = false;
+  std::free(p);
+  delete q;
+  CHECK(g_allocations == 2);
+  g_allocations = 0;
+}
+
+TEST_CASE("zero allocations over 10,000 particle filter and exact filter steps") {
+  using namespace cfid::filter;
+  const auto m = cfid::test::corner_model_2d();
+  const auto demo = cfid::test::simulate_demo(m, {-1, 0, 1, 3, -1, 2, 3}, 1500, 11);
+  REQUIRE(demo.size() >= 10000);
+  for (auto measurement : {MeasurementModel::kNoiseAware, MeasurementModel::kPaper}) {
+    FilterParams p;
+    p.particles = 2000;
+    p.measurement = measurement;
+    p.roughening = 0.1;
+    ParticleFilter pf(m, p);
+    ExactFilter ex(m, p);
+    cfid::Wrench nan_sample = cfid::Wrench::Constant(std::nan(""));
+    g_allocations = 0;
+    g_counting = true;
+    uint64_t resamples = 0;
+    for (size_t k = 0; k < 10000; ++k) {
+      const StepStatus s = pf.step(k % 997 == 0 ? nan_sample : demo[k].w);
+      resamples += s.resampled ? 1 : 0;
+      ex.step(demo[k].w);
+    }
+    g_counting = false;
+    CHECK(g_allocations == 0);
+    CHECK(resamples > 0);
+    CHECK(pf.counters().invalid > 0);
+  }
+}

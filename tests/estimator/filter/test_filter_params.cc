@@ -1,0 +1,62 @@
+// FilterParams from YAML: defaults, every key, and errors that name the file, line and key.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <string>
+
+#include "common/errors.h"
+#include "common/yaml_params.h"
+#include "estimator/filter/filter_params.h"
+#include "tests/test_paths.h"
+
+using namespace cfid::filter;
+
+namespace {
+FilterParams parse(const std::string& text) {
+  return parse_filter_params(cfid::yaml::load_string(text, "est.yaml"), "est.yaml");
+}
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const cfid::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("filter params: keys are read") {
+  const FilterParams p = parse(
+      "filter:\n  particles: 2000\n  seed: 18446744073709551615\n  p_stay: 0.9\n"
+      "  p_neighbour: 0.09\n  p_through_none: 0.01\n  measurement: paper\n"
+      "  resampling: stratified\n  memory_budget: 2MiB\n  use_resulting_cone: true\n");
+  CHECK(p.particles == 2000);
+  CHECK(p.seed == 18446744073709551615ull);
+  CHECK(p.measurement == MeasurementModel::kPaper);
+  CHECK(p.resampling == Resampling::kStratified);
+  CHECK(p.memory_budget == 2u * 1024 * 1024);
+  CHECK(p.use_resulting_cone);
+}
+
+TEST_CASE("filter params: errors name file, line and key") {
+  CHECK_THAT(error_of("filter:\n  particles: 10\n  partcles: 5\n"),
+             Catch::Contains("est.yaml:3:3") && Catch::Contains("partcles"));
+  CHECK_THAT(error_of("filter:\n  measurement: exact\n"),
+             Catch::Contains("est.yaml:2:16") && Catch::Contains("noise_aware"));
+  CHECK_THAT(error_of("filter:\n  memory_budget: lots\n"), Catch::Contains("filter.memory_budget"));
+  CHECK_THAT(error_of("filter:\n  seed: -3\n"), Catch::Contains("filter.seed"));
+}
+
+TEST_CASE("filter params: validated as a whole, every problem listed") {
+  const std::string e = error_of("filter:\n  particles: 0\n  p_stay: 0.5\n  sigma_force: -1\n");
+  CHECK_THAT(e, Catch::Contains("filter.particles") && Catch::Contains("must sum to 1") &&
+                    Catch::Contains("filter.sigma_force"));
+  FilterParams p;
+  p.resample_threshold = 1.5;
+  CHECK_THROWS_AS(validate(p), cfid::InputError);
+}
+
+TEST_CASE("the shipped config/estimator.yaml loads") {
+  const FilterParams p = load_filter_params(cfid::test::source_dir() + "/config/estimator.yaml");
+  CHECK(p.particles >= 1);
+}

@@ -1,0 +1,194 @@
+// The particle filter against the exact discrete Bayes filter on a hand-written model, and
+// its step semantics (no contact, invalid input, restarts, budget, determinism).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "common/errors.h"
+#include "estimator/filter/exact_filter.h"
+#include "estimator/filter/particle_filter.h"
+#include "tests/estimator/filter/small_models.h"
+
+using namespace cfid::filter;
+using cfid::test::corner_model_2d;
+using cfid::test::simulate_demo;
+
+namespace {
+
+struct Comparison {
+  double mean_tv = 0;
+  double max_tv = 0;
+  int steps = 0;
+  double exact_accuracy = 0;  // arg-max of the exact filter against the truth
+};
+
+Comparison compare(const cfid::model::Model& m, FilterParams p,
+                   const std::vector<cfid::WrenchSample>& demo, const std::vector<int>& truth) {
+  ParticleFilter pf(m, p);
+  ExactFilter ex(m, p);
+  Comparison c;
+  int right = 0;
+  for (size_t k = 0; k < demo.size(); ++k) {
+    const StepStatus sp = pf.step(demo[k].w);
+    const StepStatus se = ex.step(demo[k].w);
+    REQUIRE(sp.in_contact == se.in_contact);
+    if (!se.in_contact) continue;
+    const double tv = 0.5 * ((pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum() +
+                             std::abs(pf.p_none() - ex.p_none()));
+    c.mean_tv += tv;
+    c.max_tv = std::max(c.max_tv, tv);
+    ++c.steps;
+    right += se.most_likely == truth[k] ? 1 : 0;
+  }
+  c.mean_tv /= std::max(1, c.steps);
+  c.exact_accuracy = static_cast<double>(right) / std::max(1, c.steps);
+  std::printf("mean TV %.4f, max TV %.4f, exact filter frame accuracy %.3f over %d steps\n",
+              c.mean_tv, c.max_tv, c.exact_accuracy, c.steps);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("particle filter CF marginal within 0.02 TV of the exact filter (20k particles)") {
+  const auto m = corner_model_2d();
+  std::vector<int> truth;
+  const auto demo = simulate_demo(m, {-1, 0, 1, 3, -1, 2, 3, -1}, 600, 7, &truth);
+  FilterParams p;
+  p.particles = 20000;
+  SECTION("noise_aware, systematic") {
+    const Comparison c = compare(m, p, demo, truth);
+    INFO("mean TV " << c.mean_tv << " max " << c.max_tv << " exact accuracy " << c.exact_accuracy);
+    CHECK(c.mean_tv < 0.02);
+    CHECK(c.exact_accuracy > 0.7);  // the models themselves identify this demonstration
+  }
+  SECTION("noise_aware, stratified, resulting cones") {
+    p.resampling = Resampling::kStratified;
+    p.use_resulting_cone = true;
+    const Comparison c = compare(m, p, demo, truth);
+    INFO("mean TV " << c.mean_tv << " max " << c.max_tv);
+    CHECK(c.mean_tv < 0.02);
+  }
+  SECTION("paper measurement model (hard zero, restarts)") {
+    p.measurement = MeasurementModel::kPaper;
+    const Comparison c = compare(m, p, demo, truth);
+    INFO("mean TV " << c.mean_tv << " max " << c.max_tv);
+    CHECK(c.mean_tv < 0.02);
+  }
+}
+
+TEST_CASE("the exact filter's prediction conserves probability and follows the graph") {
+  const auto m = corner_model_2d();
+  FilterParams p;
+  p.p_stay = 0.5;
+  p.p_neighbour = 0.5;
+  p.p_through_none = 0;
+  p.outlier_probability = 0.5;  // a nearly flat likelihood: the prediction dominates
+  p.sigma_force = 1e6;
+  p.sigma_torque = 1e6;
+  p.gate_width = 1e6;
+  ExactFilter ex(m, p);
+  cfid::Wrench z = cfid::Wrench::Zero();
+  z[1] = 5;
+  ex.step(z);  // from no contact: uniform over CFs
+  for (int c = 0; c < m.n_cf(); ++c) CHECK(ex.cf_belief()[c] == Approx(0.25).margin(1e-6));
+  CHECK(ex.state_belief().sum() == Approx(1.0));
+}
+
+TEST_CASE("no contact, invalid input and determinism") {
+  const auto m = corner_model_2d();
+  FilterParams p;
+  p.particles = 500;
+  ParticleFilter pf(m, p);
+  cfid::Wrench z = cfid::Wrench::Zero();
+  z[1] = 0.5;  // below the task's 1 N
+  StepStatus s = pf.step(z);
+  CHECK_FALSE(s.in_contact);
+  CHECK(s.most_likely == -1);
+  CHECK(pf.p_none() == Approx(1.0));
+  z[1] = 5;
+  z[5] = -0.04 * 5;  // v0 = (-0.04, -0.025) pushed straight up: tau = x fy
+  s = pf.step(z);
+  CHECK(s.in_contact);
+  CHECK(pf.p_none() == 0.0);
+  CHECK(pf.cf_belief().sum() == Approx(1.0));
+  const Eigen::VectorXd before = pf.cf_belief();
+  cfid::Wrench bad = z;
+  bad[3] = std::numeric_limits<double>::quiet_NaN();
+  s = pf.step(bad);
+  CHECK(s.invalid_input);
+  CHECK(pf.counters().invalid == 1);
+  CHECK(pf.cf_belief() == before);
+
+  // Same seed, same input: the same beliefs.
+  ParticleFilter a(m, p), b(m, p);
+  const auto demo = simulate_demo(m, {-1, 0, 1}, 300, 3);
+  for (const auto& smp : demo) {
+    a.step(smp.w);
+    b.step(smp.w);
+  }
+  CHECK(a.cf_belief() == b.cf_belief());
+  CHECK(a.counters().resamples > 0);
+}
+
+TEST_CASE("paper model: a wrench no state admits leaves the prediction, counted") {
+  const auto m = corner_model_2d();
+  FilterParams p;
+  p.particles = 200;
+  p.measurement = MeasurementModel::kPaper;
+  ParticleFilter pf(m, p);
+  ExactFilter ex(m, p);
+  cfid::Wrench z = cfid::Wrench::Zero();
+  z[1] = -5;  // pulling B off the floor: no friction cone contains it
+  const StepStatus s = pf.step(z);
+  CHECK(s.no_state_admits);
+  CHECK(ex.step(z).no_state_admits);
+  CHECK(pf.cf_belief().sum() == Approx(1.0));
+  // The paper's likelihood inside a cone is exp(0) = 1 and exp(-d) off the plane.
+  StateSpace space(m, p);
+  Measurement meas;
+  cfid::Wrench w = cfid::Wrench::Zero();
+  const Eigen::VectorXd g = m.cfs[0].poses[0].cone.generators * Eigen::Vector2d(1.0, 2.0);
+  w[0] = g[0];
+  w[1] = g[1];
+  w[5] = g[2];
+  space.prepare(w, meas);
+  CHECK(space.log_likelihood(space.state_of(0, 0), meas) == Approx(0).margin(1e-9));
+  w[5] += 0.01;  // off the contact's plane tau = x fy - y fx
+  space.prepare(w, meas);
+  const double x = -0.04, y = -0.025;
+  const double d = 0.01 / std::sqrt(1 + x * x + y * y);
+  CHECK(space.log_likelihood(space.state_of(0, 0), meas) == Approx(-d).epsilon(1e-6));
+}
+
+TEST_CASE("memory: required_bytes is what the filter holds; over budget it refuses") {
+  const auto m = corner_model_2d();
+  FilterParams p;
+  p.particles = 10000;
+  const size_t need = required_bytes(m, p);
+  {
+    ParticleFilter pf(m, p);
+    CHECK(pf.memory().total == need);
+    CHECK(pf.workspace().bytes() + pf.states().bytes() == need);
+    // The particles alone: 2 state buffers (int32) and 2 weight buffers (double).
+    CHECK(need >= static_cast<size_t>(p.particles) * 24);
+  }
+  p.memory_budget = need - 100;
+  try {
+    ParticleFilter pf(m, p);
+    FAIL("no BudgetError");
+  } catch (const cfid::BudgetError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("over budget by 100 bytes"));
+  }
+}
+
+TEST_CASE("a model that does not fit is refused with its place") {
+  auto m = corner_model_2d();
+  m.cfs[1].poses[0].neighbours.push_back(9);
+  FilterParams p;
+  CHECK_THROWS_WITH(ParticleFilter(m, p), Catch::Contains("CF 1 'B.e3/A.e3' pose 0"));
+  m = corner_model_2d();
+  m.cfs[2].poses[1].cone.generators.resize(6, 2);
+  CHECK_THROWS_AS(ParticleFilter(m, p), cfid::InputError);
+}

@@ -1,0 +1,284 @@
+// The estimator core over memq:// (in-process LCM): what reaches CF_BELIEF, CF_STATUS,
+// CF_MODEL per wrench, stale input, invalid and undecodable input, the memory budget.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "common/errors.h"
+#include "common/yaml_params.h"
+#include "estimator/process/estimator.h"
+#include "estimator/process/process_params.h"
+#include "estimator/simulate/simulate.h"
+#include "tests/estimator/process/process_test_support.h"
+
+using namespace cfid;
+using process::Estimator;
+
+namespace {
+
+filter::FilterParams small_filter() {
+  filter::FilterParams fp;
+  fp.particles = 500;
+  return fp;
+}
+
+process::ProcessParams test_params() {
+  process::ProcessParams p;
+  p.lcm_queue_capacity = 20000;
+  return p;
+}
+
+// Runs an Estimator on its own thread for the scope of the object.
+struct Running {
+  Running(lcm::LCM& lcm, const model::Model& m, const filter::FilterParams& fp,
+          const process::ProcessParams& pp)
+      : lcm_(lcm), estimator(m, fp, pp, lcm, nullptr) {
+    thread = std::thread([this] { report = estimator.run(stop, false); });
+  }
+  void finish() {
+    if (!thread.joinable()) return;
+    stop = true;
+    thread.join();
+    for (int i = 0; i < 20; ++i) lcm_.handleTimeout(5);  // deliver what was published last
+  }
+  ~Running() { finish(); }
+  lcm::LCM& lcm_;
+  Estimator estimator;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  process::RunReport report;
+};
+
+void pace() { std::this_thread::sleep_for(std::chrono::microseconds(300)); }
+
+}  // namespace
+
+TEST_CASE("a belief per wrench, with the wrench's utime and seq and the model hash") {
+  const model::Model m = test::corner_model_with_facets();
+  simulate::SimParams sp;
+  sp.seed = 4;
+  const auto demo = simulate::simulate(m, {"B.v0/A.e0", "B.e0/A.e0"}, sp);
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  test::Collector col(lcm);
+  Running run(lcm, m, small_filter(), test_params());
+  const int n = static_cast<int>(demo.samples.size());
+  for (int i = 0; i < n; ++i) {
+    const auto msg = test::make_wrench(100 + i, demo.samples[i].w, 1000000 + 1000 * i);
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  }
+  REQUIRE(col.wait_for([&] {
+    int fresh = 0;
+    for (const auto& b : col.beliefs()) fresh += !b.stale;
+    return fresh >= n;
+  }, 20));
+  run.finish();
+  std::vector<cfid::cf_belief_t> fresh;
+  for (const auto& b : col.beliefs())
+    if (!b.stale) fresh.push_back(b);
+  REQUIRE(static_cast<int>(fresh.size()) == n);
+  int agree = 0, in_contact = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& b = fresh[i];
+    REQUIRE(b.wrench_seq == 100 + i);
+    REQUIRE(b.utime == 1000000 + 1000 * i);
+    REQUIRE(b.model_hash == m.hash);
+    REQUIRE(b.n_cf == m.n_cf());
+    double sum = b.p_none;
+    for (float p : b.probability) sum += p;
+    REQUIRE(sum == Approx(1.0).margin(1e-3));
+    if (demo.labels[i].cf != "none") {
+      ++in_contact;
+      agree += b.most_likely >= 0 && m.cfs[b.most_likely].name == demo.labels[i].cf;
+    } else if (demo.clean[i].head<3>().norm() == 0) {
+      REQUIRE(b.most_likely == -1);  // far below the force threshold: no contact
+    }
+  }
+  // The process runs the same filter as offline: the same beliefs, sample by sample.
+  filter::ParticleFilter offline(m, small_filter());
+  int same = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto st = offline.step(demo.samples[i].w);
+    const bool eq = st.most_likely == fresh[i].most_likely &&
+            std::abs(offline.p_none() - fresh[i].p_none) < 1e-5;
+    if (!eq && same == i) printf("first diff at %d: %d vs %d, pnone %g vs %g, t %g f %g %g %g\n", i, st.most_likely, fresh[i].most_likely, offline.p_none(), fresh[i].p_none, demo.samples[i].t, demo.samples[i].w[0], demo.samples[i].w[1], demo.samples[i].w.head<3>().norm());
+    same += eq;
+  }
+  CHECK(same == n);
+  // The chain simulator -> process -> filter identifies much of the demonstration (the hand
+  // model is ambiguous by design: a vertex on the floor at small angles looks like the edge).
+  CHECK(agree > in_contact / 2);
+  // CF_MODEL at start: the model's names and its edges.
+  const auto models = col.models();
+  REQUIRE(!models.empty());
+  CHECK(models.front().model_hash == m.hash);
+  CHECK(models.front().cf_names == std::vector<std::string>{m.cfs[0].name, m.cfs[1].name, m.cfs[2].name, m.cfs[3].name});
+  CHECK(models.front().n_edges == 2);
+  // CF_STATUS at 10 Hz while running.
+  const auto statuses = col.statuses();
+  CHECK(statuses.size() >= 5);
+  CHECK(statuses.back().steps == n);
+  CHECK(statuses.back().invalid_inputs == 0);
+  CHECK(statuses.back().memory_in_use > 0);
+  CHECK(statuses.back().memory_in_use <= statuses.back().memory_budget);
+  CHECK(run.report.steps == static_cast<uint64_t>(n));
+}
+
+TEST_CASE("stale input holds the belief and resumes by itself") {
+  const model::Model m = test::corner_model_with_facets();
+  lcm::LCM lcm("memq://");
+  test::Collector col(lcm);
+  Running run(lcm, m, small_filter(), test_params());
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  for (int i = 0; i < 30; ++i) {
+    const auto msg = test::make_wrench(i, w);
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  }
+  // No input for longer than 50 ms: a held belief of the last wrench, flagged stale.
+  REQUIRE(col.wait_for([&] {
+    for (const auto& b : col.beliefs()) if (b.stale) return true;
+    return false;
+  }, 5));
+  cfid::cf_belief_t held;
+  for (const auto& b : col.beliefs()) if (b.stale) { held = b; break; }
+  CHECK(held.wrench_seq == 29);
+  const auto last_fresh = [&] {
+    cfid::cf_belief_t f;
+    for (const auto& b : col.beliefs()) if (!b.stale && b.wrench_seq == 29) f = b;
+    return f;
+  }();
+  CHECK(held.probability == last_fresh.probability);
+  REQUIRE(col.wait_for([&] {
+    for (const auto& s : col.statuses()) if (s.stale_input) return true;
+    return false;
+  }, 5));
+  // Fresh input again: beliefs are fresh, and the status clears.
+  const size_t statuses_before = col.statuses().size();
+  for (int i = 30; i < 60; ++i) {
+    const auto msg = test::make_wrench(i, w);
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  }
+  REQUIRE(col.wait_for([&] {
+    for (const auto& b : col.beliefs()) if (!b.stale && b.wrench_seq == 59) return true;
+    return false;
+  }, 5));
+  // A status sent while input flows says it is not stale (keep feeding for a status period).
+  for (int i = 60; i < 400; ++i) {
+    const auto msg = test::make_wrench(i, w);
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  }
+  const auto statuses = col.statuses();
+  bool cleared = false;
+  for (size_t k = statuses_before; k < statuses.size(); ++k) cleared = cleared || !statuses[k].stale_input;
+  CHECK(cleared);
+}
+
+TEST_CASE("NaN wrenches and undecodable messages are counted, reported and skipped") {
+  const model::Model m = test::corner_model_with_facets();
+  lcm::LCM lcm("memq://");
+  test::Collector col(lcm);
+  Running run(lcm, m, small_filter(), test_params());
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  for (int i = 0; i < 10; ++i) {
+    auto msg = test::make_wrench(i, w);
+    if (i == 4) msg.force[1] = std::numeric_limits<double>::quiet_NaN();
+    if (i == 6) msg.torque[2] = std::numeric_limits<double>::infinity();
+    if (i == 8) msg.status |= cfid::wrench_t::SATURATED;
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  }
+  const char garbage[] = "definitely not a cfid.wrench_t";
+  lcm.publish("FT_WRENCH", garbage, sizeof garbage);
+  cfid::cf_status_t wrong_type{};
+  lcm.publish("FT_WRENCH", &wrong_type);  // decodes, but as the wrong type: refused by its hash
+  REQUIRE(col.wait_for([&] {
+    for (const auto& s : col.statuses()) if (s.decode_errors == 2 && s.invalid_inputs == 3) return true;
+    return false;
+  }, 5));
+  std::vector<int64_t> seqs;
+  for (const auto& b : col.beliefs()) if (!b.stale) seqs.push_back(b.wrench_seq);
+  CHECK(seqs == std::vector<int64_t>{0, 1, 2, 3, 5, 7, 9});
+  bool reported = false;
+  for (const auto& s : col.statuses())
+    reported = reported || s.last_error.find("failed to decode") != std::string::npos;
+  CHECK(reported);
+  bool nan_reported = false;
+  for (const auto& s : col.statuses())
+    nan_reported = nan_reported || s.last_error.find("seq 4: NaN") != std::string::npos ||
+                   s.last_error.find("seq 6: NaN") != std::string::npos;
+  CHECK(nan_reported);
+  run.finish();
+  CHECK(run.report.invalid_inputs == 3);
+  CHECK(run.report.decode_errors == 2);
+}
+
+TEST_CASE("the memory budget is checked before anything starts, saying by how much") {
+  const model::Model m = test::corner_model_with_facets();
+  filter::FilterParams fp = small_filter();
+  const process::MemoryPlan plan = process::plan_memory(m, fp, test_params(), 0);
+  CHECK(plan.filter == filter::required_bytes(m, fp));
+  CHECK(plan.total == plan.model + plan.filter + plan.input_ring + plan.output_rings + plan.decoder + plan.messages);
+  CHECK(plan.input_ring >= 4096 * sizeof(process::InputWrench));
+  CHECK_NOTHROW(process::check_budget(plan));
+  fp.memory_budget = plan.total - 1000;
+  const process::MemoryPlan tight = process::plan_memory(m, fp, test_params(), 0);
+  try {
+    process::check_budget(tight);
+    FAIL("no BudgetError");
+  } catch (const BudgetError& e) {
+    CHECK(std::string(e.what()).find("over by") != std::string::npos);
+    CHECK(std::string(e.what()).find("(1000 bytes)") != std::string::npos);
+  }
+  lcm::LCM lcm("memq://");
+  CHECK_THROWS_AS(Estimator(m, fp, test_params(), lcm, nullptr), BudgetError);
+  // More particles need more memory: the plan follows the filter.
+  filter::FilterParams big = small_filter();
+  big.particles = 50000;
+  CHECK(process::plan_memory(m, big, test_params(), 0).filter > plan.filter);
+}
+
+TEST_CASE("process params: defaults, every key, refusals with file and line") {
+  auto parse = [](const std::string& text) {
+    return process::parse_process_params(yaml::load_string(text, "est.yaml"), "est.yaml");
+  };
+  const auto d = parse("filter:\n  particles: 10\n");
+  CHECK(d.ring_capacity == 4096);
+  CHECK(d.stale_timeout_s == 0.05);
+  CHECK(d.channels.wrench == "FT_WRENCH");
+  const auto p = parse("process:\n  ring_capacity: 64\n  stale_timeout_s: 0.1\n  channels:\n    belief: B2\n");
+  CHECK(p.ring_capacity == 64);
+  CHECK(p.stale_timeout_s == 0.1);
+  CHECK(p.channels.belief == "B2");
+  try {
+    parse("process:\n  ring_capacty: 64\n");
+    FAIL("unknown key accepted");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("est.yaml:2") != std::string::npos);
+    CHECK(std::string(e.what()).find("ring_capacty") != std::string::npos);
+  }
+  CHECK_THROWS_AS(parse("process:\n  ring_capacity: 0\n"), InputError);
+  CHECK_THROWS_AS(parse("process:\n  stale_timeout_s: -1\n"), InputError);
+  CHECK_THROWS_AS(parse("process:\n  status_rate_hz: nan\n"), InputError);
+  CHECK_THROWS_AS(process::check_config_sections(yaml::load_string("filtre: {}\n", "x.yaml"), "x.yaml"),
+                  InputError);
+  CHECK_NOTHROW(process::check_config_sections(
+      yaml::load_string("filter: {}\ndecoder: {}\nprocess: {}\n", "x.yaml"), "x.yaml"));
+}
+
+TEST_CASE("the LCM URL: flag, then LCM_DEFAULT_URL, then the default") {
+  unsetenv("LCM_DEFAULT_URL");
+  CHECK(process::resolve_lcm_url("") == process::kDefaultLcmUrl);
+  setenv("LCM_DEFAULT_URL", "memq://", 1);
+  CHECK(process::resolve_lcm_url("") == "memq://");
+  CHECK(process::resolve_lcm_url("udpm://239.255.76.67:7699?ttl=0") == "udpm://239.255.76.67:7699?ttl=0");
+  unsetenv("LCM_DEFAULT_URL");
+}

@@ -1,0 +1,151 @@
+// `cfid eval`: identify every labelled demonstration in a folder and score each decoder.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/errors.h"
+#include "estimator/decode/decoder.h"
+#include "estimator/decode/identify.h"
+#include "estimator/decode/metrics.h"
+#include "estimator/filter/particle_filter.h"
+#include "tools/args.h"
+#include "tools/command.h"
+
+namespace cfid::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Demo {
+  std::string name, csv, labels, truth, task;
+};
+
+std::vector<Demo> find_demos(const std::string& dir, bool task_per_demo) {
+  if (!fs::is_directory(dir)) throw InputError("--demos: '" + dir + "' is not a directory");
+  std::vector<Demo> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string file = e.path().filename().string();
+    const std::string suffix = ".labels.csv";
+    if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    Demo d;
+    d.name = file.substr(0, file.size() - suffix.size());
+    d.labels = e.path().string();
+    d.csv = (fs::path(dir) / (d.name + ".csv")).string();
+    if (!fs::exists(d.csv)) {
+      const std::string log = (fs::path(dir) / (d.name + ".lcmlog")).string();
+      if (!fs::exists(log)) throw InputError(d.labels + ": no " + d.name + ".csv or .lcmlog beside it");
+      d.csv = log;
+    }
+    const fs::path truth = fs::path(dir) / (d.name + ".truth.json");
+    if (fs::exists(truth)) d.truth = truth.string();
+    d.task = (fs::path(dir) / (d.name + ".task.yaml")).string();
+    if (task_per_demo && !fs::exists(d.task)) throw InputError(d.labels + ": --task-per-demo: no " + d.task);
+    out.push_back(d);
+  }
+  std::sort(out.begin(), out.end(), [](const Demo& a, const Demo& b) { return a.name < b.name; });
+  if (out.empty()) throw InputError("--demos: no demo_XXX.labels.csv in '" + dir + "'");
+  return out;
+}
+
+struct Totals {
+  double frame_accuracy = 0, boundary = 0;
+  int exact = 0, edit = 0, n = 0;
+};
+
+int run_eval(const Args& args) {
+  return run_guarded("cfid eval", [&]() {
+    ArgParser p("cfid eval",
+                "cfid eval (--model M.cfm | --task-per-demo) --demos DIR [--decoders paper,viterbi,fixed-lag] "
+                "[--config estimator.yaml] [--particles N] [--seed N]");
+    p.option("model", "model file (.cfm) for every demonstration");
+    p.option("task", "task file for every demonstration (built and cached)");
+    p.flag("task-per-demo", "each demo_XXX has its own demo_XXX.task.yaml (built and cached)");
+    p.option("cache-dir", "model cache (default $XDG_CACHE_HOME/cfid)");
+    p.option("demos", "folder of demo_XXX.csv (or .lcmlog) + demo_XXX.labels.csv [+ .truth.json]");
+    p.option("decoders", "decoders to score, comma-separated", "paper,viterbi,fixed-lag");
+    p.option("config", "estimator config (filter:, decoder:)");
+    p.option("particles", "number of particles (overrides the config)");
+    p.option("seed", "filter seed (overrides the config)");
+    p.flag("verbose", "one line per demonstration and decoder");
+    if (!p.parse(args)) return kExitOk;
+    if (!p.has("demos")) throw InputError("cfid eval: --demos is required");
+    const bool per_demo = p.has("task-per-demo");
+    if (per_demo == (p.has("model") || p.has("task")))
+      throw InputError("cfid eval: give one of --model, --task or --task-per-demo");
+    std::vector<decode::Method> methods;
+    {
+      std::stringstream ss(p.get("decoders"));
+      std::string item;
+      while (std::getline(ss, item, ',')) methods.push_back(decode::parse_method(item, "--decoders"));
+      if (methods.empty()) throw InputError("--decoders: empty list");
+    }
+    const auto demos = find_demos(p.get("demos"), per_demo);
+    decode::IdentifyConfig base;
+    base.model_path = p.get("model");
+    base.task_path = p.get("task");
+    base.cache_dir = p.get("cache-dir");
+    base.config_path = p.get("config");
+    if (p.has("particles")) base.particles = p.get_int("particles");
+    if (p.has("seed")) base.seed = p.get_int("seed");
+    auto progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+
+    decode::IdentifySetup shared;
+    if (!per_demo) shared = decode::load_identify_setup(base, progress);
+    std::vector<Totals> totals(methods.size());
+    for (const auto& d : demos) {
+      decode::IdentifySetup own;
+      if (per_demo) {
+        decode::IdentifyConfig c = base;
+        c.task_path = d.task;
+        own = decode::load_identify_setup(c, progress);
+      }
+      const decode::IdentifySetup& setup = per_demo ? own : shared;
+      const auto samples = decode::read_demo(d.csv);
+      const auto labels = read_labels_csv(d.labels);
+      const decode::Truth truth =
+          d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
+      filter::ParticleFilter filter(setup.model, setup.filter);
+      const decode::BeliefTrace trace = decode::run_filter(filter, samples);
+      for (size_t m = 0; m < methods.size(); ++m) {
+        decode::DecoderParams dp = setup.decoder;
+        dp.method = methods[m];
+        const auto steps = decode::decode(trace, setup.model, dp);
+        const decode::Scores s = decode::score_plan(steps, setup.model, labels, truth);
+        Totals& t = totals[m];
+        t.frame_accuracy += s.frame_accuracy;
+        t.boundary += s.boundary_error_s;
+        t.exact += s.exact_sequence ? 1 : 0;
+        t.edit += s.edit_distance;
+        ++t.n;
+        if (p.has("verbose")) {
+          std::printf("%-10s %-9s frames %.3f  exact %-3s  edit %d  boundary %4.0f ms :",
+                      d.name.c_str(), decode::to_string(methods[m]), s.frame_accuracy,
+                      s.exact_sequence ? "yes" : "no", s.edit_distance, 1e3 * s.boundary_error_s);
+          for (const auto& st : steps) std::printf(" [%s]", setup.model.cfs[st.cf].name.c_str());
+          std::printf("\n");
+        }
+      }
+    }
+    std::printf("%zu demonstrations in %s\n", demos.size(), p.get("demos").c_str());
+    std::printf("%-10s %15s %15s %14s %16s\n", "decoder", "frame accuracy", "exact sequence",
+                "edit distance", "boundary error");
+    for (size_t m = 0; m < methods.size(); ++m) {
+      const Totals& t = totals[m];
+      std::printf("%-10s %15.3f %9d/%-5d %14.2f %13.0f ms\n", decode::to_string(methods[m]),
+                  t.frame_accuracy / t.n, t.exact, t.n, static_cast<double>(t.edit) / t.n,
+                  1e3 * t.boundary / t.n);
+    }
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+CFID_COMMAND("eval", "score the decoders on a folder of labelled demonstrations", run_eval);
+
+}  // namespace cfid::tools

@@ -1,0 +1,207 @@
+// `cfid identify`: a demonstration (CSV or LCM log) and a model (or a task, built and cached)
+// to a plan, per-sample beliefs and a picture, with the same filter as cfid-estimator.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "estimator/decode/decoder.h"
+#include "estimator/decode/identify.h"
+#include "estimator/decode/metrics.h"
+#include "estimator/decode/plan_file.h"
+#include "estimator/filter/filter_params.h"
+#include "estimator/filter/model_cache.h"
+#include "estimator/filter/particle_filter.h"
+#include "estimator/model/model_file.h"
+#include "tools/args.h"
+#include "tools/command.h"
+
+namespace cfid::tools {
+
+namespace {
+
+// Where this binary lives (build/bin/cfid): the repository is two levels up.
+std::string source_dir() {
+  if (const char* env = std::getenv("CFID_SOURCE_DIR"); env && *env) return env;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (auto dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+      if (std::filesystem::exists(dir / "tools" / "plot_identify.py")) return dir.string();
+  }
+  return ".";
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The project's venv python (scripts/setup.sh), else python3 on PATH; refuses when it has no
+// matplotlib.
+std::string plotting_python() {
+  const std::string venv = source_dir() + "/.venv/bin/python";
+  const std::string py = ::access(venv.c_str(), X_OK) == 0 ? venv : "python3";
+  const std::string probe = shell_quote(py) + " -c 'import matplotlib' >/dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0)
+    throw IoError("--plot needs python with matplotlib (tried " + py +
+                  "): run scripts/setup.sh, or pip install matplotlib");
+  return py;
+}
+
+void draw_plot(const model::Model& model, const decode::BeliefTrace& trace,
+               const std::vector<decode::PlanStep>& steps, const std::vector<LabelSample>& labels,
+               const std::string& png, const std::string& python) {
+  // One CSV with everything per sample: wrench, beliefs, identified CF, label (-1: none,
+  // -2: no label), and the CF names as comment lines.
+  std::string csv;
+  for (int c = 0; c < model.n_cf(); ++c) csv += "# cf " + std::to_string(c) + " " + model.cfs[c].name + "\n";
+  csv += "# dim " + std::to_string(model.task.dim) + "\n# task " + model.task.name + "\n";
+  csv += "t,fx,fy,fz,tx,ty,tz,p_none";
+  for (int c = 0; c < model.n_cf(); ++c) csv += ",p" + std::to_string(c);
+  csv += ",identified,label\n";
+  size_t si = 0, li = 0;
+  char buf[64];
+  for (size_t k = 0; k < trace.size(); ++k) {
+    const double t = trace.t[k];
+    std::snprintf(buf, sizeof buf, "%.4f", t);
+    csv += buf;
+    for (int i = 0; i < 6; ++i) {
+      std::snprintf(buf, sizeof buf, ",%.5g", trace.wrench[k][i]);
+      csv += buf;
+    }
+    std::snprintf(buf, sizeof buf, ",%.4g", trace.p_none[k]);
+    csv += buf;
+    for (int c = 0; c < trace.n_cf; ++c) {
+      std::snprintf(buf, sizeof buf, ",%.4g", trace.belief(k)[c]);
+      csv += buf;
+    }
+    while (si < steps.size() && steps[si].t_end < t) ++si;
+    const int ident = si < steps.size() && steps[si].t_start <= t ? steps[si].cf : -1;
+    int label = -2;
+    while (li + 1 < labels.size() && labels[li + 1].t <= t + 1e-9) ++li;
+    if (!labels.empty() && std::abs(labels[li].t - t) < 0.5e-3 + 1e-9)
+      label = labels[li].cf == "none" ? -1 : model.find_cf(labels[li].cf);
+    csv += "," + std::to_string(ident) + "," + std::to_string(label) + "\n";
+  }
+  char tmpl[] = "/tmp/cfid-plot-XXXXXX";
+  const int fd = ::mkstemp(tmpl);
+  if (fd < 0) throw IoError("--plot: cannot create a temporary file in /tmp");
+  ::close(fd);
+  const std::string data = tmpl;
+  write_file_atomically(data, csv);
+  const std::string cmd = shell_quote(python) + " " +
+                          shell_quote(source_dir() + "/tools/plot_identify.py") + " " +
+                          shell_quote(data) + " " + shell_quote(png);
+  const int rc = std::system(cmd.c_str());
+  std::remove(data.c_str());
+  if (rc != 0) throw IoError("--plot: tools/plot_identify.py failed (exit " + std::to_string(rc) + ")");
+}
+
+void add_identify_options(ArgParser& p) {
+  p.option("model", "model file (.cfm) from `cfid model build`");
+  p.option("task", "task file: build the model on the fly (cached by content hash)");
+  p.option("cache-dir", "model cache for --task (default $XDG_CACHE_HOME/cfid)");
+  p.option("config", "estimator config (filter:, decoder:), e.g. config/estimator.yaml");
+  p.option("particles", "number of particles (overrides the config)");
+  p.option("seed", "filter seed (overrides the config)");
+}
+
+decode::IdentifyConfig identify_config(const ArgParser& p) {
+  decode::IdentifyConfig c;
+  c.model_path = p.get("model");
+  c.task_path = p.get("task");
+  c.cache_dir = p.get("cache-dir");
+  c.config_path = p.get("config");
+  if (p.has("particles")) c.particles = p.get_int("particles");
+  if (p.has("seed")) {
+    c.seed = p.get_int("seed");
+    if (c.seed < 0) throw InputError("--seed: must be >= 0");
+  }
+  return c;
+}
+
+int run_identify(const Args& args) {
+  return run_guarded("cfid identify", [&]() {
+    ArgParser p("cfid identify",
+                "cfid identify (--model M.cfm | --task TASK.yaml) --demo D.csv|D.lcmlog --plan P.yaml "
+                "[--beliefs B.csv] [--plot P.png] [--labels L.csv] [--decoder paper|viterbi|fixed-lag] "
+                "[--config estimator.yaml] [--particles N] [--seed N]");
+    add_identify_options(p);
+    p.option("demo", "demonstration: demo CSV or LCM log (channel --channel, cfid.wrench_t)");
+    p.option("channel", "LCM log channel of the wrenches", "FT_WRENCH");
+    p.option("plan", "plan file to write (cfid-plan/1, atomic)");
+    p.option("beliefs", "per-sample beliefs CSV to write: t, p_none, p per CF");
+    p.option("plot", "PNG to draw: wrench, beliefs, identified sequence (and labels)");
+    p.option("labels", "true labels (t,cf) to draw beside the identified sequence and to score");
+    p.option("decoder", "sequence decoder: paper, viterbi or fixed-lag (default: the config's)");
+    if (!p.parse(args)) return kExitOk;
+    if (!p.has("demo")) throw InputError("cfid identify: --demo is required");
+    if (!p.has("plan")) throw InputError("cfid identify: --plan is required");
+
+    // Everything is read and checked before the filter runs.
+    decode::IdentifySetup setup = decode::load_identify_setup(
+        identify_config(p), [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    if (p.has("decoder")) setup.decoder.method = decode::parse_method(p.get("decoder"), "--decoder");
+    decode::DemoReadReport read_report;
+    const auto samples = decode::read_demo(p.get("demo"), p.get("channel"), &read_report);
+    std::vector<LabelSample> labels;
+    if (p.has("labels")) labels = read_labels_csv(p.get("labels"));
+    for (const auto& l : labels)
+      if (l.cf != "none" && setup.model.find_cf(l.cf) < 0)
+        throw InputError(p.get("labels") + ": CF '" + l.cf + "' is not in the model");
+    const std::string python = p.has("plot") ? plotting_python() : std::string();
+
+    filter::ParticleFilter filter(setup.model, setup.filter);
+    std::fprintf(stderr, "%s\n", filter.memory().describe().c_str());
+    const decode::BeliefTrace trace = decode::run_filter(filter, samples);
+    const auto steps = decode::decode(trace, setup.model, setup.decoder);
+    const decode::Plan plan = decode::make_plan(
+        setup.model, steps, std::filesystem::path(p.get("demo")).filename().string(),
+        decode::to_string(setup.decoder.method));
+    decode::write_plan(plan, p.get("plan"));
+    if (p.has("beliefs"))
+      write_file_atomically(p.get("beliefs"), decode::format_beliefs_csv(trace, setup.model));
+
+    const auto& c = filter.counters();
+    std::printf("samples: %zu (%llu in contact, %llu invalid skipped, %llu resamples, %llu restarts)\n",
+                samples.size(), static_cast<unsigned long long>(c.in_contact),
+                static_cast<unsigned long long>(c.invalid), static_cast<unsigned long long>(c.resamples),
+                static_cast<unsigned long long>(c.restarts));
+    if (read_report.decode_errors || read_report.out_of_order)
+      std::printf("log: %zu events, %zu failed to decode, %zu out of order (skipped)\n",
+                  read_report.events, read_report.decode_errors, read_report.out_of_order);
+    std::printf("identified (%s):", decode::to_string(setup.decoder.method));
+    for (const auto& s : steps) std::printf(" [%s]", setup.model.cfs[s.cf].name.c_str());
+    std::printf("\n");
+    if (!labels.empty()) {
+      const decode::Truth truth = decode::truth_from_labels(labels);
+      const decode::Scores sc = decode::score_plan(steps, setup.model, labels, truth);
+      std::printf("labelled:  ");
+      for (const auto& s : truth.sequence) std::printf(" [%s]", s.c_str());
+      std::printf("\nframe accuracy %.3f, exact sequence %s, edit distance %d, boundary error %.0f ms\n",
+                  sc.frame_accuracy, sc.exact_sequence ? "yes" : "no", sc.edit_distance,
+                  1e3 * sc.boundary_error_s);
+    }
+    std::printf("plan: %s\n", p.get("plan").c_str());
+    if (p.has("beliefs")) std::printf("beliefs: %s\n", p.get("beliefs").c_str());
+    if (p.has("plot")) {
+      draw_plot(setup.model, trace, steps, labels, p.get("plot"), python);
+      std::printf("plot: %s\n", p.get("plot").c_str());
+    }
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+CFID_COMMAND("identify", "identify the CF sequence of a demonstration: plan, beliefs, plot",
+             run_identify);
+
+}  // namespace cfid::tools

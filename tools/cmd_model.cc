@@ -1,0 +1,129 @@
+// `cfid model build|show`: the contact model from a task file, and views of a model file.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "estimator/model/model_builder.h"
+#include "estimator/model/model_file.h"
+#include "estimator/model/model_show.h"
+#include "estimator/model/task.h"
+#include "tools/args.h"
+#include "tools/command.h"
+
+namespace cfid::tools {
+namespace {
+
+int model_build(const Args& args) {
+  ArgParser p("cfid model build",
+              "cfid model build TASK.yaml -o MODEL.cfm [--poses N] [--voxel-size M] [--seed N] [--quiet]");
+  p.positional("TASK.yaml", "task file (cfid-task/1)");
+  p.option("o", "model file to write (.cfm)");
+  p.option("poses", "pose samples per CF (n_x)", "24");
+  p.option("voxel-size", "voxel edge of A in m (0: the task's, or from the geometry's scale)", "0");
+  p.option("seed", "seed of the pose sampling", "1");
+  p.flag("quiet", "no progress lines");
+  if (!p.parse(args)) return kExitOk;
+  if (!p.has("o")) throw InputError("cfid model build: -o MODEL.cfm is required");
+  const std::string task_path = p.positionals()[0];
+  const std::string out = p.get("o");
+  model::BuildParams bp;
+  bp.poses_per_cf = static_cast<int>(p.get_int("poses"));
+  bp.voxel_size = p.get_double("voxel-size");
+  bp.seed = static_cast<uint64_t>(p.get_int("seed"));
+  if (bp.poses_per_cf < 1 || bp.poses_per_cf > 10000)
+    throw InputError("cfid model build: '--poses' must be in 1..10000");
+  if (bp.voxel_size < 0) throw InputError("cfid model build: '--voxel-size' must be >= 0");
+  const bool quiet = p.has("quiet");
+
+  model::Task task = model::load_task(task_path);
+  if (!quiet) std::printf("task: %s (dim %d) from %s\n", task.name.c_str(), task.dim, task_path.c_str());
+  model::Model m = model::build_model(task, bp, [&](const std::string& line) {
+    if (!quiet) {
+      std::printf("%s\n", line.c_str());
+      std::fflush(stdout);
+    }
+  });
+  model::save_model(m, out);
+  std::printf("wrote %s: %d CFs, hash %s\n", out.c_str(), m.n_cf(), m.hash.c_str());
+  return kExitOk;
+}
+
+// Runs `dot -Tpng` on a DOT text; the PNG is written atomically.
+void render_png(const std::string& dot_text, const std::string& png_path) {
+  const std::string tmp_dot = png_path + ".tmp.dot." + std::to_string(getpid());
+  const std::string tmp_png = png_path + ".tmp.png." + std::to_string(getpid());
+  write_file_atomically(tmp_dot, dot_text);
+  pid_t pid = fork();
+  if (pid < 0) throw IoError("cannot fork for graphviz");
+  if (pid == 0) {
+    execlp("dot", "dot", "-Tpng", "-o", tmp_png.c_str(), tmp_dot.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ::unlink(tmp_dot.c_str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    ::unlink(tmp_png.c_str());
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+      throw IoError("--png needs graphviz's `dot` (apt-get install graphviz)");
+    throw IoError("graphviz `dot` failed to render " + png_path);
+  }
+  if (::rename(tmp_png.c_str(), png_path.c_str()) != 0) {
+    ::unlink(tmp_png.c_str());
+    throw IoError(png_path + ": cannot write");
+  }
+}
+
+int model_show(const Args& args) {
+  ArgParser p("cfid model show", "cfid model show MODEL.cfm [--json] [--dot FILE] [--png FILE] [--force-only]");
+  p.positional("MODEL.cfm", "model file");
+  p.flag("json", "print the model as JSON instead of the summary");
+  p.option("dot", "write the CF graph as Graphviz DOT to FILE ('-' for stdout)");
+  p.option("png", "render the CF graph to a PNG FILE (needs graphviz)");
+  p.flag("force-only", "shade the graph by gamma_f instead of gamma");
+  if (!p.parse(args)) return kExitOk;
+  model::Model m = model::load_model(p.positionals()[0]);
+  const bool torque = !p.has("force-only");
+  if (p.has("json")) {
+    std::fputs(model::model_json(m).c_str(), stdout);
+  } else if (!(p.has("dot") && p.get("dot") == "-")) {
+    std::fputs(model::model_summary(m).c_str(), stdout);
+  }
+  if (p.has("dot")) {
+    if (p.get("dot") == "-") {
+      std::fputs(model::model_dot(m, torque).c_str(), stdout);
+    } else {
+      write_file_atomically(p.get("dot"), model::model_dot(m, torque));
+      std::fprintf(stderr, "wrote %s\n", p.get("dot").c_str());
+    }
+  }
+  if (p.has("png")) {
+    render_png(model::model_dot(m, torque), p.get("png"));
+    std::fprintf(stderr, "wrote %s\n", p.get("png").c_str());
+  }
+  return kExitOk;
+}
+
+int run_model(const Args& args) {
+  return run_guarded("cfid model", [&]() -> int {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+      std::printf("usage: cfid model build TASK.yaml -o MODEL.cfm [options]\n"
+                  "       cfid model show MODEL.cfm [--json] [--dot FILE] [--png FILE]\n");
+      return args.empty() ? kExitBadInput : kExitOk;
+    }
+    Args rest(args.begin() + 1, args.end());
+    if (args[0] == "build") return model_build(rest);
+    if (args[0] == "show") return model_show(rest);
+    throw InputError("cfid model: unknown subcommand '" + args[0] + "' (build, show)");
+  });
+}
+
+}  // namespace
+
+CFID_COMMAND("model", "build a contact model from a task file; show a model file", run_model);
+
+}  // namespace cfid::tools
