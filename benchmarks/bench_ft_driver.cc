@@ -160,7 +160,9 @@ struct PtyPeer {
   AtiNetCanEmulator emu{simulated_calibration(), {}};
   std::vector<SlcanEvent> events;
   long polls = 0;
-  std::deque<int64_t> written_us;  // wall time each answer's second frame was written
+  // Poll k is answered with fx = (k mod 3000) * 0.1 N - 150 N, so that each wrench names
+  // its poll; written_us[k mod 3000] is when its answer was written.
+  std::vector<int64_t> written_us = std::vector<int64_t>(3000, 0);
 
   PtyPeer() {
     int slave = -1;
@@ -190,14 +192,14 @@ struct PtyPeer {
     for (const auto& e : events) {
       if (e.kind == SlcanEvent::kFrame) {
         CanFrame out[3];
-        const int k = emu.respond(e.frame, (cfid::Wrench() << 1, 2, 3, 0.1, 0.2, 0.3).finished(), 0, out);
+        const double fx = (polls % 3000) * 0.1 - 150;
+        const int k = emu.respond(e.frame, (cfid::Wrench() << fx, 2, 3, 0.1, 0.2, 0.3).finished(), 0, out);
         std::string reply = "z\r";
         for (int i = 0; i < k; ++i) reply += SlcanParser::format_frame_command(out[i]);
         write_all(reply);
         if ((e.frame.id & 0xF) == 0 && e.frame.dlc == 0) {
+          written_us[polls % 3000] = wall_utime();
           ++polls;
-          written_us.push_back(wall_utime());
-          if (written_us.size() > 100000) written_us.pop_front();
         }
       } else if (e.kind == SlcanEvent::kInfo && e.text == "V") {
         write_all("V1013\r");
@@ -208,9 +210,10 @@ struct PtyPeer {
   }
 };
 
-std::string slcan_config(const std::string& dev, double rate) {
+std::string slcan_config(const std::string& dev, double rate, bool compensate) {
   return write_temp("slcan.yaml", "transport: {url: 'slcan:" + dev + "'}\nsensor: {poll_rate_hz: " + std::to_string(rate) +
-                                      ", info_timeout_ms: 500}\n" + kCompensation);
+                                      ", info_timeout_ms: 500}\nbias: {tare_at_start: false}\n" +
+                                      (compensate ? kCompensation : ""));
 }
 
 // --- 2 ------------------------------------------------------------------------------------
@@ -241,22 +244,25 @@ void pty_run(double seconds, double rate, bool latency) {
       const int64_t now = wall_utime();
       ++*count;
       if (m->status & (cfid::wrench_t::STALE | cfid::wrench_t::INCOMPLETE)) return;
-      if (!peer->written_us.empty()) {
-        lat->push_back(static_cast<double>(now - peer->written_us.front()));
-        peer->written_us.pop_front();
-      }
+      const long k = std::lround((m->force[0] + 150) / 0.1);
+      if (k < 0 || k >= 3000) return;
+      if (peer->written_us[k] > 0) lat->push_back(static_cast<double>(now - peer->written_us[k]));
     }
   } sub{&peer, &lat_us, &wrenches};
   lcm.subscribe("FT_WRENCH", &Sub::on, &sub);
-  const std::string cfg = slcan_config(peer.slave_path, rate);
+  const std::string cfg = slcan_config(peer.slave_path, rate, !latency);
   const double t0 = now_s();
   pid_t pid = spawn_driver(cfg, url, seconds);
   bool streaming = false;
-  while (true) {
-    int st = 0;
-    if (waitpid(pid, &st, WNOHANG) == pid) {
-      std::printf("driver exited early (status %d)\n", st);
-      return;
+  ChildUse u;
+  bool exited = false;
+  while (now_s() - t0 < seconds + 10) {
+    rusage ru{};
+    if (wait4(pid, &u.status, WNOHANG, &ru) == pid) {
+      u.wall_s = now_s() - t0;
+      u.cpu_s = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
+      exited = true;
+      break;
     }
     pollfd fds[2] = {{peer.master, POLLIN, 0}, {lcm.getFileno(), POLLIN, 0}};
     ::poll(fds, 2, 20);
@@ -264,12 +270,13 @@ void pty_run(double seconds, double rate, bool latency) {
     if (fds[1].revents & POLLIN) lcm.handleTimeout(0);
     if (!streaming && peer.polls > 0) {
       streaming = true;
-      peer.written_us.clear();
       lat_us.clear();
     }
-    if (now_s() - t0 > seconds + 0.5) break;
   }
-  const ChildUse u = wait_child(pid, t0);
+  if (!exited) {
+    kill(pid, SIGKILL);
+    u = wait_child(pid, t0);
+  }
   if (latency) {
     std::printf("latency pty frame written -> FT_WRENCH received in another process (%.0f Hz polls, %zu samples):\n"
                 "  median %.0f us, p99 %.0f us, max %.0f us\n",

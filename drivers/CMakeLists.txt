@@ -8,6 +8,7 @@ add_library(cfid_drivers
   transport/candump.cc
   transport/sim_transport.cc
   sensor/ati_netcan.cc
+  sensor/ati_rdt.cc
   compensation/frames.cc
   compensation/compensator.cc
   compensation/payload_identification.cc

@@ -39,3 +39,7 @@ add_library(cfid_lcmtypes INTERFACE)
 add_dependencies(cfid_lcmtypes cfid_lcmtypes_gen)
 target_include_directories(cfid_lcmtypes INTERFACE ${LCM_CPP_DIR})
 target_link_libraries(cfid_lcmtypes INTERFACE PkgConfig::LCM)
+# LCM 1.3.1's lcm_coretypes.h decodes doubles through an (int64_t*) cast: with -O2 and strict
+# aliasing, GCC drops the stores and decoded doubles read as 0. Everything that includes the
+# generated headers must be compiled without strict aliasing.
+target_compile_options(cfid_lcmtypes INTERFACE -fno-strict-aliasing)

@@ -56,7 +56,7 @@ def main(argv):
         ax.plot(t, cols[k], lw=0.8, label=k + " [N]")
     ax2 = ax.twinx()
     for k in torque:
-        ax2.plot(t, cols[k], lw=0.8, ls="--", label=k + " [N m]")
+        ax2.plot(t, cols[k], lw=0.8, ls="--", color="C%d" % (3 + torque.index(k)), label=k + " [N m]")
     ax.set_ylabel("force [N]")
     ax2.set_ylabel("torque [N m]")
     h1, l1 = ax.get_legend_handles_labels()

@@ -3,9 +3,9 @@
 # loop, so a face with a hole is split); the seams between them are flat edges and are never
 # named. Faces: f0..f3 top quads (front, right, back, left), f4..f7 hole walls (front y-,
 # right x+, back y+, left x-), f8 hole bottom, f9..f13 outer sides and bottom.
-# The limits keep the peg at the hole's entrance: its centre within 2.5 mm of the hole's axis,
+# The limits keep the peg at the hole's entrance: its centre within 1.5 mm of the hole's axis,
 # its bottom from 3 mm above the entrance to 8 mm into the hole (the bottom is not reached),
-# tilted by at most 0.08 rad. Goal: inserted, pressed into the hole's front-left corner.
+# tilted by at most 0.05 rad. Goal: inserted, pressed into the hole's front-left corner.
 format: cfid-task/1
 name: peg_hole_3d
 dim: 3
@@ -32,10 +32,10 @@ contact_uncertainty: [0.001, 0.001, 0.001]
 contact_tolerance: 0.0002
 force_threshold: 1.0
 pose_limits:
-  x: [-0.0025, 0.0025]
-  y: [-0.0025, 0.0025]
+  x: [-0.0015, 0.0015]
+  y: [-0.0015, 0.0015]
   z: [0.012, 0.023]
-  roll: [-0.08, 0.08]
-  pitch: [-0.08, 0.08]
-  yaw: [-0.03, 0.03]
+  roll: [-0.05, 0.05]
+  pitch: [-0.05, 0.05]
+  yaw: [-0.02, 0.02]
 goal: "B.f2/A.f4 + B.f5/A.f7"

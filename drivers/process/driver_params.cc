@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
@@ -127,15 +128,15 @@ void set_transport_url(DriverParams& p, const std::string& url, const std::strin
   const size_t colon = url.find(':');
   if (colon == std::string::npos) {
     throw InputError(where + ": transport '" + url +
-                     "': expected slcan:DEVICE, socketcan:IFACE, sim:CSV or candump:LOG");
+                     "': expected slcan:DEVICE, socketcan:IFACE, sim:CSV, candump:LOG or rdt:HOST[:PORT]");
   }
   p.transport_url = url;
   p.transport_kind = url.substr(0, colon);
   p.transport_target = url.substr(colon + 1);
   if (p.transport_kind != "slcan" && p.transport_kind != "socketcan" && p.transport_kind != "sim" &&
-      p.transport_kind != "candump") {
+      p.transport_kind != "candump" && p.transport_kind != "rdt") {
     throw InputError(where + ": transport '" + url + "': unknown kind '" + p.transport_kind +
-                     "' (slcan, socketcan, sim, candump)");
+                     "' (slcan, socketcan, sim, candump, rdt)");
   }
   if (p.transport_target.empty()) {
     throw InputError(where + ": transport '" + url + "': nothing after '" + p.transport_kind + ":'");
@@ -147,6 +148,20 @@ void set_transport_url(DriverParams& p, const std::string& url, const std::strin
   p.socketcan.interface = p.transport_target;
   p.candump.path = p.transport_target;
   p.sim.csv_path = p.transport_target;
+  if (p.transport_kind == "rdt") {
+    const size_t c = p.transport_target.rfind(':');
+    p.rdt.host = p.transport_target.substr(0, c);
+    if (c != std::string::npos) {
+      const std::string port = p.transport_target.substr(c + 1);
+      char* end = nullptr;
+      const long v = std::strtol(port.c_str(), &end, 10);
+      if (port.empty() || *end != '\0' || v < 1 || v > 65535) {
+        throw InputError(where + ": transport '" + url + "': port '" + port + "' must be 1..65535");
+      }
+      p.rdt.port = static_cast<int>(v);
+    }
+    if (p.rdt.host.empty()) throw InputError(where + ": transport '" + url + "': no host");
+  }
   if (p.transport_kind == "socketcan" && p.transport_target.size() >= 16) {
     throw InputError(where + ": transport '" + url + "': interface name longer than 15 characters");
   }
@@ -175,7 +190,7 @@ DriverParams parse_driver_params(const std::string& text, const std::string& fil
   // transport
   const YAML::Node t = root["transport"];
   if (!t) throw InputError(file + ": missing key 'transport'");
-  y::check_keys(t, file, "transport", {"url", "slcan", "reconnect", "candump"});
+  y::check_keys(t, file, "transport", {"url", "slcan", "reconnect", "candump", "rdt"});
   set_transport_url(p, y::get_string(t, "url", file, "transport"), y::where(file, t["url"]) + ": key 'transport.url'", base);
   if (const YAML::Node s = t["slcan"]) {
     y::check_keys(s, file, "transport.slcan", {"bitrate", "tty_baudrate", "timestamps", "reply_timeout_ms"});
@@ -194,6 +209,13 @@ DriverParams parse_driver_params(const std::string& text, const std::string& fil
     y::read(r, "max_ms", p.slcan.reconnect_max_ms, file, "transport.reconnect");
     positive(file, r, "min_ms", "transport.reconnect", p.slcan.reconnect_min_ms, 1, 600000);
     positive(file, r, "max_ms", "transport.reconnect", p.slcan.reconnect_max_ms, p.slcan.reconnect_min_ms, 600000);
+  }
+  if (const YAML::Node r = t["rdt"]) {
+    y::check_keys(r, file, "transport.rdt", {"counts_per_force", "counts_per_torque"});
+    y::read(r, "counts_per_force", p.rdt.counts_per_force, file, "transport.rdt");
+    y::read(r, "counts_per_torque", p.rdt.counts_per_torque, file, "transport.rdt");
+    positive(file, r, "counts_per_force", "transport.rdt", p.rdt.counts_per_force, 1e-9, 1e12);
+    positive(file, r, "counts_per_torque", "transport.rdt", p.rdt.counts_per_torque, 1e-9, 1e12);
   }
   if (const YAML::Node c = t["candump"]) {
     y::check_keys(c, file, "transport.candump", {"speed"});

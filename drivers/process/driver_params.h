@@ -11,6 +11,7 @@
 #include "drivers/compensation/compensator.h"
 #include "drivers/compensation/frames.h"
 #include "drivers/sensor/ati_netcan.h"
+#include "drivers/sensor/ati_rdt.h"
 #include "drivers/transport/candump.h"
 #include "drivers/transport/sim_transport.h"
 #include "drivers/transport/slcan.h"
@@ -28,13 +29,15 @@ struct LcmChannels {
 struct DriverParams {
   std::string config_path;  // "" when parsed from a string
 
-  // transport.url: "slcan:/dev/ttyACM0", "socketcan:can0", "sim:demo.csv", "candump:log"
+  // transport.url: "slcan:/dev/ttyACM0", "socketcan:can0", "sim:demo.csv", "candump:log",
+  // "rdt:192.168.1.1[:49152]" (ATI RDT over UDP: its own sensor layer, no CAN)
   std::string transport_url;
-  std::string transport_kind;    // slcan, socketcan, sim, candump
+  std::string transport_kind;    // slcan, socketcan, sim, candump, rdt
   std::string transport_target;  // device, interface, file (resolved against the config)
   SlcanParams slcan;
   SocketCanParams socketcan;
   CandumpParams candump;
+  RdtParams rdt;
   SimParams sim;
   Eigen::Vector3d sim_gravity = Eigen::Vector3d(0, 0, -9.81);  // sensor frame, for the sim's payload
   Wrench sim_bias = Wrench::Zero();                              // the sim sensor's own offset

@@ -26,6 +26,7 @@ std::unique_ptr<CanTransport> make_transport(const DriverParams& p) {
   if (p.transport_kind == "slcan") return std::make_unique<SlcanTransport>(p.slcan);
   if (p.transport_kind == "socketcan") return std::make_unique<SocketCanTransport>(p.socketcan);
   if (p.transport_kind == "candump") return std::make_unique<CandumpTransport>(p.candump);
+  if (p.transport_kind == "rdt") return nullptr;
   if (p.transport_kind == "sim") {
     std::vector<WrenchSample> samples = read_demo_csv(p.transport_target);
     // The sim sensor reads what the configured compensation turns back into the CSV's
@@ -50,6 +51,10 @@ FtDriver::FtDriver(const DriverParams& params, lcm::LCM& lcm, std::unique_ptr<Ca
       decoder_(params.base_id),
       compensator_(params.compensator()) {
   if (!lcm_.good()) throw IoError("LCM: cannot initialise (check --lcm-url and the network)");
+  if (!transport_) {
+    if (params_.transport_kind != "rdt") throw InputError("FtDriver: no transport");
+    rdt_ = std::make_unique<RdtStream>(params_.rdt);
+  }
   fixed_motion_.gravity = params_.fixed_gravity;
   raw_buffer_.resize(static_cast<size_t>(cfid::ft_raw_t().getEncodedSize()));
   wrench_buffer_.resize(static_cast<size_t>(cfid::wrench_t().getEncodedSize()));
@@ -63,6 +68,11 @@ FtDriver::~FtDriver() {
   if (command_sub_) lcm_.unsubscribe(command_sub_);
   if (state_sub_) lcm_.unsubscribe(state_sub_);
   if (transport_) transport_->close();
+  if (rdt_) rdt_->close();
+}
+
+std::string FtDriver::transport_description() const {
+  return rdt_ ? rdt_->describe() : transport_->describe();
 }
 
 void FtDriver::log(const std::string& line) { std::fprintf(stderr, "cfid-ft-driver: %s\n", line.c_str()); }
@@ -78,6 +88,15 @@ void FtDriver::note_error(const std::string& what) {
 }
 
 void FtDriver::start() {
+  if (rdt_) {
+    rdt_->open();
+    sensor_description_ = "ATI RDT (Net F/T) at " + params_.rdt.host + " (CpF " +
+                          std::to_string(params_.rdt.counts_per_force) + ", CpT " +
+                          std::to_string(params_.rdt.counts_per_torque) + ")";
+    log("transport " + rdt_->describe() + " streaming; sensor: " + sensor_description_);
+    if (params_.tare_at_start) compensator_.start_tare(params_.tare_samples);
+    return;
+  }
   transport_->open();
   log("transport " + transport_->describe() + " open");
   AtiCalibration calibration = params_.calibration;
@@ -181,10 +200,11 @@ void FtDriver::publish_status() {
     rate_window_start_us_ = now;
   }
   const SensorCounters& s = decoder_.counters();
-  const TransportCounters& t = transport_->counters();
+  static const TransportCounters kNone;
+  const TransportCounters& t = transport_ ? transport_->counters() : kNone;
   cfid::ft_status_t st;
   st.utime = wall_utime();
-  st.transport = transport_->describe();
+  st.transport = transport_description();
   st.sensor = sensor_description_;
   st.sample_rate_hz = sample_rate_hz_;
   st.samples = published_since_reset_;
@@ -197,10 +217,10 @@ void FtDriver::publish_status() {
   st.last_status_word = s.last_status;
   for (int i = 0; i < 6; ++i) st.bias[i] = compensator_.bias()[i];
   st.biased = compensator_.biased();
-  st.connected = transport_->connected();
+  st.connected = rdt_ ? rdt_->connected() : transport_->connected();
   st.reconnects = t.reconnects;
   std::string err = last_error_;
-  if (err.empty()) err = transport_->last_error();
+  if (err.empty()) err = rdt_ ? rdt_->last_error : transport_->last_error();
   st.last_error = err;
   st.stale_samples = s.stale;
   st.incomplete_samples = s.incomplete;
@@ -210,12 +230,19 @@ void FtDriver::publish_status() {
   st.transport_errors = t.errors;
   st.bus_off = t.bus_off;
   st.restarts = t.restarts;
+  if (rdt_) {
+    st.frames_received = rdt_->datagrams;
+    st.frames_malformed = rdt_->malformed;
+    st.sequence_gaps = rdt_->sequence_gaps;
+    st.transport_errors = rdt_->errors;
+  }
   lcm_.publish(params_.channels.status, &st);
 }
 
 void FtDriver::reset_counters() {
   decoder_.reset_counters();
-  transport_->reset_counters();
+  if (transport_) transport_->reset_counters();
+  if (rdt_) rdt_->datagrams = rdt_->malformed = rdt_->sequence_gaps = rdt_->errors = 0;
   published_since_reset_ = 0;
   saturation_count_ = 0;
   sensor_errors_ = 0;
@@ -268,6 +295,44 @@ void FtDriver::on_robot_state(const lcm::ReceiveBuffer*, const std::string&, con
 
 DriverOutcome FtDriver::run(const std::atomic<bool>& stop, double max_seconds, int64_t max_samples) {
   DriverOutcome out;
+  if (rdt_) {  // the sensor streams: no polls
+    const int64_t status_period_us = static_cast<int64_t>(std::llround(1e6 / params_.status_rate_hz));
+    const int64_t t0 = monotonic_us();
+    int64_t next_status = t0, last_sample = t0;
+    const int lcm_fd = lcm_.getFileno();
+    RawSample samples[32];
+    publish_status();
+    while (!stop.load(std::memory_order_relaxed)) {
+      const int64_t now = monotonic_us();
+      if (max_seconds > 0 && now - t0 >= static_cast<int64_t>(max_seconds * 1e6)) {
+        out.end_reason = "duration reached";
+        break;
+      }
+      if (max_samples > 0 && seq_ >= max_samples) {
+        out.end_reason = "sample count reached";
+        break;
+      }
+      if (now >= next_status) {
+        publish_status();
+        next_status = std::max(next_status + status_period_us, now);
+      }
+      if (now - last_sample > 1000000) {  // the sensor stopped (or never started): ask again
+        rdt_->restart_stream();
+        last_sample = now;
+      }
+      const int n = rdt_->receive(samples, 32, std::max<int64_t>(0, std::min<int64_t>(next_status - now, 100000)), lcm_fd);
+      for (int i = 0; i < n; ++i) handle_sample(samples[i]);
+      if (n > 0) last_sample = monotonic_us();
+      if (wait_readable(lcm_fd, -1, 0) & 1) {
+        for (int guard = 0; guard < 64 && lcm_.handleTimeout(0) > 0; ++guard) {
+        }
+      }
+    }
+    if (out.end_reason.empty()) out.end_reason = "stopped";
+    publish_status();
+    out.samples = seq_;
+    return out;
+  }
   const int64_t period_us = static_cast<int64_t>(std::llround(1e6 / params_.poll_rate_hz));
   const int64_t status_period_us = static_cast<int64_t>(std::llround(1e6 / params_.status_rate_hz));
   const int64_t t0 = monotonic_us();
@@ -294,9 +359,7 @@ DriverOutcome FtDriver::run(const std::atomic<bool>& stop, double max_seconds, i
     }
     if (transport_->counters().reconnects != last_reconnects_) {
       last_reconnects_ = transport_->counters().reconnects;
-      RawSample discard[1];
-      decoder_.on_poll(0, discard);  // the poll in flight died with the device
-      decoder_.on_poll(0, discard);
+      decoder_.abandon_poll();  // the poll in flight died with the device
     }
     if (params_.poll && now >= next_poll) {
       if (transport_->connected()) {

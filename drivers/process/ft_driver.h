@@ -15,13 +15,15 @@
 #include "drivers/compensation/compensator.h"
 #include "drivers/process/driver_params.h"
 #include "drivers/sensor/ati_netcan.h"
+#include "drivers/sensor/ati_rdt.h"
 #include "drivers/transport/transport.h"
 
 namespace cfid { class ft_command_t; class robot_state_t; }
 
 namespace cfid::drivers {
 
-// Builds the transport a configuration names (the sim loads its CSV here).
+// Builds the transport a configuration names (the sim loads its CSV here); nullptr for
+// rdt:, which is no CAN transport (FtDriver opens its UDP stream itself).
 std::unique_ptr<CanTransport> make_transport(const DriverParams& params);
 
 struct DriverOutcome {
@@ -40,6 +42,7 @@ class FtDriver {
   // Runs until `stop` is set, the transport finishes (recording or sim at its end),
   // `max_seconds` pass (> 0) or `max_samples` are published (> 0).
   DriverOutcome run(const std::atomic<bool>& stop, double max_seconds = 0, int64_t max_samples = 0);
+  std::string transport_description() const;
 
   // One loop iteration's pieces, public for tests and benchmarks.
   void handle_sample(const RawSample& raw);
@@ -58,7 +61,8 @@ class FtDriver {
 
   DriverParams params_;
   lcm::LCM& lcm_;
-  std::unique_ptr<CanTransport> transport_;
+  std::unique_ptr<CanTransport> transport_;  // null for rdt:
+  std::unique_ptr<RdtStream> rdt_;
   AtiNetCanDecoder decoder_;
   Compensator compensator_;
   std::string sensor_description_;

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
                           "Reads a force/torque sensor and publishes FT_RAW, FT_WRENCH and FT_STATUS on LCM.");
     args.option("config", "driver configuration (YAML), e.g. config/ft_driver.yaml");
     args.option("lcm-url", "LCM URL (default: the config's lcm.url, $LCM_DEFAULT_URL, udpm://239.255.76.67:7667?ttl=0)");
-    args.option("transport", "override transport.url (slcan:DEV, socketcan:IFACE, sim:CSV, candump:LOG)");
+    args.option("transport", "override transport.url (slcan:DEV, socketcan:IFACE, sim:CSV, candump:LOG, rdt:HOST[:PORT])");
     args.flag("realtime", "SCHED_FIFO, mlockall and CPU pinning (realtime: section of the config)");
     args.option("rt-priority", "SCHED_FIFO priority with --realtime (overrides the config)");
     args.option("rt-cpu", "CPU to pin to with --realtime (overrides the config)");
@@ -43,7 +43,16 @@ int main(int argc, char** argv) {
     if (args.has("transport")) {
       drivers::set_transport_url(params, args.get("transport"), "--transport", ".");
     }
-    if (params.transport_kind == "candump" && params.poll) params.poll = false;
+    if (params.transport_kind == "candump") {
+      params.poll = false;
+      if (params.calibration_from_sensor) {
+        throw InputError("--transport candump: a recording cannot answer calibration reads: give "
+                         "sensor.calibration (matrix and counts) in the config");
+      }
+    }
+    if (params.transport_kind == "sim" && !params.poll) {
+      throw InputError("--transport sim: the simulated sensor answers polls only: sensor.poll must be true");
+    }
     const double duration = args.get_double("duration");
     if (!(duration >= 0)) throw InputError("--duration must be >= 0");
     params.realtime.enabled = args.has("realtime");
@@ -52,7 +61,8 @@ int main(int argc, char** argv) {
     // Build the transport now so that a bad sim CSV is reported as bad input.
     std::unique_ptr<drivers::CanTransport> transport = drivers::make_transport(params);
     if (args.has("check")) {
-      std::printf("%s: configuration ok (transport %s)\n", args.get("config").c_str(), transport->describe().c_str());
+      std::printf("%s: configuration ok (transport %s)\n", args.get("config").c_str(),
+                  transport ? transport->describe().c_str() : params.transport_url.c_str());
       return kExitOk;
     }
 

@@ -94,6 +94,12 @@ class AtiNetCanDecoder {
   // sample. Returns 0 or 1 samples in out[0].
   int on_poll(int64_t host_utime, RawSample out[1]);
 
+  // Forgets the poll in flight without counting it (the transport was reconnected).
+  void abandon_poll() {
+    have_first_ = false;
+    answered_ = true;
+  }
+
   const SensorCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = SensorCounters{}; }
   int base_id() const { return base_id_; }

@@ -158,9 +158,12 @@ void tidy_steps(std::vector<PlanStep>& steps, const model::Model& model, double 
       const bool has_prev = i > 0, has_next = i + 1 < static_cast<int>(steps.size());
       bool ok = true;
       if (has_prev && has_next) {
+        // Without step i, a -> b must be the same CF, an edge, or keep no-contact time
+        // between them (a gap on either side of step i).
         const PlanStep& a = steps[i - 1];
         const PlanStep& b = steps[i + 1];
-        ok = (a.cf == b.cf) || valid_transition(model, a, b, dt);
+        const bool gap = !contiguous(a, steps[i]) || !contiguous(steps[i], b);
+        ok = a.cf == b.cf || model.are_neighbours(a.cf, b.cf) || gap;
       }
       if (ok && (best < 0 || duration(steps[i], dt) < duration(steps[best], dt))) best = i;
     }
@@ -249,14 +252,17 @@ std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model&
     for (int j = 0; j < n_cf; ++j) c.weight[j] += p[j];
   }
   if (clusters.empty()) return {};
-  // Similarity reduction: a candidate similar to the cluster's strongest CF m loses
-  // gamma(c, m) of its weight (the ambiguity is resolved towards m).
+  // Similarity: the cluster's arg-max m leads a candidate c by W(m) - W(c), but a wrench in
+  // the overlap of similar cones says little about which of the two it is; the lead is reduced
+  // by the percentage gamma(c, m): W'(c) = W(c) + gamma(c, m) (W(m) - W(c)).
   const bool have_gamma = model.gamma.rows() == n_cf && model.gamma.cols() == n_cf;
   for (auto& c : clusters) {
     const int m = static_cast<int>(std::max_element(c.weight.begin(), c.weight.end()) - c.weight.begin());
     if (!have_gamma) continue;
-    for (int j = 0; j < n_cf; ++j)
-      if (j != m) c.weight[j] *= std::max(0.0, 1.0 - model.gamma(j, m));
+    for (int j = 0; j < n_cf; ++j) {
+      const double g = std::min(1.0, std::max(0.0, model.gamma(j, m)));
+      if (j != m && c.weight[j] > 0) c.weight[j] += g * (c.weight[m] - c.weight[j]);
+    }
   }
   // Layered digraph, shortest path by dynamic programming. Node cost: -duration * log(mean
   // weight); edge cost: transition_penalty for a change; edges only to the same CF, a graph

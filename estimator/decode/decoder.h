@@ -5,7 +5,7 @@
 //   paper      clusters where the belief's arg-max changes; per cluster each CF's summed
 //              belief; candidates without a graph transition from the previous choice are
 //              dropped (edges of the digraph below); weights reduced by similarity
-//              (model.gamma: a CF loses gamma(c, m) of its weight to the cluster's arg-max m);
+//              (model.gamma: the arg-max m's lead over a candidate c shrinks by gamma(c, m));
 //              a layered weighted digraph clusters x candidates solved for the shortest path
 //              (cost: -duration * log(mean weight) per node, transition_penalty per change).
 //   viterbi    the most likely path over {no contact} + CFs with emission log max(p, floor),
@@ -18,7 +18,9 @@
 //
 // Every decoder yields steps for contact periods only, consecutive steps never the same CF,
 // each transition a graph edge or through no contact (a gap of no-contact samples), and
-// steps shorter than min_step_s merged into their neighbours or dropped (tidy_steps).
+// steps shorter than min_step_s merged into their neighbours or dropped (tidy_steps; the
+// trellis decoders cannot make short steps, the paper decoder keeps one only where dropping it
+// would leave an invalid transition).
 #pragma once
 
 #include <Eigen/Core>

@@ -207,9 +207,19 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   StepStatus status;
   status.step = ++counters_.steps;
   if (!StateSpace::valid(z)) {
+    // Skipped: the belief stays what the last step reported.
     status.invalid_input = true;
     ++counters_.invalid;
-    marginals(status);
+    status.in_contact = ws_.p_none < 1;
+    status.most_likely = -1;
+    status.p_most_likely = ws_.p_none;
+    for (int c = 0; c < space_.n_cf(); ++c) {
+      if (ws_.cf_belief[c] > status.p_most_likely) {
+        status.p_most_likely = ws_.cf_belief[c];
+        status.most_likely = c;
+      }
+    }
+    status.ess = last_ess_;
     return status;
   }
   if (!space_.in_contact(z)) {
@@ -258,6 +268,7 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     }
   }
   marginals(status);
+  last_ess_ = status.ess;
   if (status.ess < space_.params().resample_threshold * n_) {
     resample();
     status.resampled = true;

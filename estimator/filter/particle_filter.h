@@ -111,6 +111,7 @@ class ParticleFilter {
   MemoryReport memory_;
   Rng rng_;
   FilterCounters counters_;
+  double last_ess_ = 0;
 };
 
 }  // namespace cfid::filter

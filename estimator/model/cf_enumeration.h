@@ -8,10 +8,14 @@
 // equations on R alone ((R u) . w = 0, R n_B = -n_A). A set of contacts is thus realised by
 // projecting a sampled rotation onto its rotation constraints (Gauss-Newton on SO(3)) and
 // then solving for the translation nearest to sampled target points on the touched elements.
-// Each sampled pose is classified (geometry.h) and kept when it lies within the limits and
-// does not penetrate. The search first realises every single principal contact near the pose
-// limits, then (a breadth-first search over CFs) tries to add each contact seen so far to
-// each CF found, starting from that CF's poses. Deterministic for a given task and params.
+// Each sampled pose is classified (geometry.h) and kept when it lies within the limits, does
+// not penetrate, and classifies into exactly the contacts it was built for (so a CF that
+// exists only inside the tolerance band is not kept). The search first realises every single
+// principal contact near the pose limits, then (a breadth-first search over CFs) tries to add
+// each contact seen so far to each CF found and to drop each of its contacts, starting from
+// that CF's poses; CFs touched by chance on the way ("leads") are built on purpose from where
+// they were touched. Sampling-based: a CF whose region is tiny against the limits can be
+// missed. Deterministic for a given task and params.
 #pragma once
 
 #include <cstdint>

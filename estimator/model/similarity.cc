@@ -234,27 +234,16 @@ double wrench_length_scale(const std::vector<ContactFormation>& cfs) {
 
 namespace {
 
-// The boundary rays of a set of unit force directions (their conic hull's extreme rays, at most
-// `max_rays`, dropping the vertex whose removal loses the least area first) plus their mean
-// direction, which stands in for the spherical bulge between them.
+// dim 3: the boundary rays of a set of unit force directions (their conic hull's extreme rays,
+// at most `max_rays`, dropping the vertex whose removal loses the least area first) plus their
+// mean direction, which stands in for the spherical bulge between them. dim 2: all of them.
 std::vector<Eigen::Vector3d> reduced_rays(const std::vector<Eigen::Vector3d>& dirs, int dim,
                                           int max_rays) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& d : dirs) mean += d;
   if (mean.norm() < 1e-9) return dirs;  // spread over a half-space: keep all
   mean.normalize();
-  if (dim == 2) {
-    std::vector<double> angles;
-    for (const auto& d : dirs) angles.push_back(std::atan2(d.y(), d.x()));
-    double start = 0, length = 0;
-    covering_arc(angles, start, length);
-    std::vector<Eigen::Vector3d> out = {Eigen::Vector3d(std::cos(start), std::sin(start), 0)};
-    if (length > 1e-12) {
-      out.emplace_back(std::cos(start + length), std::sin(start + length), 0);
-      out.emplace_back(std::cos(start + length / 2), std::sin(start + length / 2), 0);
-    }
-    return out;
-  }
+  if (dim == 2) return dirs;  // 3-D hulls stay small: every edge, as the paper
   const Eigen::Vector3d a =
       std::fabs(mean.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d t1 = (a - a.dot(mean) * mean).normalized();
@@ -521,9 +510,19 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
     return samples[i];
   };
   auto share_inside = [&](const Eigen::MatrixXd& pts, const ConvexHull& h) {
-    int inside = 0;
-    for (int k = 0; k < pts.cols(); ++k)
-      if (hull_contains(h, pts.col(k), 1e-12)) ++inside;
+    // Blocked: (facets x d) * (d x chunk) products, then the worst facet per sample.
+    const double slack = 1e-12 * std::max(1.0, h.offsets.cwiseAbs().maxCoeff());
+    const Eigen::Index chunk = 1024;
+    long long inside = 0;
+    Eigen::MatrixXd m;
+    for (Eigen::Index start = 0; start < pts.cols(); start += chunk) {
+      const Eigen::Index c = std::min(chunk, pts.cols() - start);
+      m.noalias() = h.normals * pts.middleCols(start, c);
+      m.colwise() -= h.offsets;
+      const Eigen::RowVectorXd worst = m.colwise().maxCoeff();
+      for (Eigen::Index k = 0; k < c; ++k)
+        if (worst(k) <= slack) ++inside;
+    }
     return static_cast<double>(inside) / static_cast<double>(pts.cols());
   };
   for (const auto& [i, j] : pairs) {

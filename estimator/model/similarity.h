@@ -40,7 +40,7 @@
 // its pairs fall back to gamma_f and the report counts them.
 //
 // Cost: 6-D hulls of thousands of points can explode in facets; hull_cone_sides (default 6) and
-// merging keep a 3D model of 20-40 CFs to seconds (see benchmarks/bench_similarity.cc).
+// merging keep a 3D model of 30 CFs to ~15-20 s on one core (benchmarks/bench_similarity.cc).
 #pragma once
 
 #include <Eigen/Core>
@@ -67,10 +67,10 @@ struct SimilarityParams {
   // 6-D hypervolume intersections: exact halfspace intersections (qhull) have tens of thousands
   // of vertices even for hulls of ~50 points, so by default vol(H_j ∩ H_i) / vol(H_j) is
   // measured as the share of `intersection_samples` uniform samples of H_j (drawn from its
-  // triangulation, fixed seeds) that lie in H_i: standard error <= 0.5 / sqrt(samples), 0.35 %
+  // triangulation, fixed seeds) that lie in H_i: standard error <= 0.5 / sqrt(samples), 0.56 %
   // at the default; containment is detected exactly first. dim 2 tasks (3-D wrenches) are
   // always exact.
-  int intersection_samples = 20000;  // >= 1000
+  int intersection_samples = 8000;   // >= 1000
   bool exact_6d_intersections = false;
   WrenchSpaceParams wrench_space;   // for the resulting cones when paper_resulting_cones is set
   // Throws cfid::InputError naming the field.

@@ -3,6 +3,8 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 #include <fstream>
 
@@ -26,22 +28,30 @@ double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::V
 }
 
 // Indices of the convex hull's corners (Andrew's monotone chain, collinear points dropped).
+// Exact: on integer coordinates in nanometres (points on one straight edge differ by
+// rounding in their last bits, and a tolerance there breaks the chain's sort order).
 std::vector<int> hull_corners(const std::vector<Eigen::Vector2d>& pts) {
   const int n = static_cast<int>(pts.size());
+  std::vector<std::array<int64_t, 2>> ip(n);
+  for (int i = 0; i < n; ++i)
+    ip[i] = {static_cast<int64_t>(std::llround(pts[i].x() * 1e9)), static_cast<int64_t>(std::llround(pts[i].y() * 1e9))};
   std::vector<int> idx(n);
   for (int i = 0; i < n; ++i) idx[i] = i;
-  std::sort(idx.begin(), idx.end(), [&](int a, int b) {
-    return pts[a].x() < pts[b].x() || (pts[a].x() == pts[b].x() && pts[a].y() < pts[b].y());
-  });
-  if (n < 3) return idx;
-  std::vector<int> h(2 * n);
+  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return ip[a] < ip[b]; });
+  idx.erase(std::unique(idx.begin(), idx.end(), [&](int a, int b) { return ip[a] == ip[b]; }), idx.end());
+  const int m = static_cast<int>(idx.size());
+  if (m < 3) return idx;
+  const auto turn = [&](int o, int a, int b) {
+    return (ip[a][0] - ip[o][0]) * (ip[b][1] - ip[o][1]) - (ip[a][1] - ip[o][1]) * (ip[b][0] - ip[o][0]);
+  };
+  std::vector<int> h(2 * m);
   int k = 0;
-  for (int i = 0; i < n; ++i) {
-    while (k >= 2 && cross2(pts[h[k - 2]], pts[h[k - 1]], pts[idx[i]]) <= 1e-15) --k;
+  for (int i = 0; i < m; ++i) {
+    while (k >= 2 && turn(h[k - 2], h[k - 1], idx[i]) <= 0) --k;
     h[k++] = idx[i];
   }
-  for (int i = n - 2, t = k + 1; i >= 0; --i) {
-    while (k >= t && cross2(pts[h[k - 2]], pts[h[k - 1]], pts[idx[i]]) <= 1e-15) --k;
+  for (int i = m - 2, t = k + 1; i >= 0; --i) {
+    while (k >= t && turn(h[k - 2], h[k - 1], idx[i]) <= 0) --k;
     h[k++] = idx[i];
   }
   h.resize(std::max(k - 1, 1));

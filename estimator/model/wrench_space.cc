@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -159,6 +160,40 @@ double largest_inscribed_cone(const std::vector<Eigen::Vector3d>& facet_normals,
     if (!improved || step.norm() < 1e-12) break;
   }
   return best;
+}
+
+// At most `sides` rays whose conic hull CONTAINS the conic hull of `dirs` (all within 90 degrees
+// of their mean): the gnomonic hull of dirs circumscribed by the polygon of the supporting lines
+// in `sides` evenly spaced directions. Falls back to dirs when the polygon is not bounded.
+std::vector<Eigen::Vector3d> outer_rays(const std::vector<Eigen::Vector3d>& dirs, int sides) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& d : dirs) mean += d;
+  if (mean.norm() < 1e-9 || sides < 3) return dirs;
+  const Gnomonic g(mean);
+  std::vector<Eigen::Vector2d> p;
+  for (const auto& d : dirs) {
+    Eigen::Vector2d xy;
+    if (!g.project(d, xy)) return dirs;
+    p.push_back(xy);
+  }
+  std::vector<Eigen::Vector2d> u(static_cast<size_t>(sides));
+  std::vector<double> h(static_cast<size_t>(sides), -std::numeric_limits<double>::infinity());
+  for (int k = 0; k < sides; ++k) {
+    const double t = 2 * kPi * k / sides;
+    u[k] = Eigen::Vector2d(std::cos(t), std::sin(t));
+    for (const auto& q : p) h[k] = std::max(h[k], q.dot(u[k]));
+  }
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < sides; ++k) {
+    const int l = (k + 1) % sides;
+    Eigen::Matrix2d A;
+    A.row(0) = u[k].transpose();
+    A.row(1) = u[l].transpose();
+    const Eigen::Vector2d v = A.inverse() * Eigen::Vector2d(h[k], h[l]);
+    if (!v.allFinite() || v.norm() > 1e6) return dirs;
+    out.push_back(g.lift(v));
+  }
+  return out;
 }
 
 int group_count(const ContactFormation& cf) {
@@ -400,29 +435,56 @@ ResultingCone resulting_cone(const ContactFormation& cf, const Task& task,
   const int wd = wrench_dim(task);
   const bool outer = task.dim == 3 && params.facet_cone_sides > 0 && task.friction > 0;
 
-  // The cone: conic hull of every pose's generators, reduced to its extreme rays.
-  std::vector<Eigen::MatrixXd> fine, coarse;
-  Eigen::Index fine_cols = 0, coarse_cols = 0;
-  for (const auto& pose : cf.poses) {
-    fine.push_back(contact_generators(pose.contacts, task, false, task.cone_sides));
-    fine_cols += fine.back().cols();
+  // The cone: conic hull of every pose's generators. At a fixed contact point the wrench map
+  // f -> (f, p x f) is linear, so per distinct point the extreme rays of its force directions
+  // (a cheap 3-D hull) give exactly the extreme wrenches; a 6-D hull of all generators would
+  // cost seconds to minutes and is never needed.
+  std::map<std::vector<long long>, std::pair<Eigen::Vector3d, std::vector<Eigen::Vector3d>>> by_point;
+  for (const auto& pose : cf.poses)
+    for (const auto& c : pose.contacts) {
+      Eigen::Vector3d p = c.point;
+      if (task.dim == 2) p.z() = 0;
+      if (!p.allFinite()) throw InputError("CF '" + cf.name + "': contact point not finite");
+      const std::vector<long long> key = {std::llround(p.x() * 1e9), std::llround(p.y() * 1e9),
+                                          std::llround(p.z() * 1e9)};
+      auto& g = by_point[key];
+      g.first = p;
+      g.second.push_back(unit_normal(c.normal, task.dim));
+    }
+  std::vector<Eigen::VectorXd> fine_cols, outer_cols;
+  for (const auto& [key, group] : by_point) {
+    const Eigen::Vector3d& p = group.first;
+    std::vector<Eigen::Vector3d> edges;
+    for (const auto& n : group.second)
+      for (const auto& e : friction_cone_edges(n, task.friction, task.cone_sides, task.dim))
+        edges.push_back(e);
+    Eigen::MatrixXd dirs(3, static_cast<Eigen::Index>(edges.size()));
+    for (size_t j = 0; j < edges.size(); ++j) dirs.col(j) = edges[j];
+    const Eigen::MatrixXd rays = task.dim == 2 ? extreme_generators(dirs.topRows(2))
+                                               : extreme_generators(dirs);
+    for (int j = 0; j < rays.cols(); ++j) {
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      e.head(rays.rows()) = rays.col(j);
+      fine_cols.push_back(contact_wrench(p, e.normalized(), task.dim));
+    }
     if (outer) {
-      coarse.push_back(contact_generators(pose.contacts, task, true, params.facet_cone_sides));
-      coarse_cols += coarse.back().cols();
+      std::vector<Eigen::Vector3d> coarse;
+      for (const auto& n : group.second)
+        for (const auto& e : circumscribed_friction_edges(n, task.friction,
+                                                          params.facet_cone_sides, 3))
+          coarse.push_back(e);
+      for (const auto& e : outer_rays(coarse, params.facet_cone_sides))
+        outer_cols.push_back(contact_wrench(p, e, 3));
     }
   }
-  auto stack = [&](const std::vector<Eigen::MatrixXd>& parts, Eigen::Index cols) {
-    Eigen::MatrixXd all(wd, cols);
-    Eigen::Index at = 0;
-    for (const auto& p : parts) {
-      all.middleCols(at, p.cols()) = p;
-      at += p.cols();
-    }
-    return unique_directions(all);
+  auto to_matrix = [&](const std::vector<Eigen::VectorXd>& cols) {
+    Eigen::MatrixXd m(wd, static_cast<Eigen::Index>(cols.size()));
+    for (size_t j = 0; j < cols.size(); ++j) m.col(j) = cols[j];
+    return m;
   };
-  out.cone.generators = extreme_generators(stack(fine, fine_cols));
+  out.cone.generators = unique_directions(to_matrix(fine_cols));
   if (outer) {
-    compute_facets_from(out.cone, extreme_generators(stack(coarse, coarse_cols)));
+    compute_facets_from(out.cone, unique_directions(to_matrix(outer_cols)));
   } else {
     compute_facets(out.cone);
   }

@@ -230,7 +230,6 @@ void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   in.w << msg.force[0], msg.force[1], msg.force[2], msg.torque[0], msg.torque[1], msg.torque[2];
   in.status = msg.status;
   in.received_ns = mono_ns();
-  if (getenv("CFID_DEBUG_SEQ") && in.seq == atoi(getenv("CFID_DEBUG_SEQ"))) fprintf(stderr, "recv seq %lld msg %g w %g\n", (long long)in.seq, msg.force[0], in.w[0]);
   received_.fetch_add(1, std::memory_order_relaxed);
   input_.push(in);  // a full ring counts an overflow and drops the wrench
   input_bell_.ring();
@@ -334,6 +333,10 @@ void Estimator::publish_path(bool wait_for_room) {
     out.is_final = s.is_final;
   }
   path_msg_.n_steps = n - first;
+  path_sent_steps_ = n;
+  path_sent_cf_ = n > 0 ? path_->step(n - 1).cf : -1;
+  path_sent_final_ = n > 0 && path_->step(n - 1).is_final;
+  path_dirty_ = false;
   path_msg_.utime = wall_utime();
   path_msg_.t_now = last_input_.utime * 1e-6;
   path_msg_.t_last_contact = path_->t_last_contact();
@@ -396,7 +399,6 @@ void Estimator::handle(const InputWrench& in) {
   }
   last_input_ = in;
   const filter::StepStatus st = filter_.step(in.w);
-  if (getenv("CFID_DEBUG_SEQ") && in.seq == atoi(getenv("CFID_DEBUG_SEQ"))) fprintf(stderr, "seq %lld w %g %g %g in_contact %d ml %d\n", (long long)in.seq, in.w[0], in.w[1], in.w[5], (int)st.in_contact, st.most_likely);
   const int64_t t1 = mono_ns();
   ++steps_;
   const float step_us = static_cast<float>((t1 - t0) * 1e-3);
@@ -413,8 +415,16 @@ void Estimator::handle(const InputWrench& in) {
   publish_belief(false);
   have_belief_ = true;
 
-  if (path_ && path_->push(in.utime * 1e-6, belief, filter_.p_none(), st.in_contact, in.w))
-    publish_path(false);
+  if (path_ && path_->push(in.utime * 1e-6, belief, filter_.p_none(), st.in_contact, in.w)) {
+    // A new step, another CF or a step becoming final goes out now; an open step that only
+    // grows is refreshed with the status (the decoder reports every decided sample).
+    const int n = path_->n_steps();
+    const PathStep last = n > 0 ? path_->step(n - 1) : PathStep();
+    if (n != path_sent_steps_ || last.cf != path_sent_cf_ || last.is_final != path_sent_final_)
+      publish_path(false);
+    else
+      path_dirty_ = true;
+  }
   if ((mono_ns() - t0) * 1e-3 > deadline_us_) ++deadline_misses_;
 }
 
@@ -437,6 +447,7 @@ void Estimator::housekeeping(int64_t now) {
     next_stale_belief_ns_ = now + status_period_ns_;
   }
   if (now >= next_status_ns_) {
+    if (path_dirty_) publish_path(false);
     publish_status();
     next_status_ns_ = std::max(next_status_ns_ + status_period_ns_, now - status_period_ns_ / 2);
   }

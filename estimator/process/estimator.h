@@ -10,7 +10,9 @@
 //   steps the filter, and encodes messages into fixed slots that the publisher thread sends.
 //   When idle it sleeps on a futex doorbell (with a timeout for its timers).
 // - CF_BELIEF per wrench (with the wrench's utime and seq); CF_PATH when the decoder's path
-//   changes; CF_MODEL at start and at model_rate_hz; CF_STATUS at status_rate_hz.
+//   changes (a step added, its CF changed, a step final: at once; an open step that only grew
+//   longer: with the next CF_STATUS); CF_MODEL at start and at model_rate_hz; CF_STATUS at
+//   status_rate_hz.
 // - Stale input (no wrench for stale_timeout_s): CF_STATUS says so and the last belief is
 //   republished with `stale` set at status_rate_hz; the next wrench resumes.
 // - Wrenches with NaN or infinite values (and, with skip_flagged, SATURATED / SENSOR_ERROR /
@@ -169,6 +171,9 @@ class Estimator {
   uint64_t received_at_last_status_ = 0;
   int64_t last_status_ns_ = 0;
   uint64_t last_decode_errors_seen_ = 0;
+  // What the last CF_PATH carried (to publish on structural changes only).
+  int path_sent_steps_ = 0, path_sent_cf_ = -1;
+  bool path_sent_final_ = false, path_dirty_ = false;
   std::vector<float> step_times_;  // this status period's step times (us), sized once
   size_t step_time_count_ = 0;
   char error_text_[256] = {0};

@@ -8,8 +8,10 @@
 
 #include "common/errors.h"
 #include "common/yaml_params.h"
+#include "estimator/decode/decoder.h"
 #include "estimator/filter/filter_params.h"
 #include "estimator/model/model_file.h"
+#include "estimator/process/decoder_path.h"
 #include "estimator/process/estimator.h"
 #include "estimator/process/process_params.h"
 #include "tools/args.h"
@@ -56,11 +58,23 @@ int run(int argc, char** argv) {
   const std::string config = parser.get("config");
   const YAML::Node doc = yaml::load_file(config);
   process::check_config_sections(doc, config);
-  const filter::FilterParams filter_params = filter::parse_filter_params(doc, config);
+  // A missing section means its defaults (the parsers take a document without the section
+  // key as the section itself). Each parser gets its own load of the file: assigning one
+  // YAML::Node handle to another rewrites the shared node, so a parser could clobber the
+  // document (and YAML::Clone drops the line numbers that messages need).
+  const YAML::Node empty;
+  auto fresh = [&] { return yaml::load_file(config); };
+  const filter::FilterParams filter_params = filter::parse_filter_params(
+      doc && doc.IsMap() && doc["filter"] ? fresh() : empty, config);
   filter::validate(filter_params, config + ": filter");
-  const process::ProcessParams params = process::parse_process_params(doc, config);
+  const decode::DecoderParams decoder_params =
+      decode::parse_decoder_params(doc && doc.IsMap() && doc["decoder"] ? fresh() : empty, config);
+  decode::validate(decoder_params, config + ": decoder");
+  const process::ProcessParams params = process::parse_process_params(fresh(), config);
   const model::Model model = model::load_model(parser.get("model"));
-  std::unique_ptr<process::PathSource> path;  // the online decoder (CF_PATH)
+  // CF_PATH: the online fixed-lag smoother (decoder.lag_s after a step ends, it is final).
+  std::unique_ptr<process::PathSource> path =
+      std::make_unique<process::FixedLagPath>(model, decoder_params);
 
   const process::MemoryPlan plan =
       process::plan_memory(model, filter_params, params, path ? path->bytes() : 0);

@@ -22,3 +22,6 @@ cfid_script_test(test_drivers_process
   COMMAND ${CFID_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/process_test.py
   TIMEOUT 120)
 cfid_test(test_drivers_ft_calibrate SOURCES test_ft_calibrate.cc LIBS cfid_drivers)
+cfid_script_test(test_drivers_rdt_peer
+  COMMAND ${CFID_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/rdt_peer_test.py
+  TIMEOUT 60)

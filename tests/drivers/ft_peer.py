@@ -235,8 +235,8 @@ class Listener:
                 self.statuses.append({"samples": int(f[1]), "frames_received": int(f[2]), "malformed": int(f[3]),
                                       "wrong_dlc": int(f[4]), "unknown_opcodes": int(f[5]), "stray_ids": int(f[6]),
                                       "incomplete": int(f[7]), "stale": int(f[8]), "transport_errors": int(f[9]),
-                                      "reconnects": int(f[10]), "connected": f[11] == "1", "biased": f[12] == "1",
-                                      "sensor": " ".join(f[13:]), "last_error": err.strip()})
+                                      "reconnects": int(f[10]), "sequence_gaps": int(f[11]), "connected": f[12] == "1",
+                                      "biased": f[13] == "1", "sensor": " ".join(f[14:]), "last_error": err.strip()})
 
     def close(self):
         self.proc.terminate()

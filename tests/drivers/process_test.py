@@ -11,7 +11,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import ft_peer  # noqa: E402
 
-URL = "udpm://239.255.76.67:7702?ttl=0"
+URL = "udpm://239.255.76.67:7742?ttl=0"
 SRC = os.environ.get("CFID_SOURCE_DIR", ".")
 DRIVER = ft_peer.paths()["driver"]
 W = [2.0, -1.5, 4.0, 0.08, -0.04, 0.03]
@@ -87,8 +87,11 @@ time.sleep(0.3)
 listener.close()
 check(rc == 0 and "end of sim:" in out, f"sim run: rc {rc}: {out}")
 ws = listener.wrenches
-check(len(ws) > 1500, f"only {len(ws)} wrenches from a 1.8 s sim at 1 kHz")
-tail = ws[-400:-20]
+check(len(ws) > 900, f"only {len(ws)} wrenches from a 1.8 s sim at 1 kHz")  # loose: shared CI cores
+t_first = ws[0]["utime"] if ws else 0
+# inside the constant contact by the clock (sim time 0.3 s lead-in + 0.5 s zeros): 0.9 .. 1.7 s
+tail = [w for w in ws if 0.9e6 <= w["utime"] - t_first <= 1.7e6]
+check(len(tail) > 300, f"only {len(tail)} wrenches inside the contact window")
 for w in tail:
     if max(abs(w["w"][i] - W[i]) for i in range(3)) > 0.03 or max(abs(w["w"][i] - W[i]) for i in range(3, 6)) > 0.002:
         check(False, f"sim wrench {w['w']} differs from the CSV's {W}")

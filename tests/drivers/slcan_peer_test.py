@@ -15,7 +15,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import ft_peer  # noqa: E402
 
-URL = "udpm://239.255.76.67:7701?ttl=0"
+URL = "udpm://239.255.76.67:7741?ttl=0"
 BASE_ID = 2
 BIAS = [0.25, -0.5, 1.0, 0.01, -0.02, 0.005]
 FRAME_T = [0.0, 0.0, 0.05]

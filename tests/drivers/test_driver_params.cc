@@ -90,6 +90,8 @@ TEST_CASE("configuration errors name the key and the place") {
       {m + "extra: 1\n", "cfg.yaml:2:1: unknown key 'extra'"},
       {"transport: [1, 2\n", "YAML syntax error"},
       {"", "empty configuration"},
+      {"transport: {url: 'rdt:10.0.0.5:99999'}\n", "port '99999' must be 1..65535"},
+      {"transport: {url: 'rdt:10.0.0.5', rdt: {counts_per_force: 0}}\n", "key 'transport.rdt.counts_per_force'"},
   };
   for (const Case& c : cases) {
     INFO(c.yaml);
@@ -97,6 +99,16 @@ TEST_CASE("configuration errors name the key and the place") {
     INFO("error: " << e);
     CHECK(e.find(c.expect) != std::string::npos);
   }
+}
+
+TEST_CASE("rdt: host, port and counts") {
+  const DriverParams p = parse_driver_params(
+      "transport: {url: 'rdt:192.168.1.1:49153', rdt: {counts_per_force: 1000000, counts_per_torque: 1000}}\n", "r.yaml");
+  CHECK(p.transport_kind == "rdt");
+  CHECK(p.rdt.host == "192.168.1.1");
+  CHECK(p.rdt.port == 49153);
+  CHECK(p.rdt.counts_per_torque == 1000);
+  CHECK(parse_driver_params("transport: {url: 'rdt:netft'}\n", "r.yaml").rdt.port == 49152);
 }
 
 TEST_CASE("a configured calibration and relative sim paths") {

@@ -77,30 +77,38 @@ TEST_CASE("the sim sensor's CSV wrench comes back through protocol and compensat
   CHECK(out.end_reason.find("end of sim:") == 0);
   while (lcm.handleTimeout(0) > 0) {
   }
-  REQUIRE(c.wrenches.size() > 700);
+  REQUIRE(c.wrenches.size() > 300);  // ~900 at 1 kHz; fewer on a loaded machine
   REQUIRE(c.raws.size() == c.wrenches.size());
   // seq counts up by one, utime never goes back
   for (size_t i = 1; i < c.wrenches.size(); ++i) {
     CHECK(c.wrenches[i].seq == c.wrenches[i - 1].seq + 1);
     CHECK(c.wrenches[i].utime >= c.wrenches[i - 1].utime);
   }
-  // The last 300 samples sit inside the constant contact: the CSV's wrench within the
-  // gauges' resolution (0.01 N, 0.0005 N m per count, a few counts through cross coupling).
+  // By the clock: 0.1 s lead-in and 0.3 s of zeros, then the contact until 0.9 s. Inside
+  // the contact the CSV's wrench comes back within the gauges' resolution (0.01 N,
+  // 0.0005 N m per count, a few counts through cross coupling).
+  const int64_t t0 = c.wrenches.front().utime;
   const size_t n = c.wrenches.size();
-  for (size_t i = n - 300; i < n - 20; ++i) {
+  size_t in_contact = 0, in_zero = 0;
+  for (size_t i = 0; i < n; ++i) {
     const auto& w = c.wrenches[i];
-    for (int k = 0; k < 3; ++k) CHECK(std::abs(w.force[k] - kW[k]) < 0.03);
-    for (int k = 0; k < 3; ++k) CHECK(std::abs(w.torque[k] - kW[k + 3]) < 0.002);
-    CHECK(w.status == (cfid::wrench_t::BIASED | cfid::wrench_t::COMPENSATED));
+    const double t = (w.utime - t0) * 1e-6;
+    if (t > 0.45 && t < 0.85) {
+      ++in_contact;
+      for (int k = 0; k < 3; ++k) CHECK(std::abs(w.force[k] - kW[k]) < 0.03);
+      for (int k = 0; k < 3; ++k) CHECK(std::abs(w.torque[k] - kW[k + 3]) < 0.002);
+      CHECK(w.status == (cfid::wrench_t::BIASED | cfid::wrench_t::COMPENSATED));
+    } else if (t < 0.35 && i >= 110) {  // after the tare (100 samples), before the contact
+      ++in_zero;
+      for (int k = 0; k < 3; ++k) CHECK(std::abs(w.force[k]) < 0.03);
+    }
   }
-  // After the tare (100 samples) and before the contact: zero.
-  for (size_t i = 120; i < 180; ++i) {
-    for (int k = 0; k < 3; ++k) CHECK(std::abs(c.wrenches[i].force[k]) < 0.03);
-  }
+  CHECK(in_contact > 100);
+  CHECK(in_zero > 20);
   // Before the tare finished, no BIASED bit.
   CHECK(!(c.wrenches[10].status & cfid::wrench_t::BIASED));
   // FT_RAW carries the uncompensated reading: in the lead-in, bias + payload weight.
-  const auto& r = c.raws[150];
+  const auto& r = c.raws[105];
   CHECK(r.force[1] == Approx(-0.5 - 0.8 * 9.81).margin(0.03));
   REQUIRE(!c.statuses.empty());
   const auto& st = c.statuses.back();

@@ -3,10 +3,14 @@
 // injected ioctl that fails with ENODEV as the kernel does for a missing can0.
 #include <catch2/catch.hpp>
 
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <net/if.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstring>
 #include <string>
 
 #include "common/errors.h"
@@ -83,4 +87,90 @@ TEST_CASE("socketcan: bad interface names are input errors") {
   CHECK_THROWS_AS(SocketCanTransport(p), cfid::InputError);
   p.interface = "a_much_too_long_name0";
   CHECK_THROWS_AS(SocketCanTransport(p), cfid::InputError);
+}
+
+// The frame path, on a socketpair standing in for the CAN socket (the kernel's struct
+// can_frame goes over it unchanged): frames both ways, error frames (bus-off, restart,
+// controller overflow) counted, a short read counted as malformed.
+namespace {
+int g_peer = -1;
+int pair_socket(int, int, int) {
+  int sv[2];
+  if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK, 0, sv) != 0) return -1;
+  g_peer = sv[1];
+  return sv[0];
+}
+int index_ioctl(int, unsigned long, void* arg) {
+  static_cast<ifreq*>(arg)->ifr_ifindex = 3;
+  return 0;
+}
+int ok_bind(int, const void* addr, unsigned len) {
+  const auto* a = static_cast<const sockaddr_can*>(addr);
+  return (len == sizeof(sockaddr_can) && a->can_family == AF_CAN && a->can_ifindex == 3) ? 0 : -1;
+}
+int ok_setsockopt(int, int, int, const void*, unsigned) { return 0; }
+void put(const can_frame& f) { REQUIRE(::write(g_peer, &f, sizeof f) == static_cast<ssize_t>(sizeof f)); }
+}  // namespace
+
+TEST_CASE("socketcan: frames, error frames and malformed reads on a stand-in socket") {
+  SocketCanApi api{pair_socket, index_ioctl, ok_bind, ok_setsockopt};
+  SocketCanParams p;
+  p.interface = "can0";
+  SocketCanTransport t(p, api);
+  t.open();
+  REQUIRE(t.connected());
+
+  CanFrame out;
+  out.id = 0x20;
+  out.dlc = 0;
+  REQUIRE(t.send(out));
+  can_frame sent{};
+  REQUIRE(::read(g_peer, &sent, sizeof sent) == static_cast<ssize_t>(sizeof sent));
+  CHECK(sent.can_id == 0x20);
+  CHECK(sent.can_dlc == 0);
+
+  can_frame a{};
+  a.can_id = 0x21;
+  a.can_dlc = 6;
+  const uint8_t data[6] = {1, 2, 3, 4, 5, 6};
+  std::memcpy(a.data, data, 6);
+  put(a);
+  can_frame busoff{};
+  busoff.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
+  busoff.can_dlc = CAN_ERR_DLC;
+  put(busoff);
+  can_frame restarted{};
+  restarted.can_id = CAN_ERR_FLAG | CAN_ERR_RESTARTED;
+  restarted.can_dlc = CAN_ERR_DLC;
+  put(restarted);
+  can_frame overflow{};
+  overflow.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
+  overflow.can_dlc = CAN_ERR_DLC;
+  overflow.data[1] = CAN_ERR_CRTL_RX_OVERFLOW;
+  put(overflow);
+  can_frame ext{};
+  ext.can_id = CAN_EFF_FLAG | 0x1234567;
+  ext.can_dlc = 1;
+  put(ext);
+  const char junk[5] = {1, 2, 3, 4, 5};
+  REQUIRE(::write(g_peer, junk, 5) == 5);
+
+  CanFrame got[8];
+  const int n = t.receive(got, 8, 100000, -1);
+  REQUIRE(n == 2);
+  CHECK(got[0].id == 0x21);
+  CHECK(got[0].dlc == 6);
+  CHECK(got[0].data[5] == 6);
+  CHECK(!got[0].extended);
+  CHECK(got[1].extended);
+  CHECK(got[1].id == 0x1234567);
+  const TransportCounters& c = t.counters();
+  CHECK(c.bus_off == 1);
+  CHECK(c.restarts == 1);
+  CHECK(c.frames_dropped == 1);
+  CHECK(c.errors == 3);
+  CHECK(c.malformed == 1);
+  CHECK(c.frames_received == 2);
+  CHECK(t.last_error().find("controller overflow") != std::string::npos);
+  ::close(g_peer);
 }

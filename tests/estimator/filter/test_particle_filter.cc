@@ -88,6 +88,7 @@ TEST_CASE("the exact filter's prediction conserves probability and follows the g
   p.sigma_force = 1e6;
   p.sigma_torque = 1e6;
   p.gate_width = 1e6;
+  p.occam = false;  // no per-cone normalisation: the likelihood is flat
   ExactFilter ex(m, p);
   cfid::Wrench z = cfid::Wrench::Zero();
   z[1] = 5;

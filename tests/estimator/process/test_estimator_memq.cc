@@ -105,7 +105,6 @@ TEST_CASE("a belief per wrench, with the wrench's utime and seq and the model ha
     const auto st = offline.step(demo.samples[i].w);
     const bool eq = st.most_likely == fresh[i].most_likely &&
             std::abs(offline.p_none() - fresh[i].p_none) < 1e-5;
-    if (!eq && same == i) printf("first diff at %d: %d vs %d, pnone %g vs %g, t %g f %g %g %g\n", i, st.most_likely, fresh[i].most_likely, offline.p_none(), fresh[i].p_none, demo.samples[i].t, demo.samples[i].w[0], demo.samples[i].w[1], demo.samples[i].w.head<3>().norm());
     same += eq;
   }
   CHECK(same == n);
@@ -188,37 +187,52 @@ TEST_CASE("NaN wrenches and undecodable messages are counted, reported and skipp
   Running run(lcm, m, small_filter(), test_params());
   Wrench w = Wrench::Zero();
   w << 0.5, 4.0, 0, 0, 0, -0.2;
-  for (int i = 0; i < 10; ++i) {
-    auto msg = test::make_wrench(i, w);
-    if (i == 4) msg.force[1] = std::numeric_limits<double>::quiet_NaN();
-    if (i == 6) msg.torque[2] = std::numeric_limits<double>::infinity();
-    if (i == 8) msg.status |= cfid::wrench_t::SATURATED;
+  // Waits for a status with these counts whose last_error contains `text`.
+  auto reported = [&](int64_t invalid, int64_t undecodable, const std::string& text) {
+    return col.wait_for([&] {
+      for (const auto& s : col.statuses())
+        if (s.invalid_inputs == invalid && s.decode_errors == undecodable &&
+            s.last_error.find(text) != std::string::npos)
+          return true;
+      return false;
+    }, 5);
+  };
+  auto send = [&](int64_t seq, int bad) {
+    auto msg = test::make_wrench(seq, w);
+    if (bad == 1) msg.force[1] = std::numeric_limits<double>::quiet_NaN();
+    if (bad == 2) msg.torque[2] = -std::numeric_limits<double>::infinity();
+    if (bad == 3) msg.status |= cfid::wrench_t::SATURATED;
     lcm.publish("FT_WRENCH", &msg);
     pace();
-  }
+  };
+  for (int i = 0; i < 4; ++i) send(i, 0);
+  send(4, 1);
+  CHECK(reported(1, 0, "FT_WRENCH seq 4: NaN or infinite value, skipped"));
+  send(5, 0);
+  send(6, 2);
+  CHECK(reported(2, 0, "seq 6: NaN or infinite"));
+  send(7, 0);
+  send(8, 3);
+  CHECK(reported(3, 0, "seq 8: flagged SATURATED"));
+  send(9, 0);
   const char garbage[] = "definitely not a cfid.wrench_t";
   lcm.publish("FT_WRENCH", garbage, sizeof garbage);
+  CHECK(reported(3, 1, "1 message(s) failed to decode as cfid.wrench_t"));
   cfid::cf_status_t wrong_type{};
-  lcm.publish("FT_WRENCH", &wrong_type);  // decodes, but as the wrong type: refused by its hash
+  lcm.publish("FT_WRENCH", &wrong_type);  // a valid message of another type: refused by its hash
+  CHECK(reported(3, 2, "2 message(s) failed to decode"));
+  send(10, 0);
   REQUIRE(col.wait_for([&] {
-    for (const auto& s : col.statuses()) if (s.decode_errors == 2 && s.invalid_inputs == 3) return true;
+    for (const auto& b : col.beliefs()) if (b.wrench_seq == 10) return true;
     return false;
   }, 5));
   std::vector<int64_t> seqs;
   for (const auto& b : col.beliefs()) if (!b.stale) seqs.push_back(b.wrench_seq);
-  CHECK(seqs == std::vector<int64_t>{0, 1, 2, 3, 5, 7, 9});
-  bool reported = false;
-  for (const auto& s : col.statuses())
-    reported = reported || s.last_error.find("failed to decode") != std::string::npos;
-  CHECK(reported);
-  bool nan_reported = false;
-  for (const auto& s : col.statuses())
-    nan_reported = nan_reported || s.last_error.find("seq 4: NaN") != std::string::npos ||
-                   s.last_error.find("seq 6: NaN") != std::string::npos;
-  CHECK(nan_reported);
+  CHECK(seqs == std::vector<int64_t>{0, 1, 2, 3, 5, 7, 9, 10});
   run.finish();
   CHECK(run.report.invalid_inputs == 3);
   CHECK(run.report.decode_errors == 2);
+  CHECK(run.report.steps == 8);
 }
 
 TEST_CASE("the memory budget is checked before anything starts, saying by how much") {

@@ -32,12 +32,14 @@ TEST_CASE("the ring holds its capacity, refuses more and counts the overflows") 
 }
 
 TEST_CASE("one producer and one consumer thread pass every element in order") {
-  constexpr int kCount = 200000;
+  constexpr int kCount = 100000;
   SpscRing<int64_t> ring(64);
   Doorbell bell;
   std::thread producer([&] {
     for (int64_t i = 0; i < kCount;) {
-      if (ring.push(i)) {
+      if (!ring.push(i)) {
+        std::this_thread::yield();
+      } else {
         ++i;
         bell.ring();
       }

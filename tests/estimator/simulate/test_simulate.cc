@@ -277,3 +277,30 @@ TEST_CASE("truth.json lists the sequence and the segments") {
   for (size_t pos = 0; (pos = json.find("\"t_start\"", pos)) != std::string::npos; ++pos) ++count;
   CHECK(count == 3);
 }
+
+#include "estimator/model/cone_facets.h"
+#include "estimator/model/model_builder.h"
+#include "estimator/model/task.h"
+#include "tests/test_paths.h"
+
+TEST_CASE("on the bundled rect_corner_2d model: walks follow the graph, wrenches lie in their cones") {
+  const auto task = model::load_task(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml");
+  const model::Model m = model::build_model(task, model::BuildParams());
+  REQUIRE(m.n_cf() > 2);
+  SimParams p;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    p.seed = seed;
+    const auto walk = sim::random_walk(m, p, seed);
+    const auto demo = sim::simulate(m, walk, p);
+    int checked = 0;
+    for (size_t i = 0; i < demo.samples.size(); i += 7) {
+      const int cf = demo.cf_index[i];
+      if (cf < 0 || demo.cf_blend[i] >= 0 || demo.pose_blend[i] >= 0) continue;
+      const Eigen::VectorXd w = model_wrench(demo.clean[i], m.wrench_dim());
+      // The model's own exact distance (NNLS on the pose cone's generators).
+      REQUIRE(model::cone_distance(m.cfs[cf].poses[demo.pose_index[i]].cone, w) <= 1e-7 * (1 + w.norm()));
+      ++checked;
+    }
+    CHECK(checked > 100);
+  }
+}

@@ -1,0 +1,182 @@
+#include "planner_export/exporter.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "common/yaml_params.h"
+
+namespace cfid::planner_export {
+
+ExporterParams load_exporter_params(const std::string& path) {
+  ExporterParams p;
+  YAML::Node root = yaml::load_file(path);
+  if (!root || root.IsNull()) return p;
+  yaml::check_keys(root, path, "", {"out_dir", "end_after_s"});
+  yaml::read(root, "out_dir", p.out_dir, path, "");
+  yaml::read(root, "end_after_s", p.end_after_s, path, "");
+  try {
+    validate(p);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return p;
+}
+
+void validate(const ExporterParams& p) {
+  if (p.out_dir.empty()) throw InputError("'out_dir' must not be empty");
+  if (!(p.end_after_s > 0) || !std::isfinite(p.end_after_s))
+    throw InputError("'end_after_s' must be > 0, got " + std::to_string(p.end_after_s));
+}
+
+std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model) {
+  std::vector<decode::PlanStep> steps;
+  if (msg.n_steps < 0 || msg.n_steps != static_cast<int>(msg.steps.size()))
+    throw InputError("CF_PATH: n_steps " + std::to_string(msg.n_steps) + " does not match its steps");
+  double last_end = -1e300;
+  for (int i = 0; i < msg.n_steps; ++i) {
+    const auto& s = msg.steps[i];
+    if (s.cf < 0 || s.cf >= model.n_cf())
+      throw InputError("CF_PATH step " + std::to_string(i) + ": CF index " + std::to_string(s.cf) +
+                       " outside the model's " + std::to_string(model.n_cf()) + " CFs");
+    if (!std::isfinite(s.t_start) || !std::isfinite(s.t_end) || s.t_end < s.t_start || s.t_start < last_end)
+      throw InputError("CF_PATH step " + std::to_string(i) + ": times do not increase");
+    last_end = s.t_end;
+    decode::PlanStep p;
+    p.cf = s.cf;
+    p.t_start = s.t_start;
+    p.t_end = s.t_end;
+    p.confidence = s.confidence;
+    for (int k = 0; k < 6; ++k) p.wrench_mean[k] = s.wrench_mean[k];
+    p.is_final = s.is_final;
+    steps.push_back(p);
+  }
+  return steps;
+}
+
+Exporter::Exporter(const model::Model& model, const ExporterParams& params)
+    : model_(model), params_(params) {
+  validate(params_);
+  if (::mkdir(params_.out_dir.c_str(), 0755) != 0 && errno != EEXIST)
+    throw IoError(params_.out_dir + ": cannot create the plan directory: " + std::strerror(errno));
+}
+
+void Exporter::on_model(const cfid::cf_model_t& msg) {
+  ++counters_.models_received;
+  if (msg.model_hash != model_.hash) {
+    counters_.last_error = "CF_MODEL carries model " + msg.model_hash.substr(0, 12) +
+                           ", the exporter's model is " + model_.hash.substr(0, 12);
+  }
+}
+
+std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg) {
+  ++counters_.paths_received;
+  if (msg.model_hash != model_.hash) {
+    ++counters_.foreign_model_paths;
+    counters_.last_error = "CF_PATH of model " + msg.model_hash.substr(0, 12) + " skipped (ours: " +
+                           model_.hash.substr(0, 12) + ")";
+    return std::nullopt;
+  }
+  try {
+    (void)steps_of(msg, model_);
+  } catch (const InputError& e) {
+    ++counters_.malformed_paths;
+    counters_.last_error = e.what();
+    return std::nullopt;
+  }
+  latest_ = msg;
+  if (!msg.decoder.empty()) decoder_ = msg.decoder;
+  // The demonstration has ended when nothing touched for end_after_s.
+  if (!msg.in_contact && msg.t_now - msg.t_last_contact >= params_.end_after_s) {
+    return export_pending(false);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> Exporter::flush() { return export_pending(true); }
+
+std::string Exporter::next_plan_path() const {
+  std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+  return params_.out_dir + "/" + model_.task.name + "_" + stamp;
+}
+
+std::optional<std::string> Exporter::export_pending(bool explicit_end) {
+  if (!latest_) return std::nullopt;
+  std::vector<decode::PlanStep> all = steps_of(*latest_, model_);
+  std::vector<decode::PlanStep> steps;
+  for (const auto& s : all)
+    if (s.t_start > exported_until_) steps.push_back(s);
+  if (steps.empty()) return std::nullopt;
+  if (!explicit_end) {
+    for (const auto& s : steps)
+      if (!s.is_final) return std::nullopt;  // the decoder may still change them
+  }
+  decode::Plan plan = decode::make_plan(model_, steps, params_.source, decoder_);
+  const std::string text = decode::format_plan(plan);
+  // Never overwrite an earlier plan: a name taken already gets a suffix.
+  const std::string base = next_plan_path();
+  std::string path;
+  for (int k = 0;; ++k) {
+    path = base + (k ? "_" + std::to_string(k) : "") + ".yaml";
+    try {
+      write_new_file_atomically(path, text);
+      break;
+    } catch (const IoError& e) {
+      struct stat st;
+      if (::stat(path.c_str(), &st) != 0 || k > 1000) throw;  // not a name clash
+    }
+  }
+  exported_until_ = steps.back().t_end;
+  ++counters_.plans_written;
+  written_.push_back(path);
+  return path;
+}
+
+std::vector<std::string> check_plan(const decode::Plan& plan, const model::Model& model,
+                                    double no_contact_gap_s) {
+  std::vector<std::string> problems;
+  if (!plan.model_hash.empty() && plan.model_hash != model.hash)
+    problems.push_back("plan is for model " + plan.model_hash + ", not " + model.hash);
+  if (!plan.task.empty() && plan.task != model.task.name)
+    problems.push_back("plan is for task '" + plan.task + "', the model's is '" + model.task.name + "'");
+  std::vector<decode::PlanStep> steps;
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    const auto& s = plan.steps[i];
+    const std::string where = "step " + std::to_string(i) + " (" + s.cf + ")";
+    int cf = model.find_cf(s.cf);
+    if (cf < 0) {
+      problems.push_back(where + ": no CF of that name in the model");
+      continue;
+    }
+    if (!s.contacts.empty() && s.contacts != model.cfs[cf].contacts)
+      problems.push_back(where + ": contacts differ from the CF's principal contacts");
+    if (!(s.t_end >= s.t_start)) problems.push_back(where + ": t_end before t_start");
+    if (!steps.empty()) {
+      const auto& prev = steps.back();
+      if (s.t_start < prev.t_end) problems.push_back(where + ": starts before the previous step ends");
+      if (prev.cf == cf) problems.push_back(where + ": same CF as the previous step");
+    }
+    decode::PlanStep p;
+    p.cf = cf;
+    p.t_start = s.t_start;
+    p.t_end = s.t_end;
+    if (!steps.empty() && steps.back().cf != cf &&
+        !decode::valid_transition(model, steps.back(), p, no_contact_gap_s / 1.5)) {
+      problems.push_back(where + ": " + model.cfs[steps.back().cf].name + " -> " + s.cf +
+                         " is not a graph edge and does not pass through no contact");
+    }
+    steps.push_back(p);
+  }
+  return problems;
+}
+
+}  // namespace cfid::planner_export

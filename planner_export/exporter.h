@@ -1,0 +1,82 @@
+// The plan exporter: turns the estimator's CF_PATH (and CF_MODEL) into plan files, one per
+// demonstration, written atomically once the path is final. The same state machine serves
+// the `cfid-exporter` process (live LCM) and `cfid export LOG` (an LCM log offline).
+//
+// A demonstration ends when the estimator has seen no contact for `end_after_s` (on the
+// demonstration's clock: CF_PATH t_now − t_last_contact), or on command (SIGUSR1 to the
+// process, --flush offline, and at shutdown). Its plan holds the path's steps that started
+// after the previous plan's last step; steps not yet final are taken as they are at an
+// explicit end (command, shutdown, end of log) and wait otherwise.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <cfid/cf_model_t.hpp>
+#include <cfid/cf_path_t.hpp>
+
+#include "estimator/decode/plan_file.h"
+#include "estimator/model/model.h"
+
+namespace cfid::planner_export {
+
+struct ExporterParams {
+  std::string out_dir = "plans";   // plans land here as <task>_<UTC time>.yaml
+  double end_after_s = 1.0;        // no contact this long ends a demonstration
+  std::string source = "lcm";      // the plan's `source:` (the log file offline)
+};
+
+// Loads params from YAML (keys: out_dir, end_after_s); unknown keys are errors.
+ExporterParams load_exporter_params(const std::string& path);
+void validate(const ExporterParams& params);
+
+struct ExporterCounters {
+  int64_t paths_received = 0;
+  int64_t models_received = 0;
+  int64_t foreign_model_paths = 0;   // CF_PATH whose model hash differs from ours: skipped
+  int64_t malformed_paths = 0;       // CF indices out of range, times not increasing: skipped
+  int64_t plans_written = 0;
+  std::string last_error;
+};
+
+class Exporter {
+ public:
+  // `model`: the model file the estimator runs (for names, contacts and guards). Plans are
+  // only made from CF_PATH messages carrying this model's hash.
+  Exporter(const model::Model& model, const ExporterParams& params);
+
+  void on_model(const cfid::cf_model_t& msg);
+  // Returns the path of a plan written because the demonstration ended, if any.
+  std::optional<std::string> on_path(const cfid::cf_path_t& msg);
+  // Ends the current demonstration now (command, shutdown, end of a log).
+  std::optional<std::string> flush();
+
+  const ExporterCounters& counters() const { return counters_; }
+  const std::vector<std::string>& written() const { return written_; }
+
+ private:
+  std::optional<std::string> export_pending(bool explicit_end);
+  std::string next_plan_path() const;
+
+  const model::Model& model_;
+  ExporterParams params_;
+  ExporterCounters counters_;
+  std::optional<cfid::cf_path_t> latest_;
+  std::string decoder_ = "fixed-lag";
+  double exported_until_ = -1e300;   // t_end of the last exported step
+  std::vector<std::string> written_;
+};
+
+// Steps of a CF_PATH message as decoder steps (checked against the model: throws InputError).
+std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model);
+
+// `cfid plan check`: problems of a plan against a model (empty when it is valid): unknown CF
+// names, contacts that differ from the CF's, transitions that are neither graph edges nor pass
+// through no contact, times that do not increase, two consecutive steps of the same CF, a
+// model hash that is not the model's.
+std::vector<std::string> check_plan(const decode::Plan& plan, const model::Model& model,
+                                    double no_contact_gap_s = 0.002);
+
+}  // namespace cfid::planner_export

@@ -1,0 +1,122 @@
+// cfid-exporter: subscribes CF_PATH and CF_MODEL and writes one plan file per demonstration,
+// atomically, once its path is final. SIGUSR1 ends the current demonstration now;
+// SIGINT/SIGTERM export what is pending and exit 0.
+#include <lcm/lcm-cpp.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+
+#include "common/errors.h"
+#include "estimator/model/model_file.h"
+#include "planner_export/exporter.h"
+#include "tools/args.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_flush = 0;
+
+void on_signal(int sig) {
+  if (sig == SIGUSR1)
+    g_flush = 1;
+  else
+    g_stop = 1;
+}
+
+std::string default_lcm_url() {
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  return env && *env ? env : "udpm://239.255.76.67:7667?ttl=0";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace cfid;
+  return tools::run_guarded("cfid-exporter", [&]() -> int {
+    tools::ArgParser p("cfid-exporter",
+                       "cfid-exporter --model M.cfm [--out-dir DIR] [--end-after S] [--config exporter.yaml] [--lcm-url URL]");
+    p.option("model", "the model file the estimator runs");
+    p.option("config", "exporter params (YAML: out_dir, end_after_s)");
+    p.option("out-dir", "where plans are written (overrides the config)");
+    p.option("end-after", "seconds without contact that end a demonstration (overrides the config)");
+    p.option("lcm-url", "LCM URL (default: $LCM_DEFAULT_URL or udpm://239.255.76.67:7667?ttl=0)");
+    p.flag("quiet", "print only the plans written");
+    if (!p.parse(std::vector<std::string>(argv + 1, argv + argc))) return kExitOk;
+    if (!p.has("model")) throw InputError("cfid-exporter: --model M.cfm is required");
+    planner_export::ExporterParams params;
+    if (p.has("config")) params = planner_export::load_exporter_params(p.get("config"));
+    if (p.has("out-dir")) params.out_dir = p.get("out-dir");
+    if (p.has("end-after")) params.end_after_s = p.get_double("end-after");
+    planner_export::validate(params);
+    const model::Model model = model::load_model(p.get("model"));
+
+    const std::string url = p.has("lcm-url") ? p.get("lcm-url") : default_lcm_url();
+    lcm::LCM lcm(url);
+    if (!lcm.good()) throw IoError("cfid-exporter: cannot open LCM at " + url);
+    planner_export::Exporter exporter(model, params);
+    int64_t decode_errors = 0;
+    const bool quiet = p.has("quiet");
+
+    struct Handler {
+      planner_export::Exporter& exporter;
+      int64_t& decode_errors;
+      void on_path(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        cfid::cf_path_t msg;
+        if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) {
+          ++decode_errors;
+          return;
+        }
+        if (auto written = exporter.on_path(msg)) std::printf("plan: %s\n", written->c_str());
+        std::fflush(stdout);
+      }
+      void on_model(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        cfid::cf_model_t msg;
+        if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) {
+          ++decode_errors;
+          return;
+        }
+        exporter.on_model(msg);
+      }
+    } handler{exporter, decode_errors};
+    lcm::Subscription* s1 = lcm.subscribe("CF_PATH", &Handler::on_path, &handler);
+    lcm::Subscription* s2 = lcm.subscribe("CF_MODEL", &Handler::on_model, &handler);
+    s1->setQueueCapacity(1000);
+    s2->setQueueCapacity(100);
+
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    sigaction(SIGUSR1, &sa, nullptr);
+    if (!quiet)
+      std::fprintf(stderr, "cfid-exporter: model %s (%s), plans into %s/, end after %.2f s without contact\n",
+                   model.hash.substr(0, 12).c_str(), model.task.name.c_str(), params.out_dir.c_str(),
+                   params.end_after_s);
+
+    std::string last_error;
+    while (!g_stop) {
+      int rc = lcm.handleTimeout(100);
+      if (rc < 0) throw IoError("cfid-exporter: LCM receive failed");
+      if (g_flush) {
+        g_flush = 0;
+        if (auto written = exporter.flush()) std::printf("plan: %s\n", written->c_str());
+        std::fflush(stdout);
+      }
+      if (!quiet && exporter.counters().last_error != last_error) {
+        last_error = exporter.counters().last_error;
+        std::fprintf(stderr, "cfid-exporter: %s\n", last_error.c_str());
+      }
+    }
+    if (auto written = exporter.flush()) std::printf("plan: %s\n", written->c_str());
+    const auto& c = exporter.counters();
+    if (!quiet)
+      std::fprintf(stderr,
+                   "cfid-exporter: %lld paths, %lld plans, %lld foreign-model paths, %lld malformed, %lld undecodable\n",
+                   (long long)c.paths_received, (long long)c.plans_written,
+                   (long long)c.foreign_model_paths, (long long)c.malformed_paths,
+                   (long long)decode_errors);
+    return kExitOk;
+  });
+}

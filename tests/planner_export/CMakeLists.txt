@@ -1,0 +1,1 @@
+cfid_test(planner_export_test_exporter SOURCES test_exporter.cc LIBS cfid_planner_export)

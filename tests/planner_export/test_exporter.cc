@@ -1,0 +1,184 @@
+// The exporter's state machine and plan checks, on the bundled 2D model built from its task.
+#include <catch2/catch.hpp>
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "estimator/model/model_builder.h"
+#include "estimator/model/model_file.h"
+#include "estimator/model/task.h"
+#include "planner_export/exporter.h"
+#include "tests/test_paths.h"
+
+using namespace cfid;
+
+namespace {
+
+const model::Model& rect_model() {
+  static model::Model m = [] {
+    model::Model built = model::build_model(
+        model::load_task(test::source_dir() + "/config/tasks/rect_corner_2d.yaml"), {});
+    model::encode_model_file(built);  // sets the content hash
+    return built;
+  }();
+  return m;
+}
+
+std::string temp_dir() {
+  char tmpl[] = "/tmp/cfid_exporter_test_XXXXXX";
+  REQUIRE(mkdtemp(tmpl) != nullptr);
+  return tmpl;
+}
+
+int count_files(const std::string& dir) {
+  int n = 0;
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d)) n += e->d_name[0] != '.';
+    closedir(d);
+  }
+  return n;
+}
+
+cfid::cf_path_step_t step(int cf, double t0, double t1, bool final_step = true) {
+  cfid::cf_path_step_t s{};
+  s.cf = cf;
+  s.t_start = t0;
+  s.t_end = t1;
+  s.confidence = 0.9;
+  for (int k = 0; k < 6; ++k) s.wrench_mean[k] = k;
+  s.is_final = final_step;
+  return s;
+}
+
+cfid::cf_path_t path(const std::vector<cfid::cf_path_step_t>& steps, double t_now, double t_last_contact,
+                     bool in_contact) {
+  cfid::cf_path_t p{};
+  p.model_hash = rect_model().hash;
+  p.decoder = "fixed-lag";
+  p.t_now = t_now;
+  p.t_last_contact = t_last_contact;
+  p.in_contact = in_contact;
+  p.steps = steps;
+  p.n_steps = static_cast<int>(steps.size());
+  return p;
+}
+
+// A walk the graph allows: B.v0/A.e3 -> B.e3/A.e3 -> goal.
+std::vector<cfid::cf_path_step_t> good_walk(double t0, bool final_steps = true) {
+  const auto& m = rect_model();
+  int a = m.find_cf("B.v0/A.e3"), b = m.find_cf("B.e3/A.e3"), g = m.find_cf("B.e0/A.e2 + B.e3/A.e3");
+  REQUIRE(a >= 0);
+  REQUIRE(b >= 0);
+  REQUIRE(g >= 0);
+  return {step(a, t0, t0 + 1, final_steps), step(b, t0 + 1.001, t0 + 2, final_steps),
+          step(g, t0 + 2.001, t0 + 2.5, final_steps)};
+}
+
+}  // namespace
+
+TEST_CASE("a plan is written once the demonstration has ended, and it checks") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  params.end_after_s = 0.5;
+  planner_export::Exporter ex(m, params);
+  // In contact, and briefly out of contact: nothing yet.
+  CHECK_FALSE(ex.on_path(path(good_walk(1.0), 3.5, 3.5, true)));
+  CHECK_FALSE(ex.on_path(path(good_walk(1.0), 3.7, 3.5, false)));
+  CHECK(count_files(params.out_dir) == 0);
+  auto written = ex.on_path(path(good_walk(1.0), 4.1, 3.5, false));
+  REQUIRE(written);
+  CHECK(count_files(params.out_dir) == 1);
+  decode::Plan plan = decode::read_plan(*written);
+  REQUIRE(plan.steps.size() == 3);
+  CHECK(plan.steps[0].cf == "B.v0/A.e3");
+  CHECK(plan.steps[2].cf == "B.e0/A.e2 + B.e3/A.e3");
+  CHECK(plan.model_hash == m.hash);
+  CHECK(plan.task == "rect_corner_2d");
+  CHECK(planner_export::check_plan(plan, m).empty());
+  // The same path again does not make a second plan.
+  CHECK_FALSE(ex.on_path(path(good_walk(1.0), 4.5, 3.5, false)));
+}
+
+TEST_CASE("waits for final steps unless the end is explicit; never overwrites") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  params.end_after_s = 0.5;
+  planner_export::Exporter ex(m, params);
+  CHECK_FALSE(ex.on_path(path(good_walk(1.0, false), 5.0, 3.5, false)));
+  auto first = ex.flush();
+  REQUIRE(first);
+  // A second demonstration later on the same clock: a second file, the first intact.
+  std::string before = read_file(*first);
+  auto second_walk = good_walk(10.0);
+  auto all = good_walk(1.0);
+  all.insert(all.end(), second_walk.begin(), second_walk.end());
+  auto second = ex.on_path(path(all, 14.0, 12.5, false));
+  REQUIRE(second);
+  CHECK(*second != *first);
+  CHECK(read_file(*first) == before);
+  CHECK(count_files(params.out_dir) == 2);
+  CHECK(decode::read_plan(*second).steps.size() == 3);
+  CHECK(decode::read_plan(*second).steps[0].t_start == Approx(10.0));
+}
+
+TEST_CASE("paths of another model and malformed paths are counted and skipped") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  planner_export::Exporter ex(m, params);
+  auto foreign = path(good_walk(1.0), 9, 3, false);
+  foreign.model_hash = std::string(64, 'a');
+  CHECK_FALSE(ex.on_path(foreign));
+  CHECK(ex.counters().foreign_model_paths == 1);
+  auto bad = path({step(m.n_cf() + 3, 0, 1)}, 9, 3, false);
+  CHECK_FALSE(ex.on_path(bad));
+  auto backwards = path({step(0, 2, 3), step(1, 1, 1.5)}, 9, 3, false);
+  CHECK_FALSE(ex.on_path(backwards));
+  CHECK(ex.counters().malformed_paths == 2);
+  CHECK_FALSE(ex.flush());
+  CHECK(count_files(params.out_dir) == 0);
+}
+
+TEST_CASE("plan check finds unknown CFs, non-edges, repeats and time errors") {
+  const auto& m = rect_model();
+  decode::Plan plan;
+  plan.task = m.task.name;
+  plan.model_hash = m.hash;
+  auto add = [&](const std::string& cf, double t0, double t1) {
+    decode::PlanFileStep s;
+    s.cf = cf;
+    s.t_start = t0;
+    s.t_end = t1;
+    plan.steps.push_back(s);
+  };
+  // B.v0/A.e2 and B.v0/A.e3 share no sub-contact: no edge, unless no contact lies between.
+  REQUIRE_FALSE(m.are_neighbours(m.find_cf("B.v0/A.e2"), m.find_cf("B.v0/A.e3")));
+  add("B.v0/A.e2", 0, 1);
+  add("B.v0/A.e3", 1.0005, 2);
+  CHECK(planner_export::check_plan(plan, m).size() == 1);
+  plan.steps[1].t_start = 1.5;  // half a second of no contact between them
+  CHECK(planner_export::check_plan(plan, m).empty());
+  add("B.v0/A.e3", 2.0005, 3);
+  add("B.nope/A.e9", 3, 4);
+  add("B.e3/A.e3", 3.5, 3.2);
+  auto problems = planner_export::check_plan(plan, m);
+  CHECK(problems.size() >= 3);
+  plan.model_hash = "0123";
+  CHECK(planner_export::check_plan(plan, m).size() > problems.size());
+}
+
+TEST_CASE("write_new_file_atomically refuses to overwrite") {
+  std::string dir = temp_dir();
+  std::string p = dir + "/plan.yaml";
+  write_new_file_atomically(p, "first\n");
+  CHECK_THROWS_AS(write_new_file_atomically(p, "second\n"), IoError);
+  CHECK(read_file(p) == "first\n");
+  CHECK(count_files(dir) == 1);  // no temporary left behind
+}

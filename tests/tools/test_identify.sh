@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# `cfid identify` and `cfid eval` as a user runs them: a physics demonstration with its task
+# (model built on the fly into a private cache) to a plan, beliefs and a picture; then bad
+# input gives exit 2 with the place, and leaves no plan behind.
+set -euo pipefail
+BIN=${CFID_BIN:-build/bin}
+DATA=${CFID_SHARED_DIR:-../shared}/data/physics-dev/rect_corner_2d
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# 1. A demonstration to a plan, with beliefs and labels.
+"$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" \
+  --demo "$DATA/demo_000.csv" --labels "$DATA/demo_000.labels.csv" --config config/estimator.yaml \
+  --particles 2000 --plan "$tmp/plan.yaml" --beliefs "$tmp/beliefs.csv" >"$tmp/out.txt" 2>"$tmp/err.txt" \
+  || { cat "$tmp/err.txt"; fail "identify exited $?"; }
+grep -q '^format: cfid-plan/1' "$tmp/plan.yaml" || fail "plan has no format line"
+grep -q '^  - cf: ' "$tmp/plan.yaml" || fail "plan has no steps"
+grep -q '^method: "viterbi"' "$tmp/plan.yaml" || fail "plan method is not the config's viterbi"
+grep -q 'frame accuracy' "$tmp/out.txt" || fail "no score printed with --labels"
+samples=$(grep -vc '^#\|^t,' "$DATA/demo_000.csv")
+rows=$(grep -vc '^#\|^t,' "$tmp/beliefs.csv")
+[ "$samples" = "$rows" ] || fail "beliefs rows $rows != samples $samples"
+ls "$tmp/cache"/*.cfm >/dev/null || fail "model not cached"
+
+# 2. The cached model is reused (no build line), every decoder writes a plan.
+for d in paper viterbi fixed-lag; do
+  "$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" --particles 1000 \
+    --demo "$DATA/demo_000.csv" --plan "$tmp/plan_$d.yaml" --decoder "$d" >/dev/null 2>"$tmp/err_$d.txt" \
+    || fail "decoder $d"
+  grep -q "method: \"$d\"" "$tmp/plan_$d.yaml" || fail "plan of $d names another method"
+done
+grep -q 'model cache: ' "$tmp/err_paper.txt" || fail "second run did not use the cache"
+
+# 3. Bad input: exit 2, the place named, no plan written.
+head -50 "$DATA/demo_000.csv" > "$tmp/bad.csv"
+echo "0.9999,1,nan,0,0,0,0" >> "$tmp/bad.csv"
+set +e
+"$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" --demo "$tmp/bad.csv" \
+  --plan "$tmp/bad_plan.yaml" 2>"$tmp/bad_err.txt"
+rc=$?
+set -e
+[ $rc = 2 ] || fail "bad CSV exit $rc, expected 2"
+grep -q 'bad.csv:' "$tmp/bad_err.txt" || fail "bad CSV message does not name the file: $(cat "$tmp/bad_err.txt")"
+[ ! -e "$tmp/bad_plan.yaml" ] || fail "a plan was written for bad input"
+printf 'filter:\n  particles: 100\n  partcles: 3\n' > "$tmp/bad.yaml"
+set +e
+"$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" --demo "$DATA/demo_000.csv" \
+  --plan "$tmp/bad_plan.yaml" --config "$tmp/bad.yaml" 2>"$tmp/bad_err.txt"
+rc=$?
+set -e
+[ $rc = 2 ] || fail "bad config exit $rc, expected 2"
+grep -q 'bad.yaml:3:3' "$tmp/bad_err.txt" || fail "bad config message: $(cat "$tmp/bad_err.txt")"
+set +e
+"$BIN/cfid" identify --demo "$DATA/demo_000.csv" --plan "$tmp/p.yaml" 2>/dev/null; rc=$?
+set -e
+[ $rc = 2 ] || fail "no model: exit $rc, expected 2"
+
+# 4. The picture, when matplotlib is there.
+PY="${CFID_SOURCE_DIR:-.}/.venv/bin/python"
+if [ -x "$PY" ] && "$PY" -c 'import matplotlib' 2>/dev/null; then
+  "$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" --particles 1000 \
+    --demo "$DATA/demo_000.csv" --labels "$DATA/demo_000.labels.csv" --plan "$tmp/p.yaml" \
+    --plot "$tmp/plot.png" >/dev/null 2>&1 || fail "--plot"
+  [ "$(head -c 4 "$tmp/plot.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "plot is not a PNG"
+else
+  echo "note: matplotlib missing, --plot not checked"
+fi
+
+# 5. eval over a folder of two demonstrations with their own tasks.
+mkdir "$tmp/demos"
+for n in 000 001; do cp "$DATA/demo_$n".* "$tmp/demos/"; done
+"$BIN/cfid" eval --task-per-demo --demos "$tmp/demos" --cache-dir "$tmp/cache" --particles 1000 \
+  --decoders viterbi,paper >"$tmp/eval.txt" 2>/dev/null || fail "eval"
+grep -q '^2 demonstrations' "$tmp/eval.txt" || fail "eval did not count 2 demos"
+grep -q '^viterbi ' "$tmp/eval.txt" && grep -q '^paper ' "$tmp/eval.txt" || fail "eval rows missing"
+echo "ok"
