@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -44,7 +45,8 @@ SocketCanTransport::SocketCanTransport(SocketCanParams params, SocketCanApi api)
 SocketCanTransport::~SocketCanTransport() { close(); }
 
 void SocketCanTransport::open() {
-  close();
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
   int fd = api_.socket_fn(PF_CAN, SOCK_RAW | SOCK_CLOEXEC | SOCK_NONBLOCK, CAN_RAW);
   if (fd < 0) {
     const int err = errno;
@@ -85,11 +87,13 @@ void SocketCanTransport::open() {
                                    : std::string()));
   }
   fd_ = fd;
+  was_open_ = true;
 }
 
 void SocketCanTransport::close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+  was_open_ = false;
 }
 
 bool SocketCanTransport::send(const CanFrame& frame) {
@@ -144,8 +148,23 @@ void SocketCanTransport::handle_error_frame(uint32_t can_id, const uint8_t* data
 
 int SocketCanTransport::receive(CanFrame* out, int max, int64_t timeout_us, int wake_fd) {
   if (fd_ < 0) {
-    wait_readable(-1, wake_fd, timeout_us);
-    return 0;
+    // The interface went down or away after a successful open: reopen with back-off.
+    if (was_open_ && monotonic_us() >= next_reopen_us_) {
+      try {
+        open();
+        counters_.reconnects++;
+        set_error(describe() + ": reopened");
+        backoff_ms_ = 100;
+      } catch (const Error& e) {
+        set_error(std::string(e.what()) + "; retry in " + std::to_string(backoff_ms_) + " ms");
+        next_reopen_us_ = monotonic_us() + static_cast<int64_t>(backoff_ms_) * 1000;
+        backoff_ms_ = std::min(5000, backoff_ms_ * 2);
+      }
+    }
+    if (fd_ < 0) {
+      wait_readable(-1, wake_fd, timeout_us);
+      return 0;
+    }
   }
   int n = 0;
   const int w = wait_readable(fd_, wake_fd, timeout_us);
@@ -164,7 +183,11 @@ int SocketCanTransport::receive(CanFrame* out, int max, int64_t timeout_us, int 
       if (errno != EAGAIN && errno != EINTR) {
         counters_.errors++;
         set_error(describe() + ": read failed: " + std::strerror(errno));
-        if (errno == ENETDOWN || errno == ENODEV) close();
+        if (errno == ENETDOWN || errno == ENODEV) {
+          ::close(fd_);
+          fd_ = -1;
+          next_reopen_us_ = monotonic_us() + static_cast<int64_t>(backoff_ms_) * 1000;
+        }
       }
       break;
     }

@@ -46,6 +46,9 @@ class SocketCanTransport : public CanTransport {
   SocketCanApi api_;
   int fd_ = -1;
   uint32_t last_drop_count_ = 0;
+  bool was_open_ = false;       // reopen only what was opened once
+  int64_t next_reopen_us_ = 0;
+  int backoff_ms_ = 100;
   bool bus_off_ = false;
 };
 

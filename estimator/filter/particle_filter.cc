@@ -31,10 +31,11 @@ void FilterWorkspace::allocate(int particles, int n_states, int n_cf) {
   const size_t n = static_cast<size_t>(particles);
   state.assign(n, 0);
   state_next.assign(n, 0);
-  log_w.assign(n, 0.0);
   w.assign(n, 1.0 / particles);
   ll_cache.assign(n_states, 0.0);
   ll_stamp.assign(n_states, 0);
+  lik_cache.assign(n_states, 0.0);
+  lik_stamp.assign(n_states, 0);
   state_mass.assign(n_states, 0.0);
   cf_belief = Eigen::VectorXd::Zero(n_cf);
   p_none = 1;
@@ -43,15 +44,16 @@ void FilterWorkspace::allocate(int particles, int n_states, int n_cf) {
 
 size_t FilterWorkspace::bytes_for(int particles, int n_states, int n_cf) {
   const size_t n = static_cast<size_t>(particles), s = static_cast<size_t>(n_states);
-  return sizeof(FilterWorkspace) + n * (2 * sizeof(int32_t) + 2 * sizeof(double)) +
-         s * (2 * sizeof(double) + sizeof(uint32_t)) + static_cast<size_t>(n_cf) * sizeof(double);
+  return sizeof(FilterWorkspace) + n * (2 * sizeof(int32_t) + sizeof(double)) +
+         s * (3 * sizeof(double) + 2 * sizeof(uint32_t)) + static_cast<size_t>(n_cf) * sizeof(double);
 }
 
 size_t FilterWorkspace::bytes() const {
   return sizeof(FilterWorkspace) + state.capacity() * sizeof(int32_t) +
-         state_next.capacity() * sizeof(int32_t) + log_w.capacity() * sizeof(double) +
-         w.capacity() * sizeof(double) + ll_cache.capacity() * sizeof(double) +
-         ll_stamp.capacity() * sizeof(uint32_t) + state_mass.capacity() * sizeof(double) +
+         state_next.capacity() * sizeof(int32_t) + w.capacity() * sizeof(double) +
+         ll_cache.capacity() * sizeof(double) + ll_stamp.capacity() * sizeof(uint32_t) +
+         lik_cache.capacity() * sizeof(double) + lik_stamp.capacity() * sizeof(uint32_t) +
+         state_mass.capacity() * sizeof(double) +
          static_cast<size_t>(cf_belief.size()) * sizeof(double);
 }
 
@@ -87,7 +89,6 @@ ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& pa
 void ParticleFilter::reset() {
   rng_.reseed(space_.params().seed);
   std::fill(ws_.state.begin(), ws_.state.end(), 0);
-  std::fill(ws_.log_w.begin(), ws_.log_w.end(), 0.0);
   std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
   ws_.cf_belief.setZero();
   ws_.p_none = 1;
@@ -156,7 +157,6 @@ void ParticleFilter::resample() {
     ws_.state_next[j] = ws_.state[i];
   }
   ws_.state.swap(ws_.state_next);
-  std::fill(ws_.log_w.begin(), ws_.log_w.end(), 0.0);
   std::fill(ws_.w.begin(), ws_.w.end(), step);
   const double rough = space_.params().roughening;
   if (rough > 0) {
@@ -179,8 +179,7 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
     // Nothing explains this sample: keep the predicted particles, skip the update.
     status.no_state_admits = true;
     ++counters_.no_state_admits;
-    std::fill(ws_.log_w.begin(), ws_.log_w.end(), 0.0);
-    std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
+      std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
     return;
   }
   status.restarted = true;
@@ -199,7 +198,6 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
     while (ws_.state_mass[s] < target && s + 1 < n_states) ++s;
     ws_.state[j] = s;
   }
-  std::fill(ws_.log_w.begin(), ws_.log_w.end(), 0.0);
   std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
 }
 
@@ -224,8 +222,7 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   }
   if (!space_.in_contact(z)) {
     std::fill(ws_.state.begin(), ws_.state.end(), 0);
-    std::fill(ws_.log_w.begin(), ws_.log_w.end(), 0.0);
-    std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
+      std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
     marginals(status);
     return status;
   }
@@ -237,8 +234,11 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   // A new cache generation; on wrap-around clear the stamps.
   if (++ws_.stamp == 0) {
     std::fill(ws_.ll_stamp.begin(), ws_.ll_stamp.end(), 0);
+    std::fill(ws_.lik_stamp.begin(), ws_.lik_stamp.end(), 0);
     ws_.stamp = 1;
   }
+  // Predict, and the likelihood once per distinct state; `best` over live particles scales
+  // the weights (linear weights times exp(ll - best): one exp per state, not per particle).
   double best = kNegInf;
   for (int i = 0; i < n_; ++i) {
     const int s = transition(ws_.state[i]);
@@ -247,25 +247,26 @@ StepStatus ParticleFilter::step(const Wrench& z) {
       ws_.ll_cache[s] = space_.log_likelihood(s, m);
       ws_.ll_stamp[s] = ws_.stamp;
     }
-    const double lw = ws_.log_w[i] + ws_.ll_cache[s];
-    ws_.log_w[i] = lw;
-    best = std::max(best, lw);
+    if (ws_.w[i] > 0 && ws_.ll_cache[s] > best) best = ws_.ll_cache[s];
   }
-  if (best == kNegInf) {
-    restart_from_likelihood(m, status);
-  } else {
-    double sum = 0;
+  double sum = 0;
+  if (best > kNegInf) {
     for (int i = 0; i < n_; ++i) {
-      const double w = std::exp(ws_.log_w[i] - best);
+      const int s = ws_.state[i];
+      if (ws_.lik_stamp[s] != ws_.stamp) {
+        ws_.lik_cache[s] = std::exp(ws_.ll_cache[s] - best);
+        ws_.lik_stamp[s] = ws_.stamp;
+      }
+      const double w = ws_.w[i] * ws_.lik_cache[s];
       ws_.w[i] = w;
       sum += w;
     }
-    const double log_norm = best + std::log(sum);
+  }
+  if (!(sum > 0) || !std::isfinite(sum)) {
+    restart_from_likelihood(m, status);
+  } else {
     const double inv = 1.0 / sum;
-    for (int i = 0; i < n_; ++i) {
-      ws_.w[i] *= inv;
-      ws_.log_w[i] -= log_norm;
-    }
+    for (int i = 0; i < n_; ++i) ws_.w[i] *= inv;
   }
   marginals(status);
   last_ess_ = status.ess;

@@ -7,8 +7,9 @@
 // would exceed params.memory_budget, saying by how much.
 //
 // Each step: invalid input (NaN / inf) is counted and skipped; below force_threshold the
-// belief is "no contact"; otherwise predict (system model), update (log-domain weights; the
-// likelihood is evaluated once per distinct state and cached), normalise, and resample
+// belief is "no contact"; otherwise predict (system model), update (log-likelihoods evaluated
+// once per distinct state and cached; weights multiplied by exp(ll - best ll), one exp per
+// state, then normalised, so nothing under- or overflows), and resample
 // (systematic or stratified) when ESS / N < resample_threshold, then roughening.
 // If every particle's likelihood vanishes (the paper's hard zero), the particles restart
 // from the likelihood itself; if no state admits the measurement, the update is skipped.
@@ -32,7 +33,7 @@ namespace cfid::filter {
 struct StepStatus {
   uint64_t step = 0;          // 1-based count of step() calls
   bool invalid_input = false; // NaN or infinite sample: skipped, belief unchanged
-  bool in_contact = false;    // |f| >= force_threshold
+  bool in_contact = false;    // |f| >= force_threshold (invalid input: the held belief's)
   int most_likely = -1;       // CF index of the largest marginal; -1: no contact
   double p_most_likely = 1;
   double ess = 0;             // effective sample size after the update
@@ -65,9 +66,11 @@ size_t required_bytes(const model::Model& model, const FilterParams& params);
 // Everything a step writes. Sized once; its vectors never grow.
 struct FilterWorkspace {
   std::vector<int32_t> state, state_next;  // per particle
-  std::vector<double> log_w, w;            // per particle: log weight, normalised weight
+  std::vector<double> w;                   // per particle: normalised weight
   std::vector<double> ll_cache;            // per state: log-likelihood of this step
   std::vector<uint32_t> ll_stamp;          // per state: step stamp of ll_cache
+  std::vector<double> lik_cache;           // per state: exp(ll - this step's best ll)
+  std::vector<uint32_t> lik_stamp;         // per state: step stamp of lik_cache
   std::vector<double> state_mass;          // per state: for restarts (likelihood mass)
   Eigen::VectorXd cf_belief;               // per CF: marginal posterior
   double p_none = 1;

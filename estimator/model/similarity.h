@@ -40,7 +40,7 @@
 // its pairs fall back to gamma_f and the report counts them.
 //
 // Cost: 6-D hulls of thousands of points can explode in facets; hull_cone_sides (default 6) and
-// merging keep a 3D model of 30 CFs to ~15-20 s on one core (benchmarks/bench_similarity.cc).
+// merging keep a 3D model of 30 CFs to ~11 s on one core (cfid-bench-similarity).
 #pragma once
 
 #include <Eigen/Core>

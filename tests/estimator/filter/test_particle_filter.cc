@@ -172,8 +172,7 @@ TEST_CASE("memory: required_bytes is what the filter holds; over budget it refus
     ParticleFilter pf(m, p);
     CHECK(pf.memory().total == need);
     CHECK(pf.workspace().bytes() + pf.states().bytes() == need);
-    // The particles alone: 2 state buffers (int32) and 2 weight buffers (double).
-    CHECK(need >= static_cast<size_t>(p.particles) * 24);
+    CHECK(need >= static_cast<size_t>(p.particles) * 16);  // 2 state buffers (int32), weights (double)
   }
   p.memory_budget = need - 100;
   try {

@@ -65,11 +65,14 @@ Child spawn_estimator(const std::string& dir, const std::vector<std::string>& ar
   const std::string bin = test::bin_dir() + "/cfid-estimator";
   std::vector<std::string> argv_s = {bin};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
+  // The output files exist before the child runs, so reading them never races its start.
+  write_file_atomically(dir + "/stdout", "");
+  write_file_atomically(dir + "/stderr", "");
   c.pid = fork();
   REQUIRE(c.pid >= 0);
   if (c.pid == 0) {
-    const int out = open((dir + "/stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open((dir + "/stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int out = open((dir + "/stdout").c_str(), O_WRONLY | O_TRUNC);
+    const int err = open((dir + "/stderr").c_str(), O_WRONLY | O_TRUNC);
     dup2(out, 1);
     dup2(err, 2);
     std::vector<char*> argv;
@@ -125,8 +128,9 @@ TEST_CASE("cfid-estimator over udpm: beliefs per wrench, stale and resume, bad i
   Pump pump(lcm);
   Child est = spawn_estimator(s.dir, {"--model", s.model_path, "--config", s.config_path, "--lcm-url", url});
   // Ready when CF_MODEL arrives (published at start).
+  const bool ready = col.wait_for([&] { return !col.models().empty(); }, 15);
   INFO(est.err());
-  REQUIRE(col.wait_for([&] { return !col.models().empty(); }, 15));
+  REQUIRE(ready);
   const auto model_msg = col.models().front();
   CHECK(model_msg.model_hash == s.model.hash);
   CHECK(model_msg.n_cf == s.model.n_cf());

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Runs the chain once on built binaries (scripts/demo.sh builds first). Used by the main job
+# and by the chain tests.
+#   scripts/run_chain.sh [TASK] [--sequence "CF;CF;..."] [--out DIR] [--seed N] [--quiet]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+root=$PWD
+bin=$root/build/bin
+task=config/tasks/rect_corner_2d.yaml
+sequence=""
+out=out
+seed=7
+quiet=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sequence) sequence=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --quiet) quiet=1; shift ;;
+    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    -*) echo "run_chain: unknown option $1" >&2; exit 2 ;;
+    *) task=$1; shift ;;
+  esac
+done
+[ -f "$task" ] || { echo "run_chain: $task: no such task file" >&2; exit 2; }
+name=$(basename "$task" .yaml)
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+url=${CFID_LCM_URL:-udpm://239.255.76.67:7690?ttl=0}
+say() { [ "$quiet" = 1 ] || echo "$@"; }
+
+# A sequence of the paper's kind (Fig. 7: five CFs ending in the goal) per bundled task.
+if [ -z "$sequence" ]; then
+  case "$name" in
+    rect_corner_2d) sequence="B.v0/A.e2;B.e0/A.e2;B.v1/A.e2;B.v0/A.e3 + B.v1/A.e2;B.e0/A.e2 + B.e3/A.e3" ;;
+    block_corner_3d) sequence="B.v0/A.f6;B.e0_1/A.f6;B.f0/A.f6;B.f0/A.f6 + B.f5/A.f7;B.f0/A.f6 + B.f2/A.f8 + B.f5/A.f7" ;;
+    *) echo "run_chain: give --sequence for task $name" >&2; exit 2 ;;
+  esac
+fi
+
+say "== model: $task"
+"$bin/cfid" model build "$task" -o "$out/$name.cfm" $([ "$quiet" = 1 ] && echo --quiet)
+"$bin/cfid" model show "$out/$name.cfm" --png "$out/${name}_graph.png" >/dev/null 2>&1 || true
+
+say "== demonstration: $sequence"
+"$bin/cfid" simulate --model "$out/$name.cfm" --sequence "$sequence" --seed "$seed" \
+  --out "$out/demo.csv" --labels "$out/demo.labels.csv" >/dev/null
+
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
+trap cleanup EXIT
+
+rm -rf "$out/plans" "$out/run.lcmlog"
+say "== chain over LCM ($url)"
+lcm-logger --lcm-url="$url" -q "$out/run.lcmlog" & logger=$!; pids+=($logger)
+"$bin/cfid-exporter" --model "$out/$name.cfm" --out-dir "$out/plans" --end-after 0.5 --lcm-url "$url" \
+  --quiet > "$out/exporter.out" 2> "$out/exporter.err" & exporter=$!; pids+=($exporter)
+"$bin/cfid-estimator" --model "$out/$name.cfm" --config config/estimator.yaml --lcm-url "$url" \
+  > "$out/estimator.out" 2> "$out/estimator.err" & estimator=$!; pids+=($estimator)
+sleep 1.5   # subscribers up before the sensor starts
+"$bin/cfid-ft-driver" --config config/ft_driver.yaml --transport "sim:$out/demo.csv" --lcm-url "$url" \
+  > "$out/driver.out" 2> "$out/driver.err"
+sleep 1.0   # the last samples through the estimator
+kill -TERM "$estimator"; wait "$estimator" || { echo "run_chain: cfid-estimator failed:" >&2; tail "$out/estimator.err" >&2; exit 1; }
+sleep 0.5   # the final CF_PATH reaches the exporter
+kill -TERM "$exporter"; wait "$exporter" || { echo "run_chain: cfid-exporter failed:" >&2; tail "$out/exporter.err" >&2; exit 1; }
+kill -INT "$logger"; wait "$logger" || true
+trap - EXIT
+
+plan=$(sed -n 's/^plan: //p' "$out/exporter.out" | tail -1)
+[ -n "$plan" ] && [ -f "$plan" ] || { echo "run_chain: no plan was written" >&2; cat "$out/exporter.err" >&2; exit 1; }
+cp "$plan" "$out/plan.yaml"
+"$bin/cfid" plan check "$out/plan.yaml" --model "$out/$name.cfm" >/dev/null
+"$bin/cfid" identify --model "$out/$name.cfm" --demo "$out/run.lcmlog" --plan "$out/offline_plan.yaml" \
+  --plot "$out/belief.png" --labels "$out/demo.labels.csv" >/dev/null 2>"$out/identify.err" || \
+  say "(the belief plot needs matplotlib: scripts/setup.sh installs it into .venv)"
+
+identified=$(sed -n 's/^  - cf: "\(.*\)"$/\1/p; s/^  - cf: \(.*\)$/\1/p' "$out/plan.yaml" | paste -sd';' -)
+echo "demonstrated: $sequence"
+echo "identified:   $identified"
+echo "plan:         $out/plan.yaml"
+echo "pictures:     $out/belief.png, $out/${name}_graph.png"
+echo "LCM log:      $out/run.lcmlog (replay: lcm-logplayer --lcm-url='$url' $out/run.lcmlog)"
+[ "$identified" = "$sequence" ] && echo "result:       the chain identified the demonstrated sequence" \
+  || echo "result:       identified sequence differs from the demonstrated one"
