@@ -35,4 +35,3 @@ decoder:
   transition_penalty: 8.0   # viterbi / fixed-lag: cost (nats) of each CF change
   belief_floor: 1.0e-4      # smallest probability a decoder takes the log of
   lag_s: 0.5                # fixed-lag: a step is final this long after it ends
-  window_s: 4.0             # fixed-lag: memory bound of the smoother (>= lag_s)

@@ -3,7 +3,9 @@
 // SIGINT/SIGTERM export what is pending and exit 0.
 #include <lcm/lcm-cpp.hpp>
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 
@@ -43,7 +45,7 @@ int main(int argc, char** argv) {
     p.option("lcm-url", "LCM URL (default: $LCM_DEFAULT_URL or udpm://239.255.76.67:7667?ttl=0)");
     p.flag("quiet", "print only the plans written");
     if (!p.parse(std::vector<std::string>(argv + 1, argv + argc))) return kExitOk;
-    if (!p.has("model")) throw InputError("cfid-exporter: --model M.cfm is required");
+    if (!p.has("model")) throw InputError("--model M.cfm is required");
     planner_export::ExporterParams params;
     if (p.has("config")) params = planner_export::load_exporter_params(p.get("config"));
     if (p.has("out-dir")) params.out_dir = p.get("out-dir");
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
 
     const std::string url = p.has("lcm-url") ? p.get("lcm-url") : default_lcm_url();
     lcm::LCM lcm(url);
-    if (!lcm.good()) throw IoError("cfid-exporter: cannot open LCM at " + url);
+    if (!lcm.good()) throw IoError("cannot open LCM at " + url);
     planner_export::Exporter exporter(model, params);
     int64_t decode_errors = 0;
     const bool quiet = p.has("quiet");
@@ -98,7 +100,8 @@ int main(int argc, char** argv) {
     std::string last_error;
     while (!g_stop) {
       int rc = lcm.handleTimeout(100);
-      if (rc < 0) throw IoError("cfid-exporter: LCM receive failed");
+      // A signal interrupts the wait (EINTR): that is how SIGTERM and SIGUSR1 arrive.
+      if (rc < 0 && errno != EINTR && !g_stop && !g_flush) throw IoError("LCM receive failed: " + std::string(std::strerror(errno)));
       if (g_flush) {
         g_flush = 0;
         if (auto written = exporter.flush()) std::printf("plan: %s\n", written->c_str());

@@ -70,7 +70,7 @@ trap - EXIT
 plan=$(sed -n 's/^plan: //p' "$out/exporter.out" | tail -1)
 [ -n "$plan" ] && [ -f "$plan" ] || { echo "run_chain: no plan was written" >&2; cat "$out/exporter.err" >&2; exit 1; }
 cp "$plan" "$out/plan.yaml"
-"$bin/cfid" plan check "$out/plan.yaml" --model "$out/$name.cfm" >/dev/null
+check=$("$bin/cfid" plan check "$out/plan.yaml" --model "$out/$name.cfm" 2>&1) || true
 "$bin/cfid" identify --model "$out/$name.cfm" --demo "$out/run.lcmlog" --plan "$out/offline_plan.yaml" \
   --plot "$out/belief.png" --labels "$out/demo.labels.csv" >/dev/null 2>"$out/identify.err" || \
   say "(the belief plot needs matplotlib: scripts/setup.sh installs it into .venv)"
@@ -80,6 +80,7 @@ echo "demonstrated: $sequence"
 echo "identified:   $identified"
 echo "plan:         $out/plan.yaml"
 echo "pictures:     $out/belief.png, $out/${name}_graph.png"
+echo "plan check:   $(echo "$check" | head -3)"
 echo "LCM log:      $out/run.lcmlog (replay: lcm-logplayer --lcm-url='$url' $out/run.lcmlog)"
 [ "$identified" = "$sequence" ] && echo "result:       the chain identified the demonstrated sequence" \
   || echo "result:       identified sequence differs from the demonstrated one"

@@ -20,6 +20,13 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+// Times keep microseconds whatever the clock's origin (a live clock is seconds since the epoch).
+std::string time_num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -109,8 +116,8 @@ std::string format_plan(const Plan& p) {
     out += "    contacts: [";
     for (size_t i = 0; i < s.contacts.size(); ++i) out += (i ? ", " : "") + quoted(s.contacts[i]);
     out += "]\n";
-    out += "    t_start: " + num(s.t_start) + "\n";
-    out += "    t_end: " + num(s.t_end) + "\n";
+    out += "    t_start: " + time_num(s.t_start) + "\n";
+    out += "    t_end: " + time_num(s.t_end) + "\n";
     out += "    confidence: " + num(s.confidence) + "\n";
     out += "    wrench_mean: [";
     for (int i = 0; i < 6; ++i) out += (i ? ", " : "") + num(s.wrench_mean[i]);

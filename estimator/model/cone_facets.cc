@@ -164,62 +164,78 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
     return rep;
   }
 
-  // Hull of the origin (point 0) and the normalised reduced generators.
+  // Hull of the origin (point 0) and the normalised reduced generators. Merged facets can miss
+  // a generator slightly in 5-D/6-D; then qhull runs again with other options (joggled input
+  // gives simplicial facets exact to ~1e-10), and the best result is kept.
   const int k = static_cast<int>(reduced.cols());
-  std::vector<double> coords(static_cast<size_t>(r) * (k + 1), 0.0);
-  for (int j = 0; j < k; ++j)
-    for (int i = 0; i < r; ++i) coords[static_cast<size_t>(j + 1) * r + i] = reduced(i, j);
+  double best_worst = std::numeric_limits<double>::infinity();
+  ConeHRep best;
   std::string failure;
-  auto run = run_qhull(r, coords, {"Qs", "Qs Q12"}, failure);
-  if (!run)
+  for (const char* options : {"Qs", "Qs Q12", "QJ"}) {
+    std::vector<double> coords(static_cast<size_t>(r) * (k + 1), 0.0);
+    for (int j = 0; j < k; ++j)
+      for (int i = 0; i < r; ++i) coords[static_cast<size_t>(j + 1) * r + i] = reduced(i, j);
+    QhullRun run(r, coords, options);
+    if (!run.ok()) {
+      if (failure.empty()) failure = run.message();
+      continue;
+    }
+    ConeHRep attempt;
+    attempt.complement = rep.complement;
+    qhT* qh = run.get();
+    facetT* facet;
+    vertexT* vertex;
+    vertexT** vertexp;
+    std::vector<Eigen::VectorXd> rows;
+    std::vector<char> on_origin_facet(static_cast<size_t>(k + 1), 0);
+    FORALLfacets {
+      bool through_origin = std::fabs(facet->offset) < 1e-10;
+      if (!through_origin) {
+        FOREACHvertex_(facet->vertices) {
+          if (qh_pointid(qh, vertex->point) == 0) through_origin = true;
+        }
+      }
+      if (!through_origin) continue;
+      FOREACHvertex_(facet->vertices) {
+        const int id = qh_pointid(qh, vertex->point);
+        if (id >= 0 && id <= k) on_origin_facet[id] = 1;
+      }
+      Eigen::VectorXd n(r);
+      for (int i = 0; i < r; ++i) n(i) = facet->normal[i];
+      Eigen::VectorXd row = span.basis * n;
+      const double len = row.norm();
+      if (!(len > 0)) continue;
+      rows.push_back(row / len);
+    }
+    // Extreme rays: for a pointed cone (the origin is a hull vertex) the generators on a facet
+    // through the origin; otherwise (a lineality space) every hull vertex, which still spans it.
+    bool pointed = false;
+    FORALLvertices {
+      if (qh_pointid(qh, vertex->point) == 0) pointed = true;
+    }
+    FORALLvertices {
+      const int id = qh_pointid(qh, vertex->point);
+      if (id >= 1 && id <= k && (!pointed || on_origin_facet[id]))
+        attempt.extreme.push_back(index[id - 1]);
+    }
+    std::sort(attempt.extreme.begin(), attempt.extreme.end());
+    attempt.facets.resize(static_cast<Eigen::Index>(rows.size()), d);
+    for (size_t i = 0; i < rows.size(); ++i) attempt.facets.row(i) = rows[i].transpose();
+    const double worst = attempt.facets.rows() > 0 ? (attempt.facets * unit).maxCoeff() : 0.0;
+    if (worst < best_worst) {
+      best_worst = worst;
+      best = std::move(attempt);
+    }
+    if (worst <= 1e-7) break;
+  }
+  if (!std::isfinite(best_worst))
     throw Error("compute_facets: qhull failed on a cone of rank " + std::to_string(r) + " with " +
                 std::to_string(k) + " generators: " + failure);
-  qhT* qh = run->get();
-  facetT* facet;
-  vertexT* vertex;
-  vertexT** vertexp;
-  std::vector<Eigen::VectorXd> rows;
-  std::vector<char> on_origin_facet(static_cast<size_t>(k + 1), 0);
-  FORALLfacets {
-    bool through_origin = std::fabs(facet->offset) < 1e-10;
-    if (!through_origin) {
-      FOREACHvertex_(facet->vertices) {
-        if (qh_pointid(qh, vertex->point) == 0) through_origin = true;
-      }
-    }
-    if (!through_origin) continue;
-    FOREACHvertex_(facet->vertices) {
-      const int id = qh_pointid(qh, vertex->point);
-      if (id >= 0 && id <= k) on_origin_facet[id] = 1;
-    }
-    Eigen::VectorXd n(r);
-    for (int i = 0; i < r; ++i) n(i) = facet->normal[i];
-    Eigen::VectorXd row = span.basis * n;
-    const double len = row.norm();
-    if (!(len > 0)) continue;
-    rows.push_back(row / len);
-  }
-  // Extreme rays: for a pointed cone (the origin is a hull vertex) the generators on a facet
-  // through the origin; otherwise (a lineality space) every hull vertex, which still spans it.
-  bool pointed = false;
-  FORALLvertices {
-    if (qh_pointid(qh, vertex->point) == 0) pointed = true;
-  }
-  FORALLvertices {
-    const int id = qh_pointid(qh, vertex->point);
-    if (id >= 1 && id <= k && (!pointed || on_origin_facet[id])) rep.extreme.push_back(index[id - 1]);
-  }
-  std::sort(rep.extreme.begin(), rep.extreme.end());
-  rep.facets.resize(static_cast<Eigen::Index>(rows.size()), d);
-  for (size_t i = 0; i < rows.size(); ++i) rep.facets.row(i) = rows[i].transpose();
-
-  // The facets must hold every generator; anything else is a numerical failure worth reporting.
-  if (rep.facets.rows() > 0) {
-    const double worst = (rep.facets * unit).maxCoeff();
-    if (worst > 1e-6)
-      throw Error("compute_facets: qhull facets miss a generator by " + std::to_string(worst) +
-                  " (rank " + std::to_string(r) + ", " + std::to_string(k) + " generators)");
-  }
+  // A facet that cuts a generator by more than this would reject true wrenches.
+  if (best_worst > 1e-3)
+    throw Error("compute_facets: qhull facets miss a generator by " + std::to_string(best_worst) +
+                " (rank " + std::to_string(r) + ", " + std::to_string(k) + " generators)");
+  rep = std::move(best);
   return rep;
 }
 

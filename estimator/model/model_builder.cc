@@ -180,11 +180,21 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
 
   // 4. Similarity between neighbouring CFs.
   t0 = Clock::now();
-  Similarity sim = compute_similarity(model.cfs, task);
+  // 3D graphs reach hundreds of CFs and thousands of edges: the sampled 6-D intersections
+  // (similarity.h) are cut to keep a build within minutes; 2D is exact anyway.
+  SimilarityParams sp;
+  if (task.dim == 3) {
+    sp.intersection_samples = params.similarity_samples;
+    sp.hull_cone_sides = params.hull_cone_sides;
+  }
+  SimilarityReport report;
+  Similarity sim = compute_similarity(model.cfs, task, sp, &report);
   model.gamma_f = std::move(sim.gamma_f);
   model.gamma = std::move(sim.gamma);
   model.gamma_iou = std::move(sim.gamma_iou);
-  say(fmt("similarity: %d x %d (%.2f s)", model.n_cf(), model.n_cf(), seconds_since(t0)));
+  say(fmt("similarity: %d pairs, %d degenerate hulls (force %.2f s, hulls %.2f s, pairs %.2f s)",
+          report.pairs, report.degenerate_hulls, report.seconds_force, report.seconds_hulls,
+          report.seconds_pairs));
   say(fmt("model: %d CFs built in %.2f s", model.n_cf(), seconds_since(t_start)));
   return model;
 }

@@ -13,10 +13,12 @@ namespace cfid::model {
 
 struct BuildParams {
   int poses_per_cf = 24;        // n_x: pose samples per CF
-  int search_samples = 0;       // poses tried while enumerating; 0: a default by dim
+  int search_samples = 0;       // attempts per contact combination while enumerating; 0: by dim
   double voxel_size = 0;        // 0: the task's, else a default from the geometry's scale
   int pose_neighbours = 4;      // pose samples linked for the filter's random walk
   uint64_t seed = 1;
+  int similarity_samples = 2000;  // dim 3: samples per hypervolume intersection (similarity.h)
+  int hull_cone_sides = 4;        // dim 3: friction-cone sides of the hypervolumes
 };
 
 // Called once per stage with a short line ("enumerate: 9 CFs, 16 edges (1.2 s)").

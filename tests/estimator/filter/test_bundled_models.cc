@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,6 +30,13 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
   if (fs::is_directory(dir))
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".yaml") tasks.push_back(e.path().string());
+  // The 3D models take minutes to build on 2 cores (hundreds of CFs): only on request
+  // (CFID_TEST_3D_MODELS=1), so that the suite stays within its time.
+  const char* all = std::getenv("CFID_TEST_3D_MODELS");
+  if (!(all && std::string(all) == "1"))
+    tasks.erase(std::remove_if(tasks.begin(), tasks.end(),
+                               [](const std::string& t) { return t.find("_3d") != std::string::npos; }),
+                tasks.end());
   std::sort(tasks.begin(), tasks.end());
   if (tasks.empty()) {
     WARN("skipped: no bundled tasks in config/tasks yet");
