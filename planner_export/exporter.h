@@ -77,6 +77,6 @@ std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::
 // through no contact, times that do not increase, two consecutive steps of the same CF, a
 // model hash that is not the model's.
 std::vector<std::string> check_plan(const decode::Plan& plan, const model::Model& model,
-                                    double no_contact_gap_s = 0.002);
+                                    double no_contact_gap_s = 0.0015);
 
 }  // namespace cfid::planner_export

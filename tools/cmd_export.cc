@@ -47,7 +47,7 @@ int run_plan(const Args& args) {
     ArgParser p("cfid plan check", "cfid plan check PLAN.yaml --model M.cfm");
     p.positional("PLAN.yaml", "plan file (cfid-plan/1)");
     p.option("model", "model file");
-    p.option("gap", "seconds between steps that count as passing through no contact", "0.002");
+    p.option("gap", "a gap between steps longer than this (s) passes through no contact (1.5 samples at 1 kHz, as the decoders)", "0.0015");
     if (!p.parse(Args(args.begin() + 1, args.end()))) return kExitOk;
     if (!p.has("model")) throw InputError("cfid plan check: --model M.cfm is required");
     const model::Model m = model::load_model(p.get("model"));

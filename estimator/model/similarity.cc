@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -502,43 +504,46 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
 
   t0 = std::chrono::steady_clock::now();
   const bool sampled = wrench_dim(task) == 6 && !params.exact_6d_intersections;
+  // Samples of every hull first (fixed seeds), so the pairs below can run on threads.
   std::vector<Eigen::MatrixXd> samples(static_cast<size_t>(n));
-  auto samples_of = [&](int i) -> const Eigen::MatrixXd& {
-    if (samples[i].cols() == 0)
-      samples[i] = sample_hull(hulls[i], params.intersection_samples,
-                               0x5eed0000ull + static_cast<unsigned long long>(i));
-    return samples[i];
-  };
-  auto share_inside = [&](const Eigen::MatrixXd& pts, const ConvexHull& h) {
-    // Blocked: (facets x d) * (d x chunk) products, then the worst facet per sample.
+  if (sampled) {
+    for (int i = 0; i < n; ++i)
+      if (used[i] && hulls[i].full_dimensional && hulls[i].volume > 0)
+        samples[i] = sample_hull(hulls[i], params.intersection_samples,
+                                 0x5eed0000ull + static_cast<unsigned long long>(i));
+  }
+  // Share of `pts` inside `h`: blocked (facets x d) * (d x chunk) products into a buffer that
+  // only grows (large temporaries per pair cost more in page faults than in arithmetic).
+  auto share_inside = [](const Eigen::MatrixXd& pts, const ConvexHull& h, std::vector<double>& buffer) {
     const double slack = 1e-12 * std::max(1.0, h.offsets.cwiseAbs().maxCoeff());
-    const Eigen::Index chunk = 1024;
+    const Eigen::Index chunk = 256;
+    const Eigen::Index rows = h.normals.rows();
+    if (buffer.size() < static_cast<size_t>(rows * chunk)) buffer.resize(static_cast<size_t>(rows * chunk));
     long long inside = 0;
-    Eigen::MatrixXd m;
     for (Eigen::Index start = 0; start < pts.cols(); start += chunk) {
       const Eigen::Index c = std::min(chunk, pts.cols() - start);
+      Eigen::Map<Eigen::MatrixXd> m(buffer.data(), rows, c);
       m.noalias() = h.normals * pts.middleCols(start, c);
       m.colwise() -= h.offsets;
-      const Eigen::RowVectorXd worst = m.colwise().maxCoeff();
       for (Eigen::Index k = 0; k < c; ++k)
-        if (worst(k) <= slack) ++inside;
+        if (m.col(k).maxCoeff() <= slack) ++inside;
     }
     return static_cast<double>(inside) / static_cast<double>(pts.cols());
   };
-  for (const auto& [i, j] : pairs) {
+  auto all_inside = [](const ConvexHull& outer, const ConvexHull& inner) {
+    for (int k = 0; k < inner.vertices.cols(); ++k)
+      if (!hull_contains(outer, inner.vertices.col(k), 1e-9)) return false;
+    return true;
+  };
+  // Each pair writes only its own entries (i, j) and (j, i): threads share nothing else.
+  auto evaluate_pair = [&](int i, int j, std::vector<double>& buffer) -> bool {
     const ConvexHull& hi = hulls[i];
     const ConvexHull& hj = hulls[j];
     if (!hi.full_dimensional || !hj.full_dimensional || !(hi.volume > 0) || !(hj.volume > 0)) {
       sim.gamma(i, j) = sim.gamma(j, i) = sim.gamma_iou(i, j) = sim.gamma_iou(j, i) =
           sim.gamma_f(i, j);
-      ++report.fallback_pairs;
-      continue;
+      return true;  // fell back to gamma_f
     }
-    auto all_inside = [](const ConvexHull& outer, const ConvexHull& inner) {
-      for (int k = 0; k < inner.vertices.cols(); ++k)
-        if (!hull_contains(outer, inner.vertices.col(k), 1e-9)) return false;
-      return true;
-    };
     double share_i = 0, share_j = 0, inter = 0;  // share_i = vol(H_i ∩ H_j) / vol(H_i)
     try {
       if (all_inside(hj, hi)) {
@@ -550,8 +555,8 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
         share_j = 1;
         share_i = std::min(1.0, hj.volume / hi.volume);
       } else if (sampled) {
-        share_i = share_inside(samples_of(i), hj);
-        share_j = share_inside(samples_of(j), hi);
+        share_i = share_inside(samples[i], hj, buffer);
+        share_j = share_inside(samples[j], hi, buffer);
         inter = 0.5 * (share_i * hi.volume + share_j * hj.volume);
       } else {
         inter = std::min(intersection_volume(hi, hj, 1e-9), std::min(hi.volume, hj.volume));
@@ -565,7 +570,27 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
     sim.gamma(i, j) = share_i;  // (j, i) = vol(H_j ∩ H_i) / vol(H_j)
     sim.gamma(j, i) = share_j;
     sim.gamma_iou(i, j) = sim.gamma_iou(j, i) = uni > 0 ? std::min(1.0, inter / uni) : 0.0;
-  }
+    return false;
+  };
+  const int threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
+  std::vector<int> fallbacks(static_cast<size_t>(threads), 0);
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+  auto worker = [&](int t) {
+    std::vector<double> buffer;
+    try {
+      for (size_t k = static_cast<size_t>(t); k < pairs.size(); k += static_cast<size_t>(threads))
+        fallbacks[t] += evaluate_pair(pairs[k].first, pairs[k].second, buffer) ? 1 : 0;
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& th : pool) th.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (int f : fallbacks) report.fallback_pairs += f;
   report.seconds_pairs = seconds_since(t0);
   if (report_out) *report_out = std::move(report);
   return sim;
