@@ -21,7 +21,9 @@ Trellis::Trellis(const model::Model& model, int min_samples, double penalty, dou
 }
 
 double Trellis::emission(const double* belief, bool contact, int cf) const {
-  if (cf < 0) return contact ? log_floor_ : 0.0;
+  // Above the force threshold the part is in contact: "no contact" is not a way round the graph
+  // (a one-sample hop through it would make every CF a neighbour of every other).
+  if (cf < 0) return contact ? kNegInf : 0.0;
   if (!contact) return kNegInf;
   const double p = belief[cf];
   return p > floor_ ? std::log(p) : log_floor_;
