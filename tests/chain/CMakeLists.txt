@@ -1,0 +1,2 @@
+# Whole-chain tests: real processes over LCM (udpm, ttl 0, ports of their own).
+cfid_script_test(chain_test_2d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_2d.sh TIMEOUT 240 LABELS chain)
