@@ -10,6 +10,7 @@
 
 #include "common/demand.h"
 #include "common/errors.h"
+#include "common/rng.h"
 #include "common/yaml_params.h"
 
 namespace cfid::simulate {
@@ -20,30 +21,10 @@ using model::Model;
 using model::PoseSample;
 using Eigen::VectorXd;
 
-// xoshiro256** seeded by splitmix64: the same stream on every platform and standard library.
-class Rng {
+// The simulator's distributions over the common generator (common/rng.h).
+class Rng : public Xoshiro256 {
  public:
-  explicit Rng(uint64_t seed) {
-    uint64_t x = seed;
-    for (auto& s : s_) {
-      x += 0x9e3779b97f4a7c15ULL;
-      uint64_t z = x;
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-      s = z ^ (z >> 31);
-    }
-  }
-  uint64_t next() {
-    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
+  explicit Rng(uint64_t seed) : Xoshiro256(seed) {}
   // (0, 1]: never 0, so that logs and powers are safe.
   double uniform() { return (static_cast<double>(next() >> 11) + 1.0) * (1.0 / 9007199254740992.0); }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
@@ -62,8 +43,6 @@ class Rng {
   }
 
  private:
-  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  uint64_t s_[4];
   double spare_ = 0;
   bool has_spare_ = false;
 };
