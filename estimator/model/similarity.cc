@@ -17,6 +17,31 @@
 namespace cfid::model {
 namespace {
 
+// Andrew's monotone chain: the convex hull of 2-D points, counter-clockwise, collinear
+// points dropped (the last point is not repeated).
+double cross_2d(const Eigen::Vector2d& o, const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return (u.x() - o.x()) * (v.y() - o.y()) - (u.y() - o.y()) * (v.x() - o.x());
+}
+
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());
+  });
+  std::vector<Eigen::Vector2d> h(2 * p.size() + 2);
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross_2d(h[k - 2], h[k - 1], p[i]) <= 1e-15) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross_2d(h[k - 2], h[k - 1], p[i - 1]) <= 1e-15) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2 * kPi;
 
@@ -123,24 +148,8 @@ DirectionRegion polyhedral_region(const std::vector<Eigen::Vector3d>& dirs,
     if (!(z > 1e-9)) throw Error("gamma_f: a contact's force directions spread over a hemisphere");
     p.emplace_back(d.dot(t1) / z, d.dot(t2) / z);
   }
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());
-  });
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return (u.x() - o.x()) * (v.y() - o.y()) - (u.y() - o.y()) * (v.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> h(2 * p.size() + 2);
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 1e-15) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 1e-15) --k;
-    h[k++] = p[i - 1];
-  }
-  if (k < 4) return region;  // fewer than 3 hull vertices: no area
-  h.resize(k - 1);
+  const std::vector<Eigen::Vector2d> h = convex_hull_2d(std::move(p));
+  if (h.size() < 3) return region;  // no area
   for (size_t i = 0; i < h.size(); ++i) {
     const Eigen::Vector3d u = axis + h[i].x() * t1 + h[i].y() * t2;
     const Eigen::Vector3d v = axis + h[(i + 1) % h.size()].x() * t1 + h[(i + 1) % h.size()].y() * t2;
@@ -256,29 +265,13 @@ std::vector<Eigen::Vector3d> reduced_rays(const std::vector<Eigen::Vector3d>& di
     if (!(z > 1e-6)) return dirs;
     p.emplace_back(d.dot(t1) / z, d.dot(t2) / z);
   }
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());
-  });
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return (u.x() - o.x()) * (v.y() - o.y()) - (u.y() - o.y()) * (v.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> h(2 * p.size() + 2);
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 1e-15) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 1e-15) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k > 1 ? k - 1 : k);
+  std::vector<Eigen::Vector2d> h = convex_hull_2d(std::move(p));
   while (static_cast<int>(h.size()) > std::max(3, max_rays)) {
     size_t worst = 0;
     double least = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < h.size(); ++i) {
       const double area = std::fabs(
-          cross(h[(i + h.size() - 1) % h.size()], h[i], h[(i + 1) % h.size()]));
+          cross_2d(h[(i + h.size() - 1) % h.size()], h[i], h[(i + 1) % h.size()]));
       if (area < least) {
         least = area;
         worst = i;
