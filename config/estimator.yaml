@@ -7,8 +7,12 @@ filter:
   # System model (paper eq. 10), per 1 kHz step; the three sum to 1.
   p_stay: 0.995             # stay in the CF
   p_neighbour: 0.004        # move to a neighbour in the CF graph
-  p_through_none: 0.001     # lose and regain contact between two samples: any CF
-  pose_move: 0.05           # step to a neighbouring pose sample of the same CF
+  p_through_none: 0.001     # lose and regain contact unseen between two samples: any CF,
+                            # any pose (also what lets the filter recover from a wrong CF)
+  pose_move: 0.01           # step to a neighbouring pose sample of the same CF (human speed:
+                            # about one pose sample per 0.1 s)
+  neighbour_pose: nearest   # a CF change lands on the new CF's pose nearest the old pose
+                            # (nearest | uniform)
   # Measurement model: paper (eq. 12: exp(-d), zero outside the friction cone) or
   # noise_aware (distance in sensor-noise units, normalised by the wrench magnitude,
   # soft friction-cone gate, outlier floor).
@@ -32,6 +36,9 @@ filter:
 decoder:
   method: viterbi           # paper | viterbi | fixed-lag
   min_step_s: 0.03          # steps shorter than this are merged into their neighbours
-  transition_penalty: 8.0   # viterbi / fixed-lag: cost (nats) of each CF change
+  paper_penalty: 8.0        # paper: cost (nats) of a change between clusters
+  transition_penalty: 1000  # viterbi / fixed-lag: cost (nats) of each CF change; a
+                            # change must be carried by ~0.1 s of contrary belief (at the
+                            # belief floor, -log 1e-4 = 9.2 nats per 1 ms sample)
   belief_floor: 1.0e-4      # smallest probability a decoder takes the log of
   lag_s: 0.5                # fixed-lag: a step is final this long after it ends

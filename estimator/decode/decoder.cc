@@ -28,19 +28,22 @@ Method parse_method(const std::string& text, const std::string& what) {
 }
 
 DecoderParams parse_decoder_params(const YAML::Node& document, const std::string& file) {
-  YAML::Node node = document;
-  if (document.IsMap() && document["decoder"]) node = document["decoder"];
+  // Constructed, never assigned: `node = ...` on a yaml-cpp node that aliases `document`
+  // would overwrite the document itself (and hide the other sections from later parsers).
+  const YAML::Node node =
+      document.IsMap() && document["decoder"] ? document["decoder"] : document;
   DecoderParams p;
   if (node.IsNull()) return p;
   const std::string ctx = "decoder";
   cfid::yaml::check_keys(node, file, ctx,
-                         {"method", "min_step_s", "transition_penalty", "belief_floor", "lag_s",
+                         {"method", "min_step_s", "transition_penalty", "paper_penalty", "belief_floor", "lag_s",
                           "sample_rate_hz", "max_steps"});
   if (node["method"])
     p.method = parse_method(cfid::yaml::get_string(node, "method", file, ctx),
                             cfid::yaml::where(file, node["method"]) + ": key 'decoder.method'");
   cfid::yaml::read(node, "min_step_s", p.min_step_s, file, ctx);
   cfid::yaml::read(node, "transition_penalty", p.transition_penalty, file, ctx);
+  cfid::yaml::read(node, "paper_penalty", p.paper_penalty, file, ctx);
   cfid::yaml::read(node, "belief_floor", p.belief_floor, file, ctx);
   cfid::yaml::read(node, "lag_s", p.lag_s, file, ctx);
   cfid::yaml::read(node, "sample_rate_hz", p.sample_rate_hz, file, ctx);
@@ -64,6 +67,7 @@ void validate(const DecoderParams& p, const std::string& where) {
        "decoder.min_step_s: must be in [0, 10) s");
   need(std::isfinite(p.transition_penalty) && p.transition_penalty >= 0,
        "decoder.transition_penalty: must be >= 0");
+  need(std::isfinite(p.paper_penalty) && p.paper_penalty >= 0, "decoder.paper_penalty: must be >= 0");
   need(std::isfinite(p.belief_floor) && p.belief_floor > 0 && p.belief_floor < 1,
        "decoder.belief_floor: must be in (0, 1)");
   need(std::isfinite(p.lag_s) && p.lag_s > 0 && p.lag_s <= 60, "decoder.lag_s: must be in (0, 60] s");
@@ -265,7 +269,7 @@ std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model&
     }
   }
   // Layered digraph, shortest path by dynamic programming. Node cost: -duration * log(mean
-  // weight); edge cost: transition_penalty for a change; edges only to the same CF, a graph
+  // weight); edge cost: paper_penalty for a change; edges only to the same CF, a graph
   // neighbour, or anything across a no-contact gap. Candidates: weight > 0 (floored).
   const double inf = std::numeric_limits<double>::infinity();
   const size_t nc = clusters.size();
@@ -287,7 +291,7 @@ std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model&
         if (before == inf) continue;
         const bool allowed = q == j || clusters[i].gap_before || model.are_neighbours(q, j);
         if (!allowed) continue;
-        const double v = before + here + (q == j ? 0.0 : params.transition_penalty);
+        const double v = before + here + (q == j ? 0.0 : params.paper_penalty);
         if (v < cost[i * n_cf + j]) {
           cost[i * n_cf + j] = v;
           from[i * n_cf + j] = q;

@@ -44,7 +44,12 @@ Method parse_method(const std::string& text, const std::string& what);
 struct DecoderParams {
   Method method = Method::kViterbi;
   double min_step_s = 0.03;          // shorter steps are merged or dropped
-  double transition_penalty = 8.0;   // nats per CF change (viterbi, fixed-lag, paper)
+  // viterbi, fixed-lag: nats per CF change; ~0.1 s of contrary belief at 1 kHz and the
+  // default belief floor (9.2 nats per sample) pays for one change.
+  double transition_penalty = 1000;
+  // paper: nats per change between clusters, whose leads the similarity index has already
+  // shrunk (so a much smaller price for a change).
+  double paper_penalty = 8;
   double belief_floor = 1e-4;        // probabilities below are taken as this (log domain)
   double lag_s = 0.5;                // fixed-lag: decision delay
   double sample_rate_hz = 1000;      // fixed-lag online: nominal rate (lag and min duration in samples)

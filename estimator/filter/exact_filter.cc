@@ -49,7 +49,11 @@ void ExactFilter::predict() {
     const int* cf_nb = space_.cf_neighbours(space_.cf_of(s), cf_count);
     if (cf_count > 0) {
       const double each = m * p.p_neighbour / cf_count;
-      for (int k = 0; k < cf_count; ++k) cf_mass_[cf_nb[k]] += each;
+      for (int k = 0; k < cf_count; ++k) {
+        const int entry = space_.entry_state(s, k);
+        if (entry >= 0) predicted_[entry] += each;
+        else cf_mass_[cf_nb[k]] += each;
+      }
     } else {
       predicted_[s] += m * p.p_neighbour;
     }

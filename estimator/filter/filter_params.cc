@@ -67,16 +67,18 @@ E parse_choice(const YAML::Node& node, const char* key, const std::string& file,
 }  // namespace
 
 FilterParams parse_filter_params(const YAML::Node& document, const std::string& file) {
-  YAML::Node node = document;
-  if (document.IsMap() && document["filter"]) node = document["filter"];
+  // Constructed, never assigned: `node = ...` on a yaml-cpp node that aliases `document`
+  // would overwrite the document itself (and hide the other sections from later parsers).
+  const YAML::Node node =
+      document.IsMap() && document["filter"] ? document["filter"] : document;
   FilterParams p;
   if (node.IsNull()) return p;
   cfid::yaml::check_keys(
       node, file, kContext,
-      {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "pose_move",
+      {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "pose_move", "neighbour_pose",
        "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
-       "gate_width", "outlier_probability", "occam", "occam_samples", "resampling", "resample_threshold", "roughening",
+       "gate_width", "outlier_probability", "occam", "occam_weight", "occam_samples", "resampling", "resample_threshold", "roughening",
        "memory_budget"});
   using cfid::yaml::read;
   read(node, "particles", p.particles, file, kContext);
@@ -85,6 +87,10 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   read(node, "p_neighbour", p.p_neighbour, file, kContext);
   read(node, "p_through_none", p.p_through_none, file, kContext);
   read(node, "pose_move", p.pose_move, file, kContext);
+  p.neighbour_pose = parse_choice<NeighbourPose>(
+      node, "neighbour_pose", file,
+      {{"nearest", NeighbourPose::kNearest}, {"uniform", NeighbourPose::kUniform}},
+      p.neighbour_pose);
   p.measurement = parse_choice<MeasurementModel>(
       node, "measurement", file,
       {{"paper", MeasurementModel::kPaper}, {"noise_aware", MeasurementModel::kNoiseAware}},
@@ -102,6 +108,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   read(node, "gate_width", p.gate_width, file, kContext);
   read(node, "outlier_probability", p.outlier_probability, file, kContext);
   read(node, "occam", p.occam, file, kContext);
+  read(node, "occam_weight", p.occam_weight, file, kContext);
   read(node, "occam_samples", p.occam_samples, file, kContext);
   p.resampling = parse_choice<Resampling>(
       node, "resampling", file,
@@ -157,6 +164,8 @@ void validate(const FilterParams& p, const std::string& where) {
   need(std::isfinite(p.outlier_probability) && p.outlier_probability > 0 &&
            p.outlier_probability < 1,
        "filter.outlier_probability: must be in (0, 1), got " + num(p.outlier_probability));
+  need(std::isfinite(p.occam_weight) && p.occam_weight > 0 && p.occam_weight <= 1,
+       "filter.occam_weight: must be in (0, 1], got " + num(p.occam_weight));
   need(p.occam_samples >= 10 && p.occam_samples <= 1000000,
        "filter.occam_samples: must be in 10..1000000, got " + std::to_string(p.occam_samples));
   probability(p.resample_threshold, "resample_threshold");

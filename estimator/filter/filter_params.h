@@ -22,6 +22,13 @@ enum class TorqueScale {
   kLength,  // torques divided by sigma_force * characteristic_length
 };
 
+// Where a particle lands in the CF it moves to along a graph edge.
+enum class NeighbourPose {
+  kNearest,  // the new CF's pose sample nearest the particle's pose (contact changes are
+             // continuous in B's pose: a block tilting flush lands on the flush pose)
+  kUniform,  // a uniform pose sample of the new CF
+};
+
 struct FilterParams {
   int particles = 10000;
   uint64_t seed = 1;
@@ -31,7 +38,8 @@ struct FilterParams {
   double p_neighbour = 0.004;      // move to a graph neighbour (uniform among them)
   double p_through_none = 0.001;   // lose and regain contact unseen: any CF (uniform)
   // Pose walk inside a CF: per step, move to a uniformly chosen PoseSample::neighbours entry.
-  double pose_move = 0.05;
+  double pose_move = 0.01;
+  NeighbourPose neighbour_pose = NeighbourPose::kNearest;
 
   // Measurement model.
   MeasurementModel measurement = MeasurementModel::kNoiseAware;
@@ -51,6 +59,10 @@ struct FilterParams {
   // of two cones that both contain the wrench, the narrower or lower-dimensional one explains
   // it better), instead of exp(-d) alone, which favours the widest cone.
   bool occam = true;
+  // Weight of the Occam factor per sample: the wrench's place inside a cone changes slowly
+  // (the demonstrator pushes steadily), so that evidence is one draw per correlation time
+  // tau rather than one per sample: occam_weight = sample period / tau.
+  double occam_weight = 1.0;
   int occam_samples = 2000;             // Monte Carlo directions per state for the cone's solid angle
 
   // Resampling.

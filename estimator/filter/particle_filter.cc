@@ -118,7 +118,9 @@ int ParticleFilter::transition(int s) {
     int count = 0;
     const int* nb = space_.cf_neighbours(space_.cf_of(s), count);
     if (count == 0) return s;
-    return uniform_state_of(nb[rng_.below(static_cast<uint32_t>(count))]);
+    const int k = static_cast<int>(rng_.below(static_cast<uint32_t>(count)));
+    const int entry = space_.entry_state(s, k);
+    return entry >= 0 ? entry : uniform_state_of(nb[k]);
   }
   return uniform_state_of(static_cast<int>(rng_.below(n_cf)));
 }

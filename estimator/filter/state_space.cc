@@ -62,11 +62,16 @@ double log_sphere_area(int r) {
   return std::log(area[r < 0 ? 0 : (r > 6 ? 6 : r)]);
 }
 
-// Fraction of the unit sphere of the cone's span that lies inside the cone (facets `f`,
-// span orthogonal to the rows of `e`), by Monte Carlo with a fixed seed.
-double solid_angle_fraction(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, int samples) {
+// The Occam factor's extents: for each angular blur delta_j, the measure of the directions u
+// of the unit sphere of the cone's span weighted by exp(-(d(u) / delta_j)^2 / 2), d the facet
+// distance of u from the cone, as a fraction of that sphere (Monte Carlo, fixed seed). At
+// delta 0 it is the cone's solid-angle fraction; with blur, a cone narrower than the
+// measurement's uncertainty cannot claim a density higher than the uncertainty allows.
+void blurred_fractions(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, int samples,
+                       const double* delta, int n_delta, double* out) {
   const int n = static_cast<int>(f.cols() ? f.cols() : e.cols());
-  if (f.rows() == 0) return 1.0;
+  for (int j = 0; j < n_delta; ++j) out[j] = 1.0;
+  if (f.rows() == 0) return;
   Eigen::MatrixXd basis;
   if (e.rows() > 0) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(e, Eigen::ComputeFullV);
@@ -75,19 +80,24 @@ double solid_angle_fraction(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, 
     basis = Eigen::MatrixXd::Identity(n, n);
   }
   const int r = static_cast<int>(basis.cols());
-  if (r == 0) return 1.0;
+  if (r == 0) return;
   Rng rng(12345);
-  int inside = 0;
+  std::vector<double> sum(n_delta, 0.0);
+  const Eigen::MatrixXd ft = f;  // row-major walk below wants plain rows
   Eigen::VectorXd x(r);
   for (int k = 0; k < samples; ++k) {
     for (int i = 0; i < r; ++i) {  // Box-Muller
       const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
       x[i] = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
     }
-    const Eigen::VectorXd u = basis * x;
-    if ((f * u).maxCoeff() <= 0) ++inside;
+    const Eigen::VectorXd u = (basis * x).normalized();
+    const double worst = std::max(0.0, (ft * u).maxCoeff());
+    for (int j = 0; j < n_delta; ++j) {
+      if (worst == 0) sum[j] += 1;
+      else if (delta[j] > 0) sum[j] += std::exp(-0.5 * (worst / delta[j]) * (worst / delta[j]));
+    }
   }
-  return std::max(0.5, static_cast<double>(inside)) / samples;
+  for (int j = 0; j < n_delta; ++j) out[j] = std::max(0.5, sum[j]) / samples;
 }
 
 }  // namespace
@@ -114,8 +124,18 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   gate_sine_ = std::sin(params.friction_cone_margin);
 
   log_sphere_full_ = log_sphere_area(dim_);
+  // Angular blur of a measurement: sigma_eff / |z_s| = sqrt(1 + (relative_error |z_s|)^2) /
+  // |z_s|, from relative_error (large wrenches) up to its value at the force threshold.
+  {
+    const double e = params.measurement == MeasurementModel::kNoiseAware ? params.relative_error : 0;
+    const double rho_min = force_threshold_ * scale[0];
+    double hi = rho_min > 0 ? std::sqrt(1 + e * e * rho_min * rho_min) / rho_min : 1.0;
+    hi = std::min(std::max(hi, e), 1.0);
+    blur_lo_ = e;
+    blur_step_ = (hi - e) / (kBlurGrid - 1);
+  }
   rank_.push_back(dim_);         // state 0 ("no contact") has no cone
-  log_extent_.push_back(0.0);
+  for (int j = 0; j < kBlurGrid; ++j) log_extent_.push_back(0.0);
   // State layout.
   cf_of_.push_back(-1);
   pose_of_.push_back(-1);
@@ -158,6 +178,34 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     pn_offset_.push_back(static_cast<int>(pose_nb_.size()));
   }
 
+  // Landing poses along graph edges: the nearest pose sample of the new CF.
+  if (params.neighbour_pose == NeighbourPose::kNearest) {
+    const double radius = model::body_radius(model.task);
+    entry_offset_.push_back(0);
+    for (int s = 0; s < n_states; ++s) {
+      if (s > 0) {
+        const int c = cf_of_[s];
+        for (int k = cn_offset_[c]; k < cn_offset_[c + 1]; ++k) {
+          const int to = cf_nb_[k];
+          int best = first_state(to);
+          if (pose_of_[s] >= 0 && pose_of_[best] >= 0) {
+            const model::Pose& from = model.cfs[c].poses[pose_of_[s]].pose;
+            double best_d = std::numeric_limits<double>::infinity();
+            for (int p = 0; p < n_poses(to); ++p) {
+              const double d = model::pose_distance(model.task, radius, from, model.cfs[to].poses[p].pose);
+              if (d < best_d) {
+                best_d = d;
+                best = first_state(to) + p;
+              }
+            }
+          }
+          entry_.push_back(best);
+        }
+      }
+      entry_offset_.push_back(static_cast<int>(entry_.size()));
+    }
+  }
+
   // Cones in the measurement's coordinates, and force cones.
   f_off_.push_back(0);
   e_off_.push_back(0);
@@ -186,10 +234,11 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       scale_cone(facets, complement, scale, fs, es);
       const int rank = dim_ - static_cast<int>(es.rows());
       rank_.push_back(rank);
-      log_extent_.push_back(
-          params.occam ? std::log(solid_angle_fraction(fs, es, params.occam_samples)) +
-                             log_sphere_area(rank)
-                       : 0.0);
+      double delta[kBlurGrid], frac[kBlurGrid];
+      for (int j = 0; j < kBlurGrid; ++j) delta[j] = blur_lo_ + j * blur_step_;
+      if (params.occam) blurred_fractions(fs, es, params.occam_samples, delta, kBlurGrid, frac);
+      for (int j = 0; j < kBlurGrid; ++j)
+        log_extent_.push_back(params.occam ? std::log(frac[j]) + log_sphere_area(rank) : 0.0);
       append_rows(f_, fs);
       append_rows(e_, es);
       const ConeHRep force = low_dim_cone_facets(cone.generators.topRows(force_dim_));
@@ -203,7 +252,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   }
   // Tables are final: release any slack so that bytes() is what stays allocated.
   for (auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_, &cf_nb_,
-                  &f_off_, &e_off_, &ff_off_, &fe_off_})
+                  &f_off_, &e_off_, &ff_off_, &fe_off_, &entry_offset_, &entry_})
     v->shrink_to_fit();
   for (auto* v : {&f_, &e_, &ff_, &fe_, &log_extent_}) v->shrink_to_fit();
   rank_.shrink_to_fit();
@@ -263,9 +312,20 @@ double StateSpace::log_likelihood(int s, const Measurement& m) const {
     constexpr double kLogSqrt2Pi = 0.91893853320467274178;
     const double log_rho = std::log(m.v_norm > 1 ? m.v_norm : 1.0);
     const int missing = dim_ - rank_[s];
-    main -= missing * (kLogSqrt2Pi + 0.5 * std::log1p(k * k)) + log_extent_[s] +
-            (rank_[s] - 1) * log_rho;
-    floor -= log_sphere_full_ + (dim_ - 1) * log_rho;
+    // The state's extent at this measurement's angular blur, interpolated on the grid.
+    const double* ext = log_extent_.data() + static_cast<size_t>(s) * kBlurGrid;
+    double extent = ext[0];
+    if (blur_step_ > 0) {
+      const double blur = m.v_norm > 0 ? std::sqrt(1 + k * k) / m.v_norm : 1.0;
+      double x = (blur - blur_lo_) / blur_step_;
+      x = x < 0 ? 0 : (x > kBlurGrid - 1 ? kBlurGrid - 1 : x);
+      const int j = x >= kBlurGrid - 1 ? kBlurGrid - 2 : static_cast<int>(x);
+      extent = ext[j] + (x - j) * (ext[j + 1] - ext[j]);
+    }
+    const double w = params_.occam_weight;
+    main -= w * (missing * (kLogSqrt2Pi + 0.5 * std::log1p(k * k)) + extent +
+                 (rank_[s] - 1) * log_rho);
+    floor -= w * (log_sphere_full_ + (dim_ - 1) * log_rho);
   }
   const double hi = main > floor ? main : floor;
   const double lo = main > floor ? floor : main;
@@ -275,7 +335,8 @@ double StateSpace::log_likelihood(int s, const Measurement& m) const {
 size_t StateSpace::bytes() const {
   size_t b = sizeof(*this);
   for (const auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_,
-                        &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_})
+                        &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_, &entry_offset_,
+                        &entry_})
     b += v->capacity() * sizeof(int);
   for (const auto* v : {&f_, &e_, &ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);
   return b;

@@ -7,7 +7,9 @@
 //
 // System model (paper eq. 10), per in-contact step, from a CF state s of CF c:
 //   p_stay:          stay in c; with pose_move, step to a uniform PoseSample::neighbours entry
-//   p_neighbour:     a uniform graph neighbour c' of c, a uniform pose of c' (stay if none)
+//   p_neighbour:     a uniform graph neighbour c' of c (stay if none), at the pose of c'
+//                    nearest s's pose (neighbour_pose: nearest; B's pose is continuous through
+//                    a contact change), or at a uniform pose of c' (neighbour_pose: uniform)
 //   p_through_none:  contact lost and regained between samples: a uniform CF, a uniform pose
 // and from "no contact" to a uniform CF and pose. Below force_threshold the state is "no
 // contact" with certainty, so those steps reset the belief to "no contact".
@@ -71,6 +73,12 @@ class StateSpace {
     count = cn_offset_[cf + 1] - cn_offset_[cf];
     return cf_nb_.data() + cn_offset_[cf];
   }
+  // The state a particle in `state` lands on when it moves to the k-th graph neighbour of its
+  // CF (cf_neighbours order): that CF's pose nearest its own pose with neighbour_pose:
+  // nearest; -1 with uniform (draw a uniform pose of the new CF).
+  int entry_state(int state, int k) const {
+    return entry_.empty() ? -1 : entry_[static_cast<size_t>(entry_offset_[state]) + k];
+  }
   double force_threshold() const { return force_threshold_; }
   const FilterParams& params() const { return params_; }
 
@@ -95,11 +103,15 @@ class StateSpace {
   std::vector<int> cf_of_, pose_of_, cf_first_;
   std::vector<int> pn_offset_, pose_nb_;  // pose neighbours as state indices
   std::vector<int> cn_offset_, cf_nb_;
+  std::vector<int> entry_offset_, entry_;  // per state, per graph neighbour: nearest pose state
   // Per state: facet rows (dim_ numbers each), complement rows, force-cone facets and
   // complement (force_dim_ numbers each); offsets are row counts.
   std::vector<int> f_off_, e_off_, ff_off_, fe_off_;
   std::vector<double> f_, e_, ff_, fe_;
-  // Occam factor per state: log(Omega_s * area of the unit sphere in its span) and the rank.
+  // Occam factor per state: log(Omega_s(blur) * area of the unit sphere in its span) on a
+  // grid of kBlurGrid angular blurs blur_lo_ + j blur_step_, and the rank.
+  static constexpr int kBlurGrid = 6;
+  double blur_lo_ = 0, blur_step_ = 0;
   std::vector<double> log_extent_;
   std::vector<int> rank_;
   double log_sphere_full_ = 0;  // log area of the unit sphere in dim_ dimensions

@@ -39,24 +39,6 @@ std::string fmt(const char* format, ...) {
   return buf;
 }
 
-// Radius of B about its origin: weighs rotation against translation in pose distances.
-double body_radius(const Task& task) {
-  double r = 0;
-  for (const auto& v : task.b.polygon) r = std::max(r, v.norm());
-  for (const auto& v : task.b.polyhedron.vertices) r = std::max(r, v.norm());
-  return r > 0 ? r : 1.0;
-}
-
-double pose_distance(const Task& task, double radius, const Pose& a, const Pose& b) {
-  if (task.dim == 2) {
-    double dth = std::remainder(a[2] - b[2], 2 * M_PI);
-    return std::hypot((a.head<2>() - b.head<2>()).norm(), radius * dth);
-  }
-  Eigen::Quaterniond qa(a[3], a[4], a[5], a[6]), qb(b[3], b[4], b[5], b[6]);
-  double angle = qa.angularDistance(qb);
-  return std::hypot((a.head<3>() - b.head<3>()).norm(), radius * angle);
-}
-
 // Links each pose sample of a CF to its k nearest others (symmetrised), so the filter's pose
 // index can random-walk through nearby poses instead of jumping across the CF.
 void link_pose_neighbours(const Task& task, int k, ContactFormation& cf) {

@@ -8,6 +8,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -273,6 +276,23 @@ Task load_task(const std::string& path) {
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path + ": read failed");
   return parse_task(ss.str(), path);
+}
+
+double body_radius(const Task& task) {
+  double r = 0;
+  for (const auto& v : task.b.polygon) r = std::max(r, v.norm());
+  for (const auto& v : task.b.polyhedron.vertices) r = std::max(r, v.norm());
+  return r > 0 ? r : 1.0;
+}
+
+double pose_distance(const Task& task, double radius, const Pose& a, const Pose& b) {
+  if (task.dim == 2) {
+    double dth = std::remainder(a[2] - b[2], 2 * M_PI);
+    return std::hypot((a.head<2>() - b.head<2>()).norm(), radius * dth);
+  }
+  Eigen::Quaterniond qa(a[3], a[4], a[5], a[6]), qb(b[3], b[4], b[5], b[6]);
+  double angle = qa.angularDistance(qb);
+  return std::hypot((a.head<3>() - b.head<3>()).norm(), radius * angle);
 }
 
 }  // namespace cfid::model

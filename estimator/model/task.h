@@ -54,6 +54,12 @@ Task load_task(const std::string& path);
 // `path` is used in messages and to resolve mesh/octomap files relative to it.
 Task parse_task(const std::string& yaml_text, const std::string& path);
 
+// Radius of B about its origin (its farthest vertex; 1 when B has none): weighs rotation
+// against translation in pose distances.
+double body_radius(const Task& task);
+// Distance between two poses of B: hypot(|translation difference|, radius * rotation angle).
+double pose_distance(const Task& task, double radius, const Pose& a, const Pose& b);
+
 // Wrench dimension of a task: 3 (fx, fy, tz) in dim 2, 6 in dim 3.
 inline int wrench_dim(const Task& task) { return task.dim == 2 ? 3 : 6; }
 

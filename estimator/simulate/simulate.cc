@@ -105,7 +105,7 @@ VectorXd draw_direction(const PoseSample& pose, const std::vector<int>& principa
   double share_sum = 0;
   for (auto& [p, cols] : groups) {
     VectorXd part = VectorXd::Zero(g.rows());
-    for (int j : cols) part += std::pow(rng.uniform(), 3.0) * g.col(j);  // skewed: reaches edges
+    for (int j : cols) part += std::pow(rng.uniform(), params.generator_skew) * g.col(j);
     const double n = force_norm(part);
     if (n < 1e-12) continue;
     const double share = params.load_share_min + (1 - params.load_share_min) * rng.uniform();
@@ -266,6 +266,7 @@ void validate(const SimParams& p) {
   check_range(p.pose_hold_s, "pose_hold_s", 0, true);
   check_value(p.pose_blend_s, "pose_blend_s", 0, 60, false);
   check_value(p.load_share_min, "load_share_min", 0, 1, true);
+  check_value(p.generator_skew, "generator_skew", 0.1, 10, true);
   check_value(p.force_noise, "force_noise", 0, 1e3, false);
   check_value(p.torque_noise, "torque_noise", 0, 1e3, false);
   check_value(p.force_bias_max, "force_bias_max", 0, 1e3, false);
@@ -288,7 +289,7 @@ SimParams load_sim_params(const std::string& path) {
   yaml::check_keys(root, path, "",
                    {"seed", "sample_rate_hz", "force", "dwell_s", "ramp_s", "transition_s",
                     "start_gap_s", "end_gap_s", "gap_s", "pose_hold_s", "pose_blend_s",
-                    "load_share_min", "force_noise", "torque_noise", "force_bias_max",
+                    "load_share_min", "generator_skew", "force_noise", "torque_noise", "force_bias_max",
                     "torque_bias_max", "walk_length", "walk_gap_probability"});
   auto range = [&](const char* key, Range& r) {
     if (!root[key]) return;
@@ -316,6 +317,7 @@ SimParams load_sim_params(const std::string& path) {
   range("pose_hold_s", p.pose_hold_s);
   yaml::read(root, "pose_blend_s", p.pose_blend_s, path, "");
   yaml::read(root, "load_share_min", p.load_share_min, path, "");
+  yaml::read(root, "generator_skew", p.generator_skew, path, "");
   yaml::read(root, "force_noise", p.force_noise, path, "");
   yaml::read(root, "torque_noise", p.torque_noise, path, "");
   yaml::read(root, "force_bias_max", p.force_bias_max, path, "");

@@ -43,6 +43,11 @@ struct SimParams {
   Range pose_hold_s = {0.15, 0.5};  // time at one pose sample before moving to a neighbour
   double pose_blend_s = 0.1;        // moving between two pose samples
   double load_share_min = 0.25;     // each principal contact carries at least this share (0..1)
+  // Within a principal contact, generator j gets weight u_j^skew (u_j uniform): 1 spreads the
+  // load over the contact (a demonstrator pressing into it; the physics-dev demonstrations
+  // sit deep inside their cones), larger values push wrenches to the cone's edges, where the
+  // cones of sub-contacts lie (hard cases).
+  double generator_skew = 1.0;
   double force_noise = 0.05;        // N, sigma per axis
   double torque_noise = 0.002;      // N m, sigma per axis
   double force_bias_max = 0.1;      // N: residual bias drawn uniformly in [-max, max] per axis

@@ -192,6 +192,9 @@ TEST_CASE("fixed-lag online: steps become final within the lag, memory bounded")
   DecoderParams p;
   p.lag_s = 0.2;
   p.max_steps = 3;
+  // Beliefs of 0.9 against 0.03 give 3.3 nats per sample: a change must pay for itself well
+  // within the 200-sample lag for this test of when steps become final.
+  p.transition_penalty = 8;
   FixedLagDecoder d(m, p);
   CHECK(d.lag_samples() == 200);
   const BeliefTrace tr = trace_of(m.n_cf(), {{0, 300}, {1, 300}, {3, 300}, {2, 300}, {0, 300}, {-1, 300}});

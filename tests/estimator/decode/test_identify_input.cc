@@ -1,18 +1,23 @@
 // Demonstrations from LCM logs: what lcm::LogFile writes (cfid.wrench_t on FT_WRENCH) reads
 // back as the same samples; other channels and undecodable events are skipped and counted.
+// And the estimator config: both of its sections from one file.
 #include <catch2/catch.hpp>
 
 #include <lcm/lcm-cpp.hpp>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cfid/wrench_t.hpp>
 
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "common/errors.h"
+#include "estimator/decode/decoder.h"
 #include "estimator/decode/identify.h"
+#include "estimator/filter/filter_params.h"
 
 TEST_CASE("read_demo reads FT_WRENCH events of an LCM log") {
   const std::string path = "/tmp/cfid-test-" + std::to_string(::getpid()) + ".lcmlog";
@@ -49,4 +54,31 @@ TEST_CASE("read_demo reads FT_WRENCH events of an LCM log") {
   CHECK(samples[5].w[0] == Approx(5));
   CHECK(samples[5].w[5] == Approx(0.01 * 3));
   CHECK_THROWS_AS(cfid::decode::read_demo("/nonexistent/x.lcmlog"), cfid::InputError);
+}
+
+TEST_CASE("one config file feeds both the filter and the decoder sections") {
+  // Regression: the section loaders used to assign into a yaml-cpp node aliasing the
+  // document, so the filter's loader overwrote it and the decoder section was silently lost.
+  const std::string path = "/tmp/cfid-test-config-" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::ofstream out(path);
+    out << "filter:\n  particles: 77\n  pose_move: 0.03\ndecoder:\n  method: fixed-lag\n"
+           "  transition_penalty: 123\n  lag_s: 0.25\n";
+  }
+  cfid::filter::FilterParams fp = cfid::filter::load_filter_params(path);
+  cfid::decode::DecoderParams dp = cfid::decode::load_decoder_params(path);
+  CHECK(fp.particles == 77);
+  CHECK(fp.pose_move == Approx(0.03));
+  CHECK(dp.method == cfid::decode::Method::kFixedLag);
+  CHECK(dp.transition_penalty == Approx(123));
+  CHECK(dp.lag_s == Approx(0.25));
+  // The same document through both parsers, in either order.
+  const YAML::Node doc = YAML::LoadFile(path);
+  const auto f1 = cfid::filter::parse_filter_params(doc, path);
+  const auto d1 = cfid::decode::parse_decoder_params(doc, path);
+  const auto f2 = cfid::filter::parse_filter_params(doc, path);
+  CHECK(f1.particles == 77);
+  CHECK(d1.transition_penalty == Approx(123));
+  CHECK(f2.particles == 77);
+  ::unlink(path.c_str());
 }

@@ -1,0 +1,110 @@
+// The filter's state space against independent expectations: the noise-aware likelihood with
+// the Occam factor is a density (it integrates to about 1 over a sphere of wrenches, for narrow
+// and wide cones alike), and graph moves land on the new CF's nearest pose (brute force over
+// the poses; for the paper's example, the flush goal and the tilted two-vertex CF meet at the
+// two-vertex CF's flattest pose).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "estimator/filter/rng.h"
+#include "estimator/filter/model_cache.h"
+#include "estimator/filter/state_space.h"
+#include "tests/test_paths.h"
+
+using namespace cfid::filter;
+
+namespace {
+
+cfid::model::Model rect_model() {
+  return load_or_build_model(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml",
+                             cfid::test::build_dir() + "/cache", nullptr);
+}
+
+int cf_index(const cfid::model::Model& m, const std::string& name) {
+  for (int c = 0; c < m.n_cf(); ++c)
+    if (m.cfs[c].name == name) return c;
+  FAIL("no CF " << name);
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("noise-aware likelihood with the Occam factor integrates to about 1") {
+  const auto m = rect_model();
+  FilterParams p;
+  p.gate_width = 1e6;               // no friction gate: the density of the cone model alone
+  p.outlier_probability = 1e-300;   // no outlier floor
+  p.occam_samples = 20000;
+  const StateSpace space(m, p);
+  Rng rng(7);
+  // Scaled wrench coordinates: v = (fx / sigma_f, fy / sigma_f, tz / sigma_t); the likelihood
+  // is a density in v. Integrate over the sphere |v| = rho: rho^2 * 4 pi * E[p(rho u)].
+  const double sf = p.sigma_force, st = p.sigma_torque;
+  for (double rho : {60.0, 300.0}) {
+    for (int c = 0; c < m.n_cf(); ++c) {
+      const int s = space.first_state(c) + space.n_poses(c) / 2;
+      const int n = 200000;
+      double sum = 0;
+      for (int k = 0; k < n; ++k) {
+        double x[3], r2 = 0;
+        for (double& xi : x) {
+          const double u1 = 1 - rng.uniform(), u2 = rng.uniform();
+          xi = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+          r2 += xi * xi;
+        }
+        cfid::Wrench z = cfid::Wrench::Zero();
+        const double r = std::sqrt(r2);
+        z[0] = rho * x[0] / r * sf;
+        z[1] = rho * x[1] / r * sf;
+        z[5] = rho * x[2] / r * st;
+        Measurement meas;
+        space.prepare(z, meas);
+        sum += std::exp(space.log_likelihood(s, meas));
+      }
+      const double integral = rho * rho * 4 * M_PI * sum / n;
+      INFO(m.cfs[c].name << " pose " << space.pose_of(s) << " rho " << rho << ": " << integral);
+      CHECK(integral > 0.8);
+      CHECK(integral < 1.25);
+    }
+  }
+}
+
+TEST_CASE("graph moves land on the new CF's nearest pose") {
+  const auto m = rect_model();
+  FilterParams p;
+  const StateSpace space(m, p);
+  const double radius = cfid::model::body_radius(m.task);
+  for (int s = 1; s < space.n_states(); ++s) {
+    const int c = space.cf_of(s);
+    int count = 0;
+    const int* nb = space.cf_neighbours(c, count);
+    for (int k = 0; k < count; ++k) {
+      const int e = space.entry_state(s, k);
+      REQUIRE(space.cf_of(e) == nb[k]);
+      const auto& from = m.cfs[c].poses[space.pose_of(s)].pose;
+      const double d = cfid::model::pose_distance(m.task, radius, from,
+                                                  m.cfs[nb[k]].poses[space.pose_of(e)].pose);
+      for (int q = 0; q < space.n_poses(nb[k]); ++q)
+        CHECK(d <= cfid::model::pose_distance(m.task, radius, from, m.cfs[nb[k]].poses[q].pose) + 1e-12);
+    }
+  }
+  // The flush goal (B's bottom edge on the floor, its left edge on the wall, theta = 0) into
+  // the two-vertex CF (v0 on the wall, v1 on the floor, B tilted): the flattest tilt.
+  const int goal = cf_index(m, "B.e0/A.e2 + B.e3/A.e3");
+  const int two = cf_index(m, "B.v0/A.e3 + B.v1/A.e2");
+  int count = 0;
+  const int* nb = space.cf_neighbours(goal, count);
+  int k = 0;
+  while (k < count && nb[k] != two) ++k;
+  REQUIRE(k < count);
+  const int e = space.entry_state(space.first_state(goal), k);
+  double flattest = 10;
+  for (const auto& pose : m.cfs[two].poses) flattest = std::min(flattest, std::abs(pose.pose[2]));
+  CHECK(std::abs(m.cfs[two].poses[space.pose_of(e)].pose[2]) == Approx(flattest).margin(0.03));
+
+  p.neighbour_pose = NeighbourPose::kUniform;
+  const StateSpace uniform(m, p);
+  CHECK(uniform.entry_state(1, 0) == -1);
+}
