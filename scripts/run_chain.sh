@@ -71,7 +71,9 @@ plan=$(sed -n 's/^plan: //p' "$out/exporter.out" | tail -1)
 [ -n "$plan" ] && [ -f "$plan" ] || { echo "run_chain: no plan was written" >&2; cat "$out/exporter.err" >&2; exit 1; }
 cp "$plan" "$out/plan.yaml"
 check=$("$bin/cfid" plan check "$out/plan.yaml" --model "$out/$name.cfm" 2>&1) || true
-"$bin/cfid" identify --model "$out/$name.cfm" --demo "$out/run.lcmlog" --plan "$out/offline_plan.yaml" \
+# The picture from the demonstration's own clock, so that the true labels line up (the log's
+# clock is the sensor's: it starts when the driver does).
+"$bin/cfid" identify --model "$out/$name.cfm" --demo "$out/demo.csv" --plan "$out/offline_plan.yaml" \
   --plot "$out/belief.png" --labels "$out/demo.labels.csv" >/dev/null 2>"$out/identify.err" || \
   say "(the belief plot needs matplotlib: scripts/setup.sh installs it into .venv)"
 

@@ -12,6 +12,7 @@ DEBIAN_PACKAGES=(
   libssl-dev catch2
   liblcm-dev liblcm-bin liblcm-java libjchart2d-java libglib2.0-dev default-jdk-headless
   graphviz python3 python3-pip python3-venv
+  xvfb x11-apps imagemagick
 )
 PYTHON_PACKAGES=(python-can pyserial matplotlib)
 

@@ -84,10 +84,14 @@ void draw_plot(const model::Model& model, const decode::BeliefTrace& trace,
     }
     while (si < steps.size() && steps[si].t_end < t) ++si;
     const int ident = si < steps.size() && steps[si].t_start <= t ? steps[si].cf : -1;
+    // The label nearest in time, when within half a label period (sample times jitter).
     int label = -2;
-    while (li + 1 < labels.size() && labels[li + 1].t <= t + 1e-9) ++li;
-    if (!labels.empty() && std::abs(labels[li].t - t) < 0.5e-3 + 1e-9)
-      label = labels[li].cf == "none" ? -1 : model.find_cf(labels[li].cf);
+    while (li + 1 < labels.size() && std::abs(labels[li + 1].t - t) <= std::abs(labels[li].t - t)) ++li;
+    if (!labels.empty()) {
+      const double period = labels.size() > 1 ? (labels.back().t - labels.front().t) / (labels.size() - 1) : 1e-3;
+      if (std::abs(labels[li].t - t) <= 0.5 * period + 1e-9)
+        label = labels[li].cf == "none" ? -1 : model.find_cf(labels[li].cf);
+    }
     csv += "," + std::to_string(ident) + "," + std::to_string(label) + "\n";
   }
   char tmpl[] = "/tmp/cfid-plot-XXXXXX";
