@@ -39,7 +39,9 @@ if [ -z "$sequence" ]; then
 fi
 
 say "== model: $task"
-"$bin/cfid" model build "$task" -o "$out/$name.cfm" $([ "$quiet" = 1 ] && echo --quiet)
+# CFID_MODEL_CACHE: reuse the model cache (the tests share build/cache with the filter's).
+"$bin/cfid" model build "$task" -o "$out/$name.cfm" $([ "$quiet" = 1 ] && echo --quiet) \
+  ${CFID_MODEL_CACHE:+--cache-dir "$CFID_MODEL_CACHE"}
 "$bin/cfid" model show "$out/$name.cfm" --png "$out/${name}_graph.png" >/dev/null 2>&1 || true
 
 say "== demonstration: $sequence"

@@ -7,6 +7,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "estimator/filter/model_cache.h"
 #include "estimator/model/model_builder.h"
 #include "estimator/model/model_file.h"
 #include "estimator/model/model_show.h"
@@ -19,12 +20,15 @@ namespace {
 
 int model_build(const Args& args) {
   ArgParser p("cfid model build",
-              "cfid model build TASK.yaml -o MODEL.cfm [--poses N] [--voxel-size M] [--seed N] [--quiet]");
+              "cfid model build TASK.yaml -o MODEL.cfm [--poses N] [--voxel-size M] [--seed N] "
+              "[--cache-dir DIR] [--quiet]");
   p.positional("TASK.yaml", "task file (cfid-task/1)");
   p.option("o", "model file to write (.cfm)");
   p.option("poses", "pose samples per CF (n_x)", "24");
   p.option("voxel-size", "voxel edge of A in m (0: the task's, or from the geometry's scale)", "0");
   p.option("seed", "seed of the pose sampling", "1");
+  p.option("cache-dir", "reuse (or fill) the model cache of `cfid identify --task` in DIR; "
+                        "default build params only");
   p.flag("quiet", "no progress lines");
   if (!p.parse(args)) return kExitOk;
   if (!p.has("o")) throw InputError("cfid model build: -o MODEL.cfm is required");
@@ -39,6 +43,23 @@ int model_build(const Args& args) {
   if (bp.voxel_size < 0) throw InputError("cfid model build: '--voxel-size' must be >= 0");
   const bool quiet = p.has("quiet");
 
+  if (p.has("cache-dir")) {
+    const model::BuildParams defaults;
+    if (bp.poses_per_cf != defaults.poses_per_cf || bp.voxel_size != defaults.voxel_size ||
+        bp.seed != defaults.seed)
+      throw InputError("cfid model build: '--cache-dir' holds models of the default build params: "
+                       "drop --poses, --voxel-size and --seed");
+    model::Model m = filter::load_or_build_model(task_path, p.get("cache-dir"),
+                                                       [&](const std::string& line) {
+      if (!quiet) {
+        std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
+      }
+    });
+    model::save_model(m, out);
+    std::printf("wrote %s: %d CFs, hash %s\n", out.c_str(), m.n_cf(), m.hash.c_str());
+    return kExitOk;
+  }
   model::Task task = model::load_task(task_path);
   if (!quiet) std::printf("task: %s (dim %d) from %s\n", task.name.c_str(), task.dim, task_path.c_str());
   model::Model m = model::build_model(task, bp, [&](const std::string& line) {

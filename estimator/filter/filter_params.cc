@@ -78,7 +78,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "pose_move", "neighbour_pose",
        "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
-       "gate_width", "outlier_probability", "occam", "occam_weight", "occam_samples", "resampling", "resample_threshold", "roughening",
+       "gate_width", "outlier_probability", "occam", "occam_weight", "soft_membership", "occam_samples", "resampling", "resample_threshold", "roughening",
        "memory_budget"});
   using cfid::yaml::read;
   read(node, "particles", p.particles, file, kContext);
@@ -109,6 +109,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   read(node, "outlier_probability", p.outlier_probability, file, kContext);
   read(node, "occam", p.occam, file, kContext);
   read(node, "occam_weight", p.occam_weight, file, kContext);
+  read(node, "soft_membership", p.soft_membership, file, kContext);
   read(node, "occam_samples", p.occam_samples, file, kContext);
   p.resampling = parse_choice<Resampling>(
       node, "resampling", file,

@@ -59,6 +59,10 @@ struct FilterParams {
   // of two cones that both contain the wrench, the narrower or lower-dimensional one explains
   // it better), instead of exp(-d) alone, which favours the widest cone.
   bool occam = true;
+  // noise_aware: a wrench's likelihood inside a cone falls to one half on a facet and below
+  // outside (the cone's indicator convolved with the noise: Phi of the signed distance to the
+  // nearest facet) instead of staying at its full value right up to the facet.
+  bool soft_membership = false;
   // Weight of the Occam factor per sample: the wrench's place inside a cone changes slowly
   // (the demonstrator pushes steadily), so that evidence is one draw per correlation time
   // tau rather than one per sample: occam_weight = sample period / tau.

@@ -55,6 +55,13 @@ void scale_cone(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, const Eigen:
 
 constexpr double kPi = 3.14159265358979323846;
 
+// log Phi(x), Phi the standard normal CDF, without underflow for very negative x.
+double log_normal_cdf(double x) {
+  if (x > -5) return std::log(0.5 * std::erfc(-x / std::sqrt(2.0)));
+  const double x2 = x * x;  // asymptotic series of the Mills ratio
+  return -0.5 * x2 - std::log(-x) - 0.91893853320467274178 + std::log1p(-1 / x2 + 3 / (x2 * x2));
+}
+
 // Area of the unit sphere S^(r-1) in R^r.
 double log_sphere_area(int r) {
   static const double area[7] = {1, 2, 2 * kPi, 4 * kPi, 2 * kPi * kPi, 8 * kPi * kPi / 3,
@@ -68,7 +75,7 @@ double log_sphere_area(int r) {
 // delta 0 it is the cone's solid-angle fraction; with blur, a cone narrower than the
 // measurement's uncertainty cannot claim a density higher than the uncertainty allows.
 void blurred_fractions(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, int samples,
-                       const double* delta, int n_delta, double* out) {
+                       const double* delta, int n_delta, bool soft, double* out) {
   const int n = static_cast<int>(f.cols() ? f.cols() : e.cols());
   for (int j = 0; j < n_delta; ++j) out[j] = 1.0;
   if (f.rows() == 0) return;
@@ -91,10 +98,17 @@ void blurred_fractions(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, int s
       x[i] = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
     }
     const Eigen::VectorXd u = (basis * x).normalized();
-    const double worst = std::max(0.0, (ft * u).maxCoeff());
+    const double signed_worst = (ft * u).maxCoeff();  // < 0 inside
+    const double worst = std::max(0.0, signed_worst);
     for (int j = 0; j < n_delta; ++j) {
-      if (worst == 0) sum[j] += 1;
-      else if (delta[j] > 0) sum[j] += std::exp(-0.5 * (worst / delta[j]) * (worst / delta[j]));
+      if (soft) {
+        if (delta[j] > 0) sum[j] += std::exp(log_normal_cdf(-signed_worst / delta[j]));
+        else sum[j] += signed_worst <= 0 ? 1 : 0;
+      } else if (worst == 0) {
+        sum[j] += 1;
+      } else if (delta[j] > 0) {
+        sum[j] += std::exp(-0.5 * (worst / delta[j]) * (worst / delta[j]));
+      }
     }
   }
   for (int j = 0; j < n_delta; ++j) out[j] = std::max(0.5, sum[j]) / samples;
@@ -236,7 +250,8 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       rank_.push_back(rank);
       double delta[kBlurGrid], frac[kBlurGrid];
       for (int j = 0; j < kBlurGrid; ++j) delta[j] = blur_lo_ + j * blur_step_;
-      if (params.occam) blurred_fractions(fs, es, params.occam_samples, delta, kBlurGrid, frac);
+      if (params.occam)
+        blurred_fractions(fs, es, params.occam_samples, delta, kBlurGrid, params.soft_membership, frac);
       for (int j = 0; j < kBlurGrid; ++j)
         log_extent_.push_back(params.occam ? std::log(frac[j]) + log_sphere_area(rank) : 0.0);
       append_rows(f_, fs);
@@ -303,9 +318,31 @@ double StateSpace::log_likelihood(int s, const Measurement& m) const {
     return -d;
   }
   const double k = params_.relative_error * m.v_norm;
-  const double r2 = d * d / (1 + k * k);
   const double g = gate / params_.gate_width;
-  double main = -0.5 * (r2 + g * g);
+  double main;
+  if (params_.soft_membership) {
+    // The cone's indicator blurred by the measurement's noise: Gaussian across the cone's span
+    // (off), and Phi of the signed distance to the nearest facet inside it, so a wrench on a
+    // facet is half as likely as one deep inside (half its noise lies outside).
+    const int nf = f_off_[s + 1] - f_off_[s], ne = e_off_[s + 1] - e_off_[s];
+    double off = 0;
+    for (int i = 0; i < ne; ++i) {
+      double x = 0;
+      for (int j = 0; j < dim_; ++j) x += e[i * dim_ + j] * m.v[j];
+      off += x * x;
+    }
+    double worst = nf > 0 ? -std::numeric_limits<double>::infinity() : -1e300;
+    for (int i = 0; i < nf; ++i) {
+      double x = 0;
+      for (int j = 0; j < dim_; ++j) x += f[i * dim_ + j] * m.v[j];
+      worst = std::max(worst, x);
+    }
+    const double sigma = std::sqrt(1 + k * k);
+    main = -0.5 * (off / (sigma * sigma) + g * g) + (nf > 0 ? log_normal_cdf(-worst / sigma) : 0.0);
+  } else {
+    const double r2 = d * d / (1 + k * k);
+    main = -0.5 * (r2 + g * g);
+  }
   double floor = std::log(params_.outlier_probability);
   if (params_.occam) {
     // Densities in scaled wrench units at radius rho = |z_s|.

@@ -11,6 +11,8 @@
 //                    nearest s's pose (neighbour_pose: nearest; B's pose is continuous through
 //                    a contact change), or at a uniform pose of c' (neighbour_pose: uniform)
 //   p_through_none:  contact lost and regained between samples: a uniform CF, a uniform pose
+//                    (uniform on purpose: the pose-continuous jump was tried and makes the
+//                    exact posterior hinge on rare, amplified masses no particle set holds)
 // and from "no contact" to a uniform CF and pose. Below force_threshold the state is "no
 // contact" with certainty, so those steps reset the belief to "no contact".
 //
