@@ -160,6 +160,13 @@ std::vector<std::string> check_plan(const decode::Plan& plan, const model::Model
     if (!s.contacts.empty() && s.contacts != model.cfs[cf].contacts)
       problems.push_back(where + ": contacts differ from the CF's principal contacts");
     if (!(s.t_end >= s.t_start)) problems.push_back(where + ": t_end before t_start");
+    double after = s.t_start;
+    for (const auto& [g0, g1] : s.gaps) {
+      if (!(g0 >= after && g1 >= g0 && g1 <= s.t_end))
+        problems.push_back(where + ": gap [" + std::to_string(g0) + ", " + std::to_string(g1) +
+                           "] is not inside the step, after the previous gap");
+      after = g1;
+    }
     if (!steps.empty()) {
       const auto& prev = steps.back();
       if (s.t_start < prev.t_end) problems.push_back(where + ": starts before the previous step ends");

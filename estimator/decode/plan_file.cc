@@ -78,7 +78,20 @@ Plan make_plan(const model::Model& model, const std::vector<PlanStep>& steps,
   plan.source = source;
   plan.created = utc_now_iso8601();
   plan.method = method;
+  double weight_last = 0;  // samples (or seconds) behind plan.steps.back()
   for (const auto& s : steps) {
+    const double weight = s.samples > 0 ? s.samples : std::max(s.t_end - s.t_start, 1e-6);
+    if (!plan.steps.empty() && plan.steps.back().guard.cf_index == s.cf) {
+      PlanFileStep& f = plan.steps.back();
+      const double a = weight_last / (weight_last + weight), b = 1 - a;
+      f.gaps.emplace_back(f.t_end, s.t_start);
+      f.t_end = s.t_end;
+      f.confidence = a * f.confidence + b * s.confidence;
+      f.wrench_mean = a * f.wrench_mean + b * s.wrench_mean;
+      weight_last += weight;
+      continue;
+    }
+    weight_last = weight;
     PlanFileStep f;
     const auto& cf = model.cfs.at(s.cf);
     f.cf = cf.name;
@@ -118,6 +131,12 @@ std::string format_plan(const Plan& p) {
     out += "]\n";
     out += "    t_start: " + time_num(s.t_start) + "\n";
     out += "    t_end: " + time_num(s.t_end) + "\n";
+    if (!s.gaps.empty()) {
+      out += "    gaps: [";
+      for (size_t i = 0; i < s.gaps.size(); ++i)
+        out += (i ? ", [" : "[") + time_num(s.gaps[i].first) + ", " + time_num(s.gaps[i].second) + "]";
+      out += "]\n";
+    }
     out += "    confidence: " + num(s.confidence) + "\n";
     out += "    wrench_mean: [";
     for (int i = 0; i < 6; ++i) out += (i ? ", " : "") + num(s.wrench_mean[i]);
@@ -170,6 +189,25 @@ Plan parse_plan(const std::string& text, const std::string& name) {
     }
     f.t_start = cfid::yaml::get_double(s, "t_start", name, ctx);
     f.t_end = cfid::yaml::get_double(s, "t_end", name, ctx);
+    if (s["gaps"]) {
+      const YAML::Node g = s["gaps"];
+      if (!g.IsSequence())
+        throw InputError(cfid::yaml::where(name, g) + ": '" + ctx + ".gaps': expected a list of [t0, t1]");
+      for (size_t k = 0; k < g.size(); ++k) {
+        if (!g[k].IsSequence() || g[k].size() != 2)
+          throw InputError(cfid::yaml::where(name, g[k]) + ": '" + ctx + ".gaps[" + std::to_string(k) +
+                           "]': expected [t0, t1]");
+        double t0 = 0, t1 = 0;
+        try {
+          t0 = g[k][0].as<double>();
+          t1 = g[k][1].as<double>();
+        } catch (const YAML::Exception&) {
+          throw InputError(cfid::yaml::where(name, g[k]) + ": '" + ctx + ".gaps[" + std::to_string(k) +
+                           "]': expected two numbers");
+        }
+        f.gaps.emplace_back(t0, t1);
+      }
+    }
     cfid::yaml::read(s, "confidence", f.confidence, name, ctx);
     if (s["wrench_mean"]) {
       const auto w = cfid::yaml::get_doubles(s, "wrench_mean", name, ctx, 6);

@@ -40,6 +40,10 @@ struct PlanFileStep {
   double t_start = 0, t_end = 0;
   double confidence = 0;
   Eigen::Matrix<double, 6, 1> wrench_mean = Eigen::Matrix<double, 6, 1>::Zero();
+  // Optional key `gaps: [[t0, t1], ...]`: periods inside the step without contact or without
+  // input (a stale sensor); the spec's "two consecutive steps never name the same CF" makes
+  // one step of a CF held on both sides of such a gap.
+  std::vector<std::pair<double, double>> gaps;
   PlanGuard guard;  // cf_index < 0: none in the file
 };
 
@@ -55,7 +59,9 @@ struct Plan {
 // UTC now as 2026-12-13T21:40:00Z.
 std::string utc_now_iso8601();
 
-// A plan from decoded steps, with guards from the model.
+// A plan from decoded steps, with guards from the model. Consecutive steps of the same CF
+// (separated by no contact or missing input) become one step with the gap in `gaps`; its
+// confidence and mean wrench are the sample-weighted means of the parts.
 Plan make_plan(const model::Model& model, const std::vector<PlanStep>& steps,
                const std::string& source, const std::string& method);
 

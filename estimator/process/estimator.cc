@@ -194,6 +194,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   status_msg_.memory_budget = static_cast<int64_t>(plan_.budget);
   status_msg_.memory_in_use = static_cast<int64_t>(plan_.total);
   model_msg_ = model_message(model_);
+  no_belief_ = Eigen::VectorXd::Zero(model_.n_cf());
   path_msg_ = sized_path(model_, params_);
   path_msg_.decoder.assign(path_ ? path_->name() : "none");
   if (path_msg_.decoder.size() > kDecoderNameCapacity) path_msg_.decoder.resize(kDecoderNameCapacity);
@@ -374,6 +375,7 @@ void Estimator::publish_status() {
 void Estimator::handle(const InputWrench& in) {
   const int64_t t0 = mono_ns();
   last_input_ns_ = in.received_ns;
+  const bool was_stale = stale_;
   stale_ = false;  // fresh input resumes by itself
   char text[kErrorCapacity + 1];
   bool finite = true;
@@ -397,7 +399,16 @@ void Estimator::handle(const InputWrench& in) {
     set_error(text);
     return;
   }
+  // The input stopped (stale, or a jump in the sensor's clock beyond the stale timeout): the
+  // decoder gets one no-contact sample just after the last wrench, so that no plan step
+  // spans the dead time (a step of the same CF on both sides shows it in its `gaps`).
+  if (path_ && have_input_ &&
+      (was_stale || (in.utime - last_input_.utime) * 1000 > stale_timeout_ns_)) {
+    if (path_->push(last_input_.utime * 1e-6 + 1e-3, no_belief_, 1.0, false, Wrench::Zero()))
+      path_dirty_ = true;
+  }
   last_input_ = in;
+  have_input_ = true;
   const filter::StepStatus st = filter_.step(in.w);
   const int64_t t1 = mono_ns();
   ++steps_;

@@ -167,6 +167,8 @@ class Estimator {
   int64_t status_period_ns_ = 0, model_period_ns_ = 0, stale_timeout_ns_ = 0;
   double deadline_us_ = 0;
   InputWrench last_input_;
+  bool have_input_ = false;
+  Eigen::VectorXd no_belief_;  // all zero, n_cf: the belief of the no-contact sample at a gap
   uint64_t steps_ = 0, invalid_ = 0, deadline_misses_ = 0;
   uint64_t received_at_last_status_ = 0;
   int64_t last_status_ns_ = 0;

@@ -1,3 +1,14 @@
 # Whole-chain tests: real processes over LCM (udpm, ttl 0, ports of their own).
 cfid_script_test(chain_test_2d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_2d.sh TIMEOUT 240 LABELS chain)
 cfid_script_test(chain_test_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_3d.sh TIMEOUT 480 LABELS chain)
+
+# Record and replay, and the faults of issue 5 (tests/chain/test_chain_replay.sh,
+# test_chain_faults.sh SCENARIO PORT): real processes over udpm (ttl 0), each on its own port.
+cfid_script_test(chain_test_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_replay.sh 7682 7683 TIMEOUT 180 LABELS chain)
+cfid_script_test(chain_fault_driver_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_faults.sh driver-restart 7684 TIMEOUT 180 LABELS chain)
+cfid_script_test(chain_fault_exporter_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_faults.sh exporter-kill 7685 TIMEOUT 180 LABELS chain)
+cfid_script_test(chain_fault_malformed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_faults.sh malformed 7686 TIMEOUT 180 LABELS chain)
+cfid_script_test(chain_fault_foreign_model COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_faults.sh foreign-model 7687 TIMEOUT 180 LABELS chain)
+# The restarted driver resuming in contact at once: the estimator gives its decoder a
+# no-contact sample at the dead time, and the plan lists it in the step's `gaps`.
+cfid_script_test(chain_fault_driver_restart_in_contact COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_faults.sh driver-restart-in-contact 7689 TIMEOUT 180 LABELS chain)

@@ -172,6 +172,16 @@ TEST_CASE("plan check finds unknown CFs, non-edges, repeats and time errors") {
   CHECK(problems.size() >= 3);
   plan.model_hash = "0123";
   CHECK(planner_export::check_plan(plan, m).size() > problems.size());
+
+  // Gaps must lie inside their step, in order.
+  plan.model_hash = m.hash;
+  plan.steps.resize(1);
+  plan.steps[0].gaps = {{0.2, 0.4}, {0.5, 0.9}};
+  CHECK(planner_export::check_plan(plan, m).empty());
+  plan.steps[0].gaps = {{0.5, 0.9}, {0.2, 0.4}};
+  CHECK(planner_export::check_plan(plan, m).size() == 1);
+  plan.steps[0].gaps = {{0.8, 1.2}};
+  CHECK(planner_export::check_plan(plan, m).size() == 1);
 }
 
 TEST_CASE("write_new_file_atomically refuses to overwrite") {

@@ -62,3 +62,33 @@ TEST_CASE("plan reader: unknown keys ignored, errors with their place") {
                     Catch::Contains("p.yaml:4") && Catch::Contains("t_start"));
   CHECK_THROWS_AS(parse_plan("format: cfid-plan/1\n", "p.yaml"), cfid::InputError);
 }
+
+TEST_CASE("plan: one step for a CF held on both sides of a gap, the gap in `gaps`") {
+  // The spec: two consecutive steps never name the same CF. A CF held before and after a
+  // stretch without contact (or without input) is one step that lists the stretch.
+  const auto m = cfid::test::corner_model_2d();
+  std::vector<PlanStep> steps(3);
+  steps[0].cf = 0, steps[0].t_start = 1.0, steps[0].t_end = 2.0, steps[0].samples = 1000;
+  steps[0].confidence = 0.9, steps[0].wrench_mean[1] = 4;
+  steps[1].cf = 0, steps[1].t_start = 2.5, steps[1].t_end = 3.0, steps[1].samples = 500;
+  steps[1].confidence = 0.6, steps[1].wrench_mean[1] = 10;
+  steps[2].cf = 1, steps[2].t_start = 3.001, steps[2].t_end = 4.0, steps[2].samples = 1000;
+  const Plan plan = make_plan(m, steps, "demo.csv", "viterbi");
+  REQUIRE(plan.steps.size() == 2);
+  CHECK(plan.steps[0].t_start == 1.0);
+  CHECK(plan.steps[0].t_end == 3.0);
+  REQUIRE(plan.steps[0].gaps.size() == 1);
+  CHECK(plan.steps[0].gaps[0].first == 2.0);
+  CHECK(plan.steps[0].gaps[0].second == 2.5);
+  CHECK(plan.steps[0].confidence == Approx((0.9 * 1000 + 0.6 * 500) / 1500));  // by samples
+  CHECK(plan.steps[0].wrench_mean[1] == Approx((4.0 * 1000 + 10.0 * 500) / 1500));
+  CHECK(plan.steps[1].gaps.empty());
+  const Plan back = parse_plan(format_plan(plan), "p.yaml");
+  REQUIRE(back.steps.size() == 2);
+  REQUIRE(back.steps[0].gaps.size() == 1);
+  CHECK(back.steps[0].gaps[0].first == Approx(2.0));
+  CHECK(back.steps[0].gaps[0].second == Approx(2.5));
+  CHECK_THROWS_AS(parse_plan("format: cfid-plan/1\nsteps:\n  - cf: a\n    t_start: 0\n    t_end: 1\n"
+                             "    gaps: [[0.5]]\n", "bad.yaml"),
+                  cfid::InputError);
+}
