@@ -1,5 +1,8 @@
 #include "planner_export/exporter.h"
 
+#include <dirent.h>
+#include <signal.h>
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -64,6 +67,26 @@ Exporter::Exporter(const model::Model& model, const ExporterParams& params)
   validate(params_);
   if (::mkdir(params_.out_dir.c_str(), 0755) != 0 && errno != EEXIST)
     throw IoError(params_.out_dir + ": cannot create the plan directory: " + std::strerror(errno));
+  remove_orphan_temporaries();
+}
+
+// Temporaries of an exporter killed while writing (PLAN.yaml.tmp.PID, common/atomic_file.h):
+// removed when their writer is gone; never a plan, whose name ends in .yaml.
+void Exporter::remove_orphan_temporaries() {
+  DIR* dir = ::opendir(params_.out_dir.c_str());
+  if (!dir) return;
+  while (const dirent* e = ::readdir(dir)) {
+    const std::string name = e->d_name;
+    const size_t at = name.rfind(".yaml.tmp.");
+    if (at == std::string::npos) continue;
+    const std::string pid_text = name.substr(at + 10);
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+    if (pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;  // alive
+    const std::string path = params_.out_dir + "/" + name;
+    if (::unlink(path.c_str()) == 0) removed_temporaries_.push_back(path);
+  }
+  ::closedir(dir);
 }
 
 void Exporter::on_model(const cfid::cf_model_t& msg) {

@@ -55,8 +55,11 @@ class Exporter {
 
   const ExporterCounters& counters() const { return counters_; }
   const std::vector<std::string>& written() const { return written_; }
+  // Temporaries of a killed exporter (PLAN.yaml.tmp.PID of a dead PID) removed at start.
+  const std::vector<std::string>& removed_temporaries() const { return removed_temporaries_; }
 
  private:
+  void remove_orphan_temporaries();
   std::optional<std::string> export_pending(bool explicit_end);
   std::string next_plan_path() const;
 
@@ -67,6 +70,7 @@ class Exporter {
   std::string decoder_ = "fixed-lag";
   double exported_until_ = -1e300;   // t_end of the last exported step
   std::vector<std::string> written_;
+  std::vector<std::string> removed_temporaries_;
 };
 
 // Steps of a CF_PATH message as decoder steps (checked against the model: throws InputError).

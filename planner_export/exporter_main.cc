@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
     lcm::LCM lcm(url);
     if (!lcm.good()) throw IoError("cannot open LCM at " + url);
     planner_export::Exporter exporter(model, params);
+    for (const auto& t : exporter.removed_temporaries())
+      std::fprintf(stderr, "cfid-exporter: removed %s, the temporary of a killed exporter\n", t.c_str());
     int64_t decode_errors = 0;
     const bool quiet = p.has("quiet");
 

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "common/atomic_file.h"
@@ -191,4 +192,22 @@ TEST_CASE("write_new_file_atomically refuses to overwrite") {
   CHECK_THROWS_AS(write_new_file_atomically(p, "second\n"), IoError);
   CHECK(read_file(p) == "first\n");
   CHECK(count_files(dir) == 1);  // no temporary left behind
+}
+
+TEST_CASE("a killed exporter's temporaries are removed at start, live ones and plans kept") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams p;
+  p.out_dir = (std::filesystem::temp_directory_path() / ("cfid-orphans-" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(p.out_dir);
+  // A PID that cannot exist (above the kernel's pid_max), our own (alive), and a plan.
+  const std::string dead = p.out_dir + "/t_1.yaml.tmp.99999999";
+  const std::string alive = p.out_dir + "/t_2.yaml.tmp." + std::to_string(::getpid());
+  const std::string plan = p.out_dir + "/t_3.yaml";
+  for (const auto& f : {dead, alive, plan}) std::ofstream(f) << "x";
+  planner_export::Exporter e(m, p);
+  CHECK(e.removed_temporaries() == std::vector<std::string>{dead});
+  CHECK_FALSE(std::filesystem::exists(dead));
+  CHECK(std::filesystem::exists(alive));
+  CHECK(std::filesystem::exists(plan));
+  std::filesystem::remove_all(p.out_dir);
 }
