@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <thread>
 #include <cmath>
 #include <cstdint>
@@ -480,8 +481,27 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   report.hull_points.assign(static_cast<size_t>(n), 0);
   report.hull_facets.assign(static_cast<size_t>(n), 0);
   report.hull_volume.assign(static_cast<size_t>(n), 0.0);
-  for (int i = 0; i < n; ++i) {
-    if (!used[i]) continue;
+  const int threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
+  // Runs fn(i) for i in [0, n) on `threads` threads (each i writes only its own slots; qhull is
+  // the reentrant libqhull_r, one qhT per call); the first exception is rethrown here.
+  auto parallel_for = [threads](int count, const std::function<void(int)>& fn) {
+    std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+    auto run = [&](int t) {
+      try {
+        for (int i = t; i < count; i += threads) fn(i);
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(run, t);
+    run(0);
+    for (auto& th : pool) th.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  };
+  parallel_for(n, [&](int i) {
+    if (!used[i]) return;
     const Eigen::MatrixXd pts = hypervolume_points(cfs[i], task, params, report.length_scale);
     report.hull_points[i] = static_cast<int>(pts.cols());
     try {
@@ -491,8 +511,9 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
     }
     report.hull_facets[i] = hulls[i].facet_count();
     report.hull_volume[i] = hulls[i].volume;
-    if (!hulls[i].full_dimensional || !(hulls[i].volume > 0)) ++report.degenerate_hulls;
-  }
+  });
+  for (int i = 0; i < n; ++i)
+    if (used[i] && (!hulls[i].full_dimensional || !(hulls[i].volume > 0))) ++report.degenerate_hulls;
   report.seconds_hulls = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -500,10 +521,11 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   // Samples of every hull first (fixed seeds), so the pairs below can run on threads.
   std::vector<Eigen::MatrixXd> samples(static_cast<size_t>(n));
   if (sampled) {
-    for (int i = 0; i < n; ++i)
+    parallel_for(n, [&](int i) {
       if (used[i] && hulls[i].full_dimensional && hulls[i].volume > 0)
         samples[i] = sample_hull(hulls[i], params.intersection_samples,
                                  0x5eed0000ull + static_cast<unsigned long long>(i));
+    });
   }
   // Share of `pts` inside `h`: blocked (facets x d) * (d x chunk) products into a buffer that
   // only grows (large temporaries per pair cost more in page faults than in arithmetic).
@@ -565,7 +587,6 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
     sim.gamma_iou(i, j) = sim.gamma_iou(j, i) = uni > 0 ? std::min(1.0, inter / uni) : 0.0;
     return false;
   };
-  const int threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
   std::vector<int> fallbacks(static_cast<size_t>(threads), 0);
   std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
   auto worker = [&](int t) {
