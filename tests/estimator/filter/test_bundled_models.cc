@@ -30,13 +30,19 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
   if (fs::is_directory(dir))
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".yaml") tasks.push_back(e.path().string());
-  // The 3D models take minutes to build on 2 cores (hundreds of CFs): only on request
-  // (CFID_TEST_3D_MODELS=1), so that the suite stays within its time.
-  const char* all = std::getenv("CFID_TEST_3D_MODELS");
-  if (!(all && std::string(all) == "1"))
+  // CFID_TEST_TASKS (comma-separated file names in config/tasks/) picks the tasks: CTest runs
+  // one task per test so that the 3D models (minutes each to build on 2 cores) build side by
+  // side; the models land in the build's model cache, which the 3D chain test reuses.
+  if (const char* only = std::getenv("CFID_TEST_TASKS")) {
+    const std::string list = std::string(",") + only + ",";
     tasks.erase(std::remove_if(tasks.begin(), tasks.end(),
-                               [](const std::string& t) { return t.find("_3d") != std::string::npos; }),
+                               [&](const std::string& t) {
+                                 return list.find("," + fs::path(t).filename().string() + ",") ==
+                                        std::string::npos;
+                               }),
                 tasks.end());
+    REQUIRE_FALSE(tasks.empty());
+  }
   std::sort(tasks.begin(), tasks.end());
   if (tasks.empty()) {
     WARN("skipped: no bundled tasks in config/tasks yet");
@@ -60,8 +66,14 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     walk.push_back(-1);
     walk.push_back(m.n_cf() - 1);
     const auto demo = cfid::test::simulate_demo(m, walk, 400, 5);
+    // CFID_TEST_PARTICLES / CFID_TEST_MAX_TV: the 3D models run at more particles and a looser
+    // bound (see tests/estimator/filter/CMakeLists.txt: at 20,000 particles their mean TV is
+    // 0.06-0.15, the 0.02 holds on the 2D model only).
+    const char* np = std::getenv("CFID_TEST_PARTICLES");
+    const char* max_tv = std::getenv("CFID_TEST_MAX_TV");
     FilterParams p;
-    p.particles = 20000;
+    p.particles = np ? std::atoi(np) : 20000;
+    REQUIRE(p.particles > 0);
     p.memory_budget = size_t(1) << 30;
     ParticleFilter pf(m, p);
     ExactFilter ex(m, p);
@@ -76,9 +88,9 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     const double tv = tv_sum / std::max(1, n);
     INFO(task << ": " << m.n_cf() << " CFs, " << pf.states().n_states() << " states, mean TV "
               << tv);
-    std::printf("%s: %d CFs, %d states, mean TV %.4f\n", task.c_str(), m.n_cf(),
-                pf.states().n_states(), tv);
-    CHECK(tv < 0.02);
+    std::printf("%s: %d CFs, %d states, %d particles, mean TV %.4f\n", task.c_str(), m.n_cf(),
+                pf.states().n_states(), p.particles, tv);
+    CHECK(tv < (max_tv ? std::atof(max_tv) : 0.02));
   }
 #endif
 }
