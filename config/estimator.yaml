@@ -28,6 +28,9 @@ filter:
   gate_width: 0.1           # soft gate: sine of the angle outside the friction cone at 1 sigma
   outlier_probability: 1.0e-6  # likelihood floor: no state is ever ruled out by one sample
   occam: true               # noise_aware: likelihood as a density over each cone (narrow cones win ties)
+  occam_weight: 0.05        # the Occam factor counts once per wrench correlation time tau, not
+                            # per sample: sample period / tau = 1 ms / 20 ms (a demonstrator's
+                            # push drifts, it is not redrawn every millisecond)
   occam_samples: 2000       # Monte Carlo directions per state for the cones' solid angles
   resampling: systematic    # systematic | stratified
   resample_threshold: 0.5   # resample when ESS / N falls below this

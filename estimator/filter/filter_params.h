@@ -66,7 +66,7 @@ struct FilterParams {
   // Weight of the Occam factor per sample: the wrench's place inside a cone changes slowly
   // (the demonstrator pushes steadily), so that evidence is one draw per correlation time
   // tau rather than one per sample: occam_weight = sample period / tau.
-  double occam_weight = 1.0;
+  double occam_weight = 0.05;  // 1 ms samples, tau = 20 ms
   int occam_samples = 2000;             // Monte Carlo directions per state for the cone's solid angle
 
   // Resampling.

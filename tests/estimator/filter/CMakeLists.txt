@@ -9,17 +9,24 @@ endforeach()
 if(EXISTS ${CMAKE_SOURCE_DIR}/estimator/model/model_builder.cc)
   target_compile_definitions(filter_test_bundled_models PRIVATE CFID_HAVE_MODEL_BUILDER=1)
 endif()
-# One test per bundled task (the same binary, CFID_TEST_TASKS picks the task); the 3D ones
+# One test per bundled task (the same binary; CFID_TEST_TASKS picks the task). The 3D ones
 # build their models into the build's cache (build/cache) and set up the fixture the 3D chain
 # test needs, so that it reuses the model instead of building it again.
-# Known gap (issue 3): on the 3D models (2028 and 4501 states) the particle filter at 20,000
-# particles is 0.06 (peg) / 0.15 (block) in mean TV from the exact filter; it converges with
-# more particles (block 0.019 at 80,000), which is what these tests hold it to.
+# - filter_test_bundled_models: rect_corner_2d, the untempered likelihood (occam_weight 1),
+#   20,000 particles, TV < 0.02 (the issue's check).
+# - filter_test_bundled_rect_shipped: rect_corner_2d with the shipped occam_weight 0.05, whose
+#   flatter posteriors need more particles: 80,000, TV < 0.02 (0.03-0.04 at 20,000).
+# - the 3D models, shipped params, 80,000 particles, TV < 0.05. Known gap (issue 3): at
+#   20,000 particles they are 0.06 (peg) / 0.15 (block) from the exact filter.
+set(CFID_TEST_ENV "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
 set_tests_properties(filter_test_bundled_models PROPERTIES
-  ENVIRONMENT "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared;CFID_TEST_TASKS=rect_corner_2d.yaml")
+  ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml;CFID_TEST_OCCAM_WEIGHT=1")
+add_test(NAME filter_test_bundled_rect_shipped COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(filter_test_bundled_rect_shipped PROPERTIES TIMEOUT 300 LABELS unit
+  ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml;CFID_TEST_PARTICLES=80000")
 foreach(task block_corner_3d peg_hole_3d)
   add_test(NAME filter_test_bundled_${task} COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(filter_test_bundled_${task} PROPERTIES TIMEOUT 600 LABELS unit
-    ENVIRONMENT "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared;CFID_TEST_TASKS=${task}.yaml;CFID_TEST_PARTICLES=80000;CFID_TEST_MAX_TV=0.05"
+    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=${task}.yaml;CFID_TEST_PARTICLES=80000;CFID_TEST_MAX_TV=0.05"
     FIXTURES_SETUP model_${task})
 endforeach()

@@ -73,6 +73,8 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     const char* max_tv = std::getenv("CFID_TEST_MAX_TV");
     FilterParams p;
     p.particles = np ? std::atoi(np) : 20000;
+    // CFID_TEST_OCCAM_WEIGHT: the untempered likelihood (1) or the shipped default (unset).
+    if (const char* ow = std::getenv("CFID_TEST_OCCAM_WEIGHT")) p.occam_weight = std::atof(ow);
     REQUIRE(p.particles > 0);
     p.memory_budget = size_t(1) << 30;
     ParticleFilter pf(m, p);
@@ -88,8 +90,8 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     const double tv = tv_sum / std::max(1, n);
     INFO(task << ": " << m.n_cf() << " CFs, " << pf.states().n_states() << " states, mean TV "
               << tv);
-    std::printf("%s: %d CFs, %d states, %d particles, mean TV %.4f\n", task.c_str(), m.n_cf(),
-                pf.states().n_states(), p.particles, tv);
+    std::printf("%s: %d CFs, %d states, %d particles, occam_weight %g, mean TV %.4f\n",
+                task.c_str(), m.n_cf(), pf.states().n_states(), p.particles, p.occam_weight, tv);
     CHECK(tv < (max_tv ? std::atof(max_tv) : 0.02));
   }
 #endif

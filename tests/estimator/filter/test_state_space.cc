@@ -37,6 +37,7 @@ TEST_CASE("noise-aware likelihood with the Occam factor integrates to about 1") 
   p.gate_width = 1e6;               // no friction gate: the density of the cone model alone
   p.outlier_probability = 1e-300;   // no outlier floor
   p.occam_samples = 20000;
+  p.occam_weight = 1;               // the untempered density
   const StateSpace space(m, p);
   Rng rng(7);
   // Scaled wrench coordinates: v = (fx / sigma_f, fy / sigma_f, tz / sigma_t); the likelihood
