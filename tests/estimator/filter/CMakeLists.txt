@@ -15,18 +15,21 @@ endif()
 # - filter_test_bundled_models: rect_corner_2d, the untempered likelihood (occam_weight 1),
 #   20,000 particles, TV < 0.02 (the issue's check).
 # - filter_test_bundled_rect_shipped: rect_corner_2d with the shipped occam_weight 0.05, whose
-#   flatter posteriors need more particles: 80,000, TV < 0.02 (0.03-0.04 at 20,000).
-# - the 3D models, shipped params, 80,000 particles, TV < 0.05. Known gap (issue 3): at
-#   20,000 particles they are 0.06 (peg) / 0.15 (block) from the exact filter.
+#   flatter posteriors need more particles: 80,000, TV < 0.02 (0.013; 0.03-0.04 at 20,000).
+# - peg_hole_3d, shipped params: 20,000 particles, TV < 0.02 (0.009).
+# - block_corner_3d, shipped params: 80,000 particles, TV < 0.02 (0.016). Known gap (issue 3):
+#   0.045 at 20,000 particles (4501 states).
 set(CFID_TEST_ENV "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
 set_tests_properties(filter_test_bundled_models PROPERTIES
   ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml;CFID_TEST_OCCAM_WEIGHT=1")
 add_test(NAME filter_test_bundled_rect_shipped COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(filter_test_bundled_rect_shipped PROPERTIES TIMEOUT 300 LABELS unit
   ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml;CFID_TEST_PARTICLES=80000")
-foreach(task block_corner_3d peg_hole_3d)
+foreach(spec "block_corner_3d;80000" "peg_hole_3d;20000")
+  list(GET spec 0 task)
+  list(GET spec 1 particles)
   add_test(NAME filter_test_bundled_${task} COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(filter_test_bundled_${task} PROPERTIES TIMEOUT 600 LABELS unit
-    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=${task}.yaml;CFID_TEST_PARTICLES=80000;CFID_TEST_MAX_TV=0.05"
+    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=${task}.yaml;CFID_TEST_PARTICLES=${particles}"
     FIXTURES_SETUP model_${task})
 endforeach()

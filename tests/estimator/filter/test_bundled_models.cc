@@ -66,9 +66,9 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     walk.push_back(-1);
     walk.push_back(m.n_cf() - 1);
     const auto demo = cfid::test::simulate_demo(m, walk, 400, 5);
-    // CFID_TEST_PARTICLES / CFID_TEST_MAX_TV: the 3D models run at more particles and a looser
-    // bound (see tests/estimator/filter/CMakeLists.txt: at 20,000 particles their mean TV is
-    // 0.06-0.15, the 0.02 holds on the 2D model only).
+    // CFID_TEST_PARTICLES (default 20,000) and CFID_TEST_MAX_TV (default 0.02): CTest runs
+    // some configurations at more particles (tests/estimator/filter/CMakeLists.txt says which
+    // and why).
     const char* np = std::getenv("CFID_TEST_PARTICLES");
     const char* max_tv = std::getenv("CFID_TEST_MAX_TV");
     FilterParams p;
