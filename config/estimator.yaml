@@ -35,7 +35,8 @@ filter:
   resampling: systematic    # systematic | stratified
   resample_threshold: 0.5   # resample when ESS / N falls below this
   roughening: 0.0           # after resampling, P(a particle takes one extra pose step)
-  memory_budget: 64MiB      # tables + workspace; the filter refuses to start above it
+  memory_budget: 256MiB     # model + tables + workspace; the estimator refuses to start above
+                            # it (rect_corner_2d plans 3 MiB, block_corner_3d 105 MiB)
 decoder:
   method: viterbi           # paper | viterbi | fixed-lag
   min_step_s: 0.03          # steps shorter than this are merged into their neighbours

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$PWD
-bin=$root/build/bin
+bin=${CFID_BIN:-$root/build/bin}   # CFID_BIN: the binaries of another build (the tests)
 task=config/tasks/rect_corner_2d.yaml
 sequence=""
 out=out
@@ -42,7 +42,8 @@ say "== model: $task"
 # CFID_MODEL_CACHE: reuse the model cache (the tests share build/cache with the filter's).
 "$bin/cfid" model build "$task" -o "$out/$name.cfm" $([ "$quiet" = 1 ] && echo --quiet) \
   ${CFID_MODEL_CACHE:+--cache-dir "$CFID_MODEL_CACHE"}
-"$bin/cfid" model show "$out/$name.cfm" --png "$out/${name}_graph.png" >/dev/null 2>&1 || true
+# The graph picture is a nicety: graphviz takes minutes on the 3D graphs (2000 edges).
+timeout 20 "$bin/cfid" model show "$out/$name.cfm" --png "$out/${name}_graph.png" >/dev/null 2>&1 || true
 
 say "== demonstration: $sequence"
 "$bin/cfid" simulate --model "$out/$name.cfm" --sequence "$sequence" --seed "$seed" \
@@ -59,13 +60,21 @@ lcm-logger --lcm-url="$url" -q "$out/run.lcmlog" & logger=$!; pids+=($logger)
   --quiet > "$out/exporter.out" 2> "$out/exporter.err" & exporter=$!; pids+=($exporter)
 "$bin/cfid-estimator" --model "$out/$name.cfm" --config config/estimator.yaml --lcm-url "$url" \
   > "$out/estimator.out" 2> "$out/estimator.err" & estimator=$!; pids+=($estimator)
-sleep 1.5   # subscribers up before the sensor starts
+# Subscribers up before the sensor starts: the estimator says "running on" once its filter is
+# set up (well under a second in 2D, tens of seconds for a 3D model on a loaded machine).
+for ((i = 0; i < 1200; ++i)); do
+  grep -q 'running on' "$out/estimator.out" 2>/dev/null && break
+  kill -0 "$estimator" 2>/dev/null || { echo "run_chain: cfid-estimator failed to start:" >&2; tail "$out/estimator.err" >&2; exit 1; }
+  sleep 0.25
+done
+grep -q 'running on' "$out/estimator.out" || { echo "run_chain: cfid-estimator did not start within 300 s" >&2; exit 1; }
+sleep 0.5
 "$bin/cfid-ft-driver" --config config/ft_driver.yaml --transport "sim:$out/demo.csv" --lcm-url "$url" \
   > "$out/driver.out" 2> "$out/driver.err"
 sleep 1.0   # the last samples through the estimator
-kill -TERM "$estimator"; wait "$estimator" || { echo "run_chain: cfid-estimator failed:" >&2; tail "$out/estimator.err" >&2; exit 1; }
+kill -TERM "$estimator" 2>/dev/null || true; wait "$estimator" || { echo "run_chain: cfid-estimator failed:" >&2; tail "$out/estimator.err" >&2; exit 1; }
 sleep 0.5   # the final CF_PATH reaches the exporter
-kill -TERM "$exporter"; wait "$exporter" || { echo "run_chain: cfid-exporter failed:" >&2; tail "$out/exporter.err" >&2; exit 1; }
+kill -TERM "$exporter" 2>/dev/null || true; wait "$exporter" || { echo "run_chain: cfid-exporter failed:" >&2; tail "$out/exporter.err" >&2; exit 1; }
 kill -INT "$logger"; wait "$logger" || true
 trap - EXIT
 

@@ -95,6 +95,7 @@ void FtDriver::start() {
                           std::to_string(params_.rdt.counts_per_torque) + ")";
     log("transport " + rdt_->describe() + " streaming; sensor: " + sensor_description_);
     if (params_.tare_at_start) compensator_.start_tare(params_.tare_samples);
+    awaiting_first_bias_ = params_.tare_at_start;
     return;
   }
   transport_->open();
@@ -124,6 +125,7 @@ void FtDriver::start() {
       " (CpF " + std::to_string(calibration.counts_per_force) + ", CpT " +
       std::to_string(calibration.counts_per_torque) + ")");
   if (params_.tare_at_start) compensator_.start_tare(params_.tare_samples);
+  awaiting_first_bias_ = params_.tare_at_start;
   last_reconnects_ = transport_->counters().reconnects;
 }
 
@@ -151,6 +153,7 @@ void FtDriver::handle_sample(const RawSample& raw) {
   const MotionState* motion = current_motion(&fresh);
   if (compensator_.tare_active() && !(raw.flags & (flags::kStale | flags::kIncomplete | flags::kSaturated))) {
     if (compensator_.add_tare_sample(raw.wrench, fresh ? motion : nullptr)) {
+      awaiting_first_bias_ = false;
       const Wrench& b = compensator_.bias();
       char buf[200];
       std::snprintf(buf, sizeof buf, "tare done: bias [%.4f %.4f %.4f N, %.5f %.5f %.5f N m]", b[0], b[1],
@@ -172,6 +175,9 @@ void FtDriver::handle_sample(const RawSample& raw) {
   r.flags = raw.flags;
   r.encode(raw_buffer_.data(), 0, static_cast<int>(raw_buffer_.size()));
   lcm_.publish(params_.channels.raw, raw_buffer_.data(), static_cast<unsigned>(raw_buffer_.size()));
+  // Until the start tare has a bias, a "contact wrench" would be the sensor's offset: an
+  // estimator would take it for contact. FT_RAW carries the samples meanwhile.
+  if (awaiting_first_bias_) return;
 
   int32_t status = raw.flags;
   const Wrench w = compensator_.contact(raw.wrench, motion, &status);

@@ -71,6 +71,7 @@ class FtDriver {
   MotionState fixed_motion_;
   MotionState robot_motion_;
   bool have_robot_state_ = false;
+  bool awaiting_first_bias_ = false;  // tare_at_start: no FT_WRENCH before the first bias
   int64_t robot_state_us_ = 0;  // monotonic receipt time
 
   // publishing (buffers sized once)

@@ -74,7 +74,7 @@ struct FilterParams {
   double resample_threshold = 0.5;  // resample when ESS / N falls below
   double roughening = 0.0;          // after resampling, P(a particle takes one extra pose step)
 
-  size_t memory_budget = 64u << 20;  // bytes for the filter's workspace (incl. state tables)
+  size_t memory_budget = 256u << 20;  // bytes: the process plans model + tables + workspace
 };
 
 // Reads the `filter:` map of a YAML document (or the whole document when it has no `filter:`

@@ -51,6 +51,9 @@ int run(int argc, char** argv) {
   parser.flag("realtime", "SCHED_FIFO, mlockall and CPU affinity (needs privileges)");
   parser.flag("check", "load and check everything, print the memory plan, and exit");
   if (!parser.parse(std::vector<std::string>(argv + 1, argv + argc))) return kExitOk;
+  // Before the (slow, for 3D models) loading: a SIGTERM during start-up still ends in a clean
+  // exit 0 once the loop sees the flag.
+  install_signal_handlers();
   if (!parser.has("model")) throw InputError(std::string(kProgram) + ": --model is required");
   if (!parser.has("config")) throw InputError(std::string(kProgram) + ": --config is required");
 
@@ -91,7 +94,6 @@ int run(int argc, char** argv) {
     throw IoError("LCM: cannot open '" + url + "' (udpm needs a multicast route, e.g. "
                   "`ip route add 224.0.0.0/4 dev lo`)");
   process::Estimator estimator(model, filter_params, params, lcm, std::move(path));
-  install_signal_handlers();
   std::printf("%s: running on %s (%s)\n", kProgram, url.c_str(),
               parser.has("realtime") ? "realtime" : "unprivileged");
   std::fflush(stdout);

@@ -1,6 +1,8 @@
 # Whole-chain tests: real processes over LCM (udpm, ttl 0, ports of their own).
 cfid_script_test(chain_test_2d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_2d.sh TIMEOUT 240 LABELS chain)
-cfid_script_test(chain_test_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_3d.sh TIMEOUT 480 LABELS chain)
+cfid_script_test(chain_test_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_3d.sh TIMEOUT 900 LABELS chain)
+# The 3D model comes from the build's cache, built by filter_test_bundled_block_corner_3d.
+set_tests_properties(chain_test_3d PROPERTIES FIXTURES_REQUIRED model_block_corner_3d)
 
 # Record and replay, and the faults of issue 5 (tests/chain/test_chain_replay.sh,
 # test_chain_faults.sh SCENARIO PORT): real processes over udpm (ttl 0), each on its own port.

@@ -16,21 +16,20 @@ bin=${CFID_BIN:?}
 task=config/tasks/block_corner_3d.yaml
 name=block_corner_3d
 out=$(mktemp -d /tmp/cfid_chain3d_XXXXXX)
-trap 'rm -rf "$out"' EXIT
+# CFID_KEEP=1 keeps the folder (model, demo, logs, plans) for a look after a failure.
+trap '[ "${CFID_KEEP:-0}" = 1 ] && echo "kept $out" || rm -rf "$out"' EXIT
 export CFID_LCM_URL="udpm://239.255.76.67:7688?ttl=0"
 started=$(date +%s)
 
-# run_chain.sh takes its binaries from <its repository>/build/bin. To run the binaries of the
-# build under test ($CFID_BIN), it runs from a shadow root whose build/bin is $CFID_BIN and
-# whose scripts/ and config/ are the repository's.
-root=$out/root
-mkdir -p "$root/scripts" "$root/build"
-ln -s "$src/scripts/run_chain.sh" "$root/scripts/run_chain.sh"
-ln -s "$src/config" "$root/config"
-ln -s "$bin" "$root/build/bin"
-
-"$root/scripts/run_chain.sh" "$task" --out "$out/run" --quiet > "$out/chain.txt" ||
-  { cat "$out/chain.txt"; echo "FAIL: run_chain.sh failed"; exit 1; }
+# The binaries under test (CFID_BIN) and the model from the build's cache, which the
+# filter's bundled-model test fills first (CTest fixture model_block_corner_3d).
+export CFID_BIN="$bin"
+export CFID_MODEL_CACHE=${CFID_MODEL_CACHE:-${CFID_BUILD_DIR:?}/cache}
+if ! "$src/scripts/run_chain.sh" "$task" --out "$out/run" --quiet > "$out/chain.txt"; then
+  cat "$out/chain.txt"
+  for f in "$out"/run/*.err; do [ -s "$f" ] && { echo "--- $(basename "$f"):"; tail -5 "$f"; }; done
+  echo "FAIL: run_chain.sh failed"; exit 1
+fi
 cat "$out/chain.txt"
 run=$out/run
 
@@ -47,14 +46,23 @@ plan_hash=$(sed -n 's/^model: "\{0,1\}\([0-9a-f]*\)"\{0,1\}$/\1/p' "$run/plan.ya
 [ -n "$model_hash" ] && [ "$plan_hash" = "$model_hash" ] ||
   { echo "FAIL: the plan's model '$plan_hash' is not the chain's model '$model_hash'"; exit 1; }
 
-"$bin/cfid" export "$run/run.lcmlog" --model "$run/$name.cfm" --out-dir "$out/offline" > "$out/export.txt"
-offline_plan=$(sed -n 's/^plan: //p' "$out/export.txt" | tail -1)
-[ -n "$offline_plan" ] && [ -f "$offline_plan" ] ||
-  { cat "$out/export.txt"; echo "FAIL: cfid export of the log wrote no plan"; exit 1; }
-offline=$(steps "$offline_plan")
-if [ "$live" != "$offline" ]; then
-  echo "FAIL: live and offline (from the log) plans differ"; diff <(echo "$live") <(echo "$offline") || true; exit 1
+# The offline exporter on the log, with the live exporter's --end-after (run_chain.sh: 0.5 s),
+# must write the same plans: all of them, in order (a no-contact gap of the estimate longer
+# than end-after splits a demonstration; run_chain.sh keeps the last plan as plan.yaml).
+end_after=$(sed -n 's/.*cfid-exporter.*--end-after \([0-9.]*\).*/\1/p' "$src/scripts/run_chain.sh" | head -1)
+end_after=${end_after:-1.0}
+"$bin/cfid" export "$run/run.lcmlog" --model "$run/$name.cfm" --out-dir "$out/offline" \
+  --end-after "$end_after" > "$out/export.txt"
+all_steps() { while read -r plan; do steps "$plan"; echo "-- end of plan"; done; }
+live_all=$(sed -n 's/^plan: //p' "$run/exporter.out" | all_steps)
+offline_all=$(sed -n 's/^plan: //p' "$out/export.txt" | all_steps)
+[ -n "$offline_all" ] || { cat "$out/export.txt"; echo "FAIL: cfid export of the log wrote no plan"; exit 1; }
+if [ "$live_all" != "$offline_all" ]; then
+  echo "FAIL: live and offline (from the log, --end-after $end_after) plans differ"
+  diff <(echo "$live_all") <(echo "$offline_all") || true; exit 1
 fi
+n_plans=$(echo "$live_all" | grep -c '^-- end of plan')
+[ "$n_plans" = 1 ] || echo "note: the live exporter split the demonstration into $n_plans plans; plan.yaml is the last"
 
 # Demonstrated (simulator truth) against identified (live plan): printed, not failed.
 demonstrated=$(awk '/"sequence": \[/ { f = 1; next } f && /\]/ { exit }
@@ -76,4 +84,4 @@ else
   echo "sequence: differs from the demonstrated one (edit distance $distance; reported, not failed)"
 fi
 echo "ok: live plan checks, names the chain's model, offline export of the log gives the same" \
-  "$(echo "$live" | wc -l) steps ($(( $(date +%s) - started )) s)"
+  "$n_plans plan(s) ($(echo "$live_all" | grep -vc '^-- end of plan') steps) ($(( $(date +%s) - started )) s)"

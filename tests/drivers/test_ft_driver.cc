@@ -78,7 +78,9 @@ TEST_CASE("the sim sensor's CSV wrench comes back through protocol and compensat
   while (lcm.handleTimeout(0) > 0) {
   }
   REQUIRE(c.wrenches.size() > 300);  // ~900 at 1 kHz; fewer on a loaded machine
-  REQUIRE(c.raws.size() == c.wrenches.size());
+  // No FT_WRENCH until the start tare has its bias (100 samples; the 100th is published).
+  REQUIRE(c.raws.size() == c.wrenches.size() + 99);
+  CHECK(c.wrenches.front().seq == c.raws[99].seq);
   // seq counts up by one, utime never goes back
   for (size_t i = 1; i < c.wrenches.size(); ++i) {
     CHECK(c.wrenches[i].seq == c.wrenches[i - 1].seq + 1);
@@ -87,7 +89,7 @@ TEST_CASE("the sim sensor's CSV wrench comes back through protocol and compensat
   // By the clock: 0.1 s lead-in and 0.3 s of zeros, then the contact until 0.9 s. Inside
   // the contact the CSV's wrench comes back within the gauges' resolution (0.01 N,
   // 0.0005 N m per count, a few counts through cross coupling).
-  const int64_t t0 = c.wrenches.front().utime;
+  const int64_t t0 = c.raws.front().utime;
   const size_t n = c.wrenches.size();
   size_t in_contact = 0, in_zero = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -98,15 +100,15 @@ TEST_CASE("the sim sensor's CSV wrench comes back through protocol and compensat
       for (int k = 0; k < 3; ++k) CHECK(std::abs(w.force[k] - kW[k]) < 0.03);
       for (int k = 0; k < 3; ++k) CHECK(std::abs(w.torque[k] - kW[k + 3]) < 0.002);
       CHECK(w.status == (cfid::wrench_t::BIASED | cfid::wrench_t::COMPENSATED));
-    } else if (t < 0.35 && i >= 110) {  // after the tare (100 samples), before the contact
+    } else if (t < 0.35 && i >= 10) {  // after the tare (100 samples), before the contact
       ++in_zero;
       for (int k = 0; k < 3; ++k) CHECK(std::abs(w.force[k]) < 0.03);
     }
   }
   CHECK(in_contact > 100);
   CHECK(in_zero > 20);
-  // Before the tare finished, no BIASED bit.
-  CHECK(!(c.wrenches[10].status & cfid::wrench_t::BIASED));
+  // Every FT_WRENCH has its bias subtracted.
+  for (const auto& w : c.wrenches) CHECK((w.status & cfid::wrench_t::BIASED));
   // FT_RAW carries the uncompensated reading: in the lead-in, bias + payload weight.
   const auto& r = c.raws[105];
   CHECK(r.force[1] == Approx(-0.5 - 0.8 * 9.81).margin(0.03));
@@ -118,7 +120,7 @@ TEST_CASE("the sim sensor's CSV wrench comes back through protocol and compensat
   CHECK(st.sensor.find("FTSIM7") != std::string::npos);
   CHECK(st.transport == "sim:" + csv);
   CHECK(st.frames_malformed == 0);
-  CHECK(st.samples == static_cast<int64_t>(n));
+  CHECK(st.samples == static_cast<int64_t>(c.raws.size()));
   std::remove(csv.c_str());
 }
 
