@@ -161,8 +161,62 @@ ConeHRep low_dim_cone_facets(const Eigen::MatrixXd& generators) {
   return out;
 }
 
+namespace {
+
+// The hot loop of every likelihood: with the dimension known at compile time the inner
+// product unrolls and w stays in registers (2-3x over the runtime-n loop on 6-D cones).
+template <int N, typename T>
+double facet_distance_n(const T* facets, int k, const T* complement, int e, const double* w) {
+  double wr[N];
+  for (int j = 0; j < N; ++j) wr[j] = w[j];
+  double off = 0;
+  for (int i = 0; i < e; ++i) {
+    double d = 0;
+    for (int j = 0; j < N; ++j) d += complement[i * N + j] * wr[j];
+    off += d * d;
+  }
+  double worst = 0;
+  for (int i = 0; i < k; ++i) {
+    double d = 0;
+    for (int j = 0; j < N; ++j) d += facets[i * N + j] * wr[j];
+    worst = d > worst ? d : worst;
+  }
+  return std::sqrt(off + worst * worst);
+}
+
+}  // namespace
+
+double facet_distance(const float* facets, int k, const float* complement, int e, int n,
+                      const double* w) {
+  switch (n) {
+    case 2: return facet_distance_n<2>(facets, k, complement, e, w);
+    case 3: return facet_distance_n<3>(facets, k, complement, e, w);
+    case 6: return facet_distance_n<6>(facets, k, complement, e, w);
+    default: break;
+  }
+  double off = 0;
+  for (int i = 0; i < e; ++i) {
+    double d = 0;
+    for (int j = 0; j < n; ++j) d += complement[i * n + j] * w[j];
+    off += d * d;
+  }
+  double worst = 0;
+  for (int i = 0; i < k; ++i) {
+    double d = 0;
+    for (int j = 0; j < n; ++j) d += facets[i * n + j] * w[j];
+    worst = std::max(worst, d);
+  }
+  return std::sqrt(off + worst * worst);
+}
+
 double facet_distance(const double* facets, int k, const double* complement, int e, int n,
                       const double* w) {
+  switch (n) {
+    case 2: return facet_distance_n<2>(facets, k, complement, e, w);
+    case 3: return facet_distance_n<3>(facets, k, complement, e, w);
+    case 6: return facet_distance_n<6>(facets, k, complement, e, w);
+    default: break;
+  }
   double off = 0;
   for (int i = 0; i < e; ++i) {
     double d = 0;

@@ -22,9 +22,10 @@ std::string where_cf(const model::Model& m, int c, int pose) {
   return s;
 }
 
-void append_rows(std::vector<double>& out, const Eigen::MatrixXd& rows) {
+template <typename T>
+void append_rows(std::vector<T>& out, const Eigen::MatrixXd& rows) {
   for (int i = 0; i < rows.rows(); ++i)
-    for (int j = 0; j < rows.cols(); ++j) out.push_back(rows(i, j));
+    for (int j = 0; j < rows.cols(); ++j) out.push_back(static_cast<T>(rows(i, j)));
 }
 
 // The cone {F w <= 0, E w = 0} mapped through v = S w (S diagonal): E S^-1 orthonormalised,
@@ -269,7 +270,9 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   for (auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_, &cf_nb_,
                   &f_off_, &e_off_, &ff_off_, &fe_off_, &entry_offset_, &entry_})
     v->shrink_to_fit();
-  for (auto* v : {&f_, &e_, &ff_, &fe_, &log_extent_}) v->shrink_to_fit();
+  f_.shrink_to_fit();
+  e_.shrink_to_fit();
+  for (auto* v : {&ff_, &fe_, &log_extent_}) v->shrink_to_fit();
   rank_.shrink_to_fit();
 }
 
@@ -309,8 +312,8 @@ double StateSpace::log_likelihood(int s, const Measurement& m) const {
   const double* fe = fe_.data() + static_cast<size_t>(fe_off_[s]) * force_dim_;
   const double gate = facet_distance(ff, ff_off_[s + 1] - ff_off_[s], fe,
                                      fe_off_[s + 1] - fe_off_[s], force_dim_, m.f_unit);
-  const double* f = f_.data() + static_cast<size_t>(f_off_[s]) * dim_;
-  const double* e = e_.data() + static_cast<size_t>(e_off_[s]) * dim_;
+  const float* f = f_.data() + static_cast<size_t>(f_off_[s]) * dim_;
+  const float* e = e_.data() + static_cast<size_t>(e_off_[s]) * dim_;
   const double d = facet_distance(f, f_off_[s + 1] - f_off_[s], e, e_off_[s + 1] - e_off_[s],
                                   dim_, m.v);
   if (params_.measurement == MeasurementModel::kPaper) {
@@ -375,7 +378,8 @@ size_t StateSpace::bytes() const {
                         &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_, &entry_offset_,
                         &entry_})
     b += v->capacity() * sizeof(int);
-  for (const auto* v : {&f_, &e_, &ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);
+  b += (f_.capacity() + e_.capacity()) * sizeof(float);
+  for (const auto* v : {&ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);
   return b;
 }
 

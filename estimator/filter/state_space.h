@@ -109,7 +109,8 @@ class StateSpace {
   // Per state: facet rows (dim_ numbers each), complement rows, force-cone facets and
   // complement (force_dim_ numbers each); offsets are row counts.
   std::vector<int> f_off_, e_off_, ff_off_, fe_off_;
-  std::vector<double> f_, e_, ff_, fe_;
+  std::vector<float> f_, e_;   // float: the hot loop reads them all (memory traffic)
+  std::vector<double> ff_, fe_;
   // Occam factor per state: log(Omega_s(blur) * area of the unit sphere in its span) on a
   // grid of kBlurGrid angular blurs blur_lo_ + j blur_step_, and the rank.
   static constexpr int kBlurGrid = 6;

@@ -155,7 +155,8 @@ TEST_CASE("paper model: a wrench no state admits leaves the prediction, counted"
   w[1] = g[1];
   w[5] = g[2];
   space.prepare(w, meas);
-  CHECK(space.log_likelihood(space.state_of(0, 0), meas) == Approx(0).margin(1e-9));
+  // Inside the cone: distance 0, up to the float facet tables (about 1e-7 relative).
+  CHECK(space.log_likelihood(space.state_of(0, 0), meas) == Approx(0).margin(1e-6));
   w[5] += 0.01;  // off the contact's plane tau = x fy - y fx
   space.prepare(w, meas);
   const double x = -0.04, y = -0.025;
