@@ -43,31 +43,25 @@ int model_build(const Args& args) {
   if (bp.voxel_size < 0) throw InputError("cfid model build: '--voxel-size' must be >= 0");
   const bool quiet = p.has("quiet");
 
+  const auto progress = [&](const std::string& line) {
+    if (!quiet) {
+      std::printf("%s\n", line.c_str());
+      std::fflush(stdout);
+    }
+  };
+  model::Model m;
   if (p.has("cache-dir")) {
     const model::BuildParams defaults;
     if (bp.poses_per_cf != defaults.poses_per_cf || bp.voxel_size != defaults.voxel_size ||
         bp.seed != defaults.seed)
       throw InputError("cfid model build: '--cache-dir' holds models of the default build params: "
                        "drop --poses, --voxel-size and --seed");
-    model::Model m = filter::load_or_build_model(task_path, p.get("cache-dir"),
-                                                       [&](const std::string& line) {
-      if (!quiet) {
-        std::printf("%s\n", line.c_str());
-        std::fflush(stdout);
-      }
-    });
-    model::save_model(m, out);
-    std::printf("wrote %s: %d CFs, hash %s\n", out.c_str(), m.n_cf(), m.hash.c_str());
-    return kExitOk;
+    m = filter::load_or_build_model(task_path, p.get("cache-dir"), progress);
+  } else {
+    model::Task task = model::load_task(task_path);
+    if (!quiet) std::printf("task: %s (dim %d) from %s\n", task.name.c_str(), task.dim, task_path.c_str());
+    m = model::build_model(task, bp, progress);
   }
-  model::Task task = model::load_task(task_path);
-  if (!quiet) std::printf("task: %s (dim %d) from %s\n", task.name.c_str(), task.dim, task_path.c_str());
-  model::Model m = model::build_model(task, bp, [&](const std::string& line) {
-    if (!quiet) {
-      std::printf("%s\n", line.c_str());
-      std::fflush(stdout);
-    }
-  });
   model::save_model(m, out);
   std::printf("wrote %s: %d CFs, hash %s\n", out.c_str(), m.n_cf(), m.hash.c_str());
   return kExitOk;

@@ -87,6 +87,12 @@ void FtDriver::note_error(const std::string& what) {
   }
 }
 
+// The start tare; until it has a bias, no FT_WRENCH goes out (handle_sample).
+void FtDriver::start_tare_at_start() {
+  if (params_.tare_at_start) compensator_.start_tare(params_.tare_samples);
+  awaiting_first_bias_ = params_.tare_at_start;
+}
+
 void FtDriver::start() {
   if (rdt_) {
     rdt_->open();
@@ -94,8 +100,7 @@ void FtDriver::start() {
                           std::to_string(params_.rdt.counts_per_force) + ", CpT " +
                           std::to_string(params_.rdt.counts_per_torque) + ")";
     log("transport " + rdt_->describe() + " streaming; sensor: " + sensor_description_);
-    if (params_.tare_at_start) compensator_.start_tare(params_.tare_samples);
-    awaiting_first_bias_ = params_.tare_at_start;
+    start_tare_at_start();
     return;
   }
   transport_->open();
@@ -124,8 +129,7 @@ void FtDriver::start() {
       (params_.calibration_from_sensor ? "read from the sensor" : "from the config") +
       " (CpF " + std::to_string(calibration.counts_per_force) + ", CpT " +
       std::to_string(calibration.counts_per_torque) + ")");
-  if (params_.tare_at_start) compensator_.start_tare(params_.tare_samples);
-  awaiting_first_bias_ = params_.tare_at_start;
+  start_tare_at_start();
   last_reconnects_ = transport_->counters().reconnects;
 }
 

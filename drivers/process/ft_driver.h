@@ -52,6 +52,7 @@ class FtDriver {
   int64_t samples() const { return seq_; }
 
  private:
+  void start_tare_at_start();
   void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::ft_command_t* msg);
   void on_robot_state(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::robot_state_t* msg);
   void note_error(const std::string& what);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace cfid::filter {
@@ -163,73 +164,55 @@ ConeHRep low_dim_cone_facets(const Eigen::MatrixXd& generators) {
 
 namespace {
 
-// The hot loop of every likelihood: with the dimension known at compile time the inner
-// product unrolls and w stays in registers (2-3x over the runtime-n loop on 6-D cones).
+// The hot loop of every likelihood: with the dimension known at compile time (N > 0) the
+// inner product unrolls and w stays in registers (2-3x over the runtime-n loop on 6-D cones).
 template <int N, typename T>
-double facet_distance_n(const T* facets, int k, const T* complement, int e, const double* w) {
-  double wr[N];
-  for (int j = 0; j < N; ++j) wr[j] = w[j];
-  double off = 0;
+void facet_parts_n(const T* facets, int k, const T* complement, int e, int n, const double* w,
+                   double& off2, double& worst) {
+  const int dim = N > 0 ? N : n;
+  off2 = 0;
   for (int i = 0; i < e; ++i) {
     double d = 0;
-    for (int j = 0; j < N; ++j) d += complement[i * N + j] * wr[j];
-    off += d * d;
+    for (int j = 0; j < dim; ++j) d += complement[i * dim + j] * w[j];
+    off2 += d * d;
   }
-  double worst = 0;
+  worst = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < k; ++i) {
     double d = 0;
-    for (int j = 0; j < N; ++j) d += facets[i * N + j] * wr[j];
+    for (int j = 0; j < dim; ++j) d += facets[i * dim + j] * w[j];
     worst = d > worst ? d : worst;
   }
-  return std::sqrt(off + worst * worst);
+}
+
+template <typename T>
+void facet_parts_t(const T* facets, int k, const T* complement, int e, int n, const double* w,
+                   double& off2, double& worst) {
+  switch (n) {
+    case 2: return facet_parts_n<2>(facets, k, complement, e, n, w, off2, worst);
+    case 3: return facet_parts_n<3>(facets, k, complement, e, n, w, off2, worst);
+    case 6: return facet_parts_n<6>(facets, k, complement, e, n, w, off2, worst);
+    default: return facet_parts_n<0>(facets, k, complement, e, n, w, off2, worst);
+  }
+}
+
+template <typename T>
+double facet_distance_t(const T* facets, int k, const T* complement, int e, int n, const double* w) {
+  double off2 = 0, worst = 0;
+  facet_parts_t(facets, k, complement, e, n, w, off2, worst);
+  const double out = worst > 0 ? worst : 0;
+  return std::sqrt(off2 + out * out);
 }
 
 }  // namespace
 
-double facet_distance(const float* facets, int k, const float* complement, int e, int n,
-                      const double* w) {
-  switch (n) {
-    case 2: return facet_distance_n<2>(facets, k, complement, e, w);
-    case 3: return facet_distance_n<3>(facets, k, complement, e, w);
-    case 6: return facet_distance_n<6>(facets, k, complement, e, w);
-    default: break;
-  }
-  double off = 0;
-  for (int i = 0; i < e; ++i) {
-    double d = 0;
-    for (int j = 0; j < n; ++j) d += complement[i * n + j] * w[j];
-    off += d * d;
-  }
-  double worst = 0;
-  for (int i = 0; i < k; ++i) {
-    double d = 0;
-    for (int j = 0; j < n; ++j) d += facets[i * n + j] * w[j];
-    worst = std::max(worst, d);
-  }
-  return std::sqrt(off + worst * worst);
+void facet_parts(const float* facets, int k, const float* complement, int e, int n,
+                 const double* w, double& off2, double& worst) {
+  facet_parts_t(facets, k, complement, e, n, w, off2, worst);
 }
 
 double facet_distance(const double* facets, int k, const double* complement, int e, int n,
                       const double* w) {
-  switch (n) {
-    case 2: return facet_distance_n<2>(facets, k, complement, e, w);
-    case 3: return facet_distance_n<3>(facets, k, complement, e, w);
-    case 6: return facet_distance_n<6>(facets, k, complement, e, w);
-    default: break;
-  }
-  double off = 0;
-  for (int i = 0; i < e; ++i) {
-    double d = 0;
-    for (int j = 0; j < n; ++j) d += complement[i * n + j] * w[j];
-    off += d * d;
-  }
-  double worst = 0;
-  for (int i = 0; i < k; ++i) {
-    double d = 0;
-    for (int j = 0; j < n; ++j) d += facets[i * n + j] * w[j];
-    worst = std::max(worst, d);
-  }
-  return std::sqrt(off + worst * worst);
+  return facet_distance_t(facets, k, complement, e, n, w);
 }
 
 double exact_cone_distance(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {

@@ -27,10 +27,12 @@ ConeHRep low_dim_cone_facets(const Eigen::MatrixXd& generators);
 // row-major arrays of k (e) rows of n numbers.
 double facet_distance(const double* facets, int k, const double* complement, int e, int n,
                       const double* w);
-// The same over facets stored as float (the filter's tables: half the memory traffic of the
-// hot loop, which reads every facet of every state it weighs).
-double facet_distance(const float* facets, int k, const float* complement, int e, int n,
-                      const double* w);
+// The distance's two parts over facets stored as float (the filter's tables: half the memory
+// traffic of the hot loop, which reads every facet of every state it weighs): off2, the
+// squared distance of w from the cone's span (complement rows), and worst, the largest facet
+// value (negative inside; -inf without facets). facet_distance = sqrt(off2 + max(worst, 0)^2).
+void facet_parts(const float* facets, int k, const float* complement, int e, int n,
+                 const double* w, double& off2, double& worst);
 
 // The exact Euclidean distance from w to { G a : a >= 0 } by non-negative least squares
 // (Lawson-Hanson). Slow; used as a reference in tests and tools, not on the filter's hot path.

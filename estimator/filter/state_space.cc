@@ -314,37 +314,26 @@ double StateSpace::log_likelihood(int s, const Measurement& m) const {
                                      fe_off_[s + 1] - fe_off_[s], force_dim_, m.f_unit);
   const float* f = f_.data() + static_cast<size_t>(f_off_[s]) * dim_;
   const float* e = e_.data() + static_cast<size_t>(e_off_[s]) * dim_;
-  const double d = facet_distance(f, f_off_[s + 1] - f_off_[s], e, e_off_[s + 1] - e_off_[s],
-                                  dim_, m.v);
+  const int nf = f_off_[s + 1] - f_off_[s];
+  double off = 0, worst = 0;  // squared distance from the span, largest facet value
+  facet_parts(f, nf, e, e_off_[s + 1] - e_off_[s], dim_, m.v, off, worst);
+  const double outside = worst > 0 ? worst : 0;
+  const double d2 = off + outside * outside;  // facet_distance squared
   if (params_.measurement == MeasurementModel::kPaper) {
     if (gate > gate_sine_ + 1e-9) return kNegInf;
-    return -d;
+    return -std::sqrt(d2);
   }
   const double k = params_.relative_error * m.v_norm;
   const double g = gate / params_.gate_width;
+  const double sigma2 = 1 + k * k;
   double main;
   if (params_.soft_membership) {
     // The cone's indicator blurred by the measurement's noise: Gaussian across the cone's span
     // (off), and Phi of the signed distance to the nearest facet inside it, so a wrench on a
     // facet is half as likely as one deep inside (half its noise lies outside).
-    const int nf = f_off_[s + 1] - f_off_[s], ne = e_off_[s + 1] - e_off_[s];
-    double off = 0;
-    for (int i = 0; i < ne; ++i) {
-      double x = 0;
-      for (int j = 0; j < dim_; ++j) x += e[i * dim_ + j] * m.v[j];
-      off += x * x;
-    }
-    double worst = nf > 0 ? -std::numeric_limits<double>::infinity() : -1e300;
-    for (int i = 0; i < nf; ++i) {
-      double x = 0;
-      for (int j = 0; j < dim_; ++j) x += f[i * dim_ + j] * m.v[j];
-      worst = std::max(worst, x);
-    }
-    const double sigma = std::sqrt(1 + k * k);
-    main = -0.5 * (off / (sigma * sigma) + g * g) + (nf > 0 ? log_normal_cdf(-worst / sigma) : 0.0);
+    main = -0.5 * (off / sigma2 + g * g) + (nf > 0 ? log_normal_cdf(-worst / std::sqrt(sigma2)) : 0.0);
   } else {
-    const double r2 = d * d / (1 + k * k);
-    main = -0.5 * (r2 + g * g);
+    main = -0.5 * (d2 / sigma2 + g * g);
   }
   double floor = std::log(params_.outlier_probability);
   if (params_.occam) {

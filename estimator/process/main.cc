@@ -62,18 +62,16 @@ int run(int argc, char** argv) {
   const YAML::Node doc = yaml::load_file(config);
   process::check_config_sections(doc, config);
   // A missing section means its defaults (the parsers take a document without the section
-  // key as the section itself). Each parser gets its own load of the file: assigning one
-  // YAML::Node handle to another rewrites the shared node, so a parser could clobber the
-  // document (and YAML::Clone drops the line numbers that messages need).
+  // key as the section itself, so an absent section gets an empty node).
   const YAML::Node empty;
-  auto fresh = [&] { return yaml::load_file(config); };
-  const filter::FilterParams filter_params = filter::parse_filter_params(
-      doc && doc.IsMap() && doc["filter"] ? fresh() : empty, config);
+  const bool is_map = doc && doc.IsMap();
+  const filter::FilterParams filter_params =
+      filter::parse_filter_params(is_map && doc["filter"] ? doc : empty, config);
   filter::validate(filter_params, config + ": filter");
   const decode::DecoderParams decoder_params =
-      decode::parse_decoder_params(doc && doc.IsMap() && doc["decoder"] ? fresh() : empty, config);
+      decode::parse_decoder_params(is_map && doc["decoder"] ? doc : empty, config);
   decode::validate(decoder_params, config + ": decoder");
-  const process::ProcessParams params = process::parse_process_params(fresh(), config);
+  const process::ProcessParams params = process::parse_process_params(doc, config);
   const model::Model model = model::load_model(parser.get("model"));
   // CF_PATH: the online fixed-lag smoother (decoder.lag_s after a step ends, it is final).
   std::unique_ptr<process::PathSource> path =
