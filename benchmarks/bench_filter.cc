@@ -1,8 +1,10 @@
 // cfid-bench-filter: the particle filter's step time (predict, update, resample) for 1k, 10k
 // and 100k particles on each bundled model (config/tasks/*.yaml, built and cached) or on the
-// model files given as arguments. Prints median and p99 per configuration.
+// model files given as arguments, with the filter settings of the estimator config (particles
+// replaced). Prints median and p99 per configuration.
 //
 //   build/bin/cfid-bench-filter [MODEL.cfm|TASK.yaml ...] [--steps N] [--cache-dir DIR]
+//                               [--config config/estimator.yaml]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -58,10 +60,11 @@ std::vector<Wrench> demo_of(const model::Model& m, int n, uint64_t seed) {
   return out;
 }
 
-void bench(const std::string& name, const model::Model& m, int steps) {
+void bench(const std::string& name, const model::Model& m, int steps,
+           const filter::FilterParams& config) {
   const auto demo = demo_of(m, steps + 200, 7);
   for (int particles : {1000, 10000, 100000}) {
-    filter::FilterParams p;
+    filter::FilterParams p = config;
     p.particles = particles;
     p.memory_budget = size_t(1) << 31;
     filter::ParticleFilter pf(m, p);
@@ -90,9 +93,10 @@ void bench(const std::string& name, const model::Model& m, int steps) {
 int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   int steps = 3000;
-  std::string cache = "build/cache";
+  std::string cache = "build/cache", config = "config/estimator.yaml";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) config = argv[++i];
     else if (!std::strcmp(argv[i], "--cache-dir") && i + 1 < argc) cache = argv[++i];
     else inputs.push_back(argv[i]);
   }
@@ -106,10 +110,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    // Without the config file (run from elsewhere), the built-in defaults.
+    const filter::FilterParams params =
+        fs::exists(config) ? filter::load_filter_params(config) : filter::FilterParams{};
     for (const auto& in : inputs) {
       const bool is_task = fs::path(in).extension() == ".yaml";
       const model::Model m = is_task ? filter::load_or_build_model(in, cache, nullptr) : model::load_model(in);
-      bench(fs::path(in).stem().string(), m, std::max(100, steps));
+      bench(fs::path(in).stem().string(), m, std::max(100, steps), params);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "cfid-bench-filter: %s\n", e.what());

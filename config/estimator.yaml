@@ -7,8 +7,13 @@ filter:
   # System model (paper eq. 10), per 1 kHz step; the three sum to 1.
   p_stay: 0.995             # stay in the CF
   p_neighbour: 0.004        # move to a neighbour in the CF graph
-  p_through_none: 0.001     # lose and regain contact unseen between two samples: any CF,
-                            # any pose (also what lets the filter recover from a wrong CF)
+  p_through_none: 0.001     # lose and regain contact unseen between two samples: any CF
+                            # (also what lets the filter recover from a wrong CF)
+  through_none_pose: nearest  # ... landing on that CF's pose nearest the old pose: B cannot
+                            # move far in 1 ms (nearest | uniform)
+  p_relocate: 1.0e-7        # the part of p_through_none that lands on any CF and pose: the
+                            # filter's own loss of track; tiny, so that it cannot buy a CF a
+                            # better fit by teleporting its pose
   pose_move: 0.01           # step to a neighbouring pose sample of the same CF (human speed:
                             # about one pose sample per 0.1 s)
   neighbour_pose: nearest   # a CF change lands on the new CF's pose nearest the old pose
@@ -45,4 +50,4 @@ decoder:
                             # change must be carried by ~0.1 s of contrary belief (at the
                             # belief floor, -log 1e-4 = 9.2 nats per 1 ms sample)
   belief_floor: 1.0e-4      # smallest probability a decoder takes the log of
-  lag_s: 0.5                # fixed-lag: a step is final this long after it ends
+  lag_s: 1.0                # fixed-lag: a step is final this long after it ends

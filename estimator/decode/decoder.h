@@ -51,7 +51,7 @@ struct DecoderParams {
   // shrunk (so a much smaller price for a change).
   double paper_penalty = 8;
   double belief_floor = 1e-4;        // probabilities below are taken as this (log domain)
-  double lag_s = 0.5;                // fixed-lag: decision delay
+  double lag_s = 1.0;                // fixed-lag: decision delay
   double sample_rate_hz = 1000;      // fixed-lag online: nominal rate (lag and min duration in samples)
   int max_steps = 4096;              // fixed-lag online: steps kept (oldest final ones dropped)
 };

@@ -29,7 +29,8 @@ void ExactFilter::predict() {
   const int n = space_.n_states(), n_cf = space_.n_cf();
   predicted_.setZero();
   cf_mass_.setZero();
-  // From "no contact": a uniform CF.
+  // Mass that lands on a uniform CF and pose: from "no contact", and the jumps through it
+  // that are uniform (through_none_pose: uniform, or p_relocate).
   double jump = 0;
   jump += belief_[0];
   for (int s = 1; s < n; ++s) {
@@ -57,7 +58,13 @@ void ExactFilter::predict() {
     } else {
       predicted_[s] += m * p.p_neighbour;
     }
-    jump += m * p.p_through_none;
+    if (space_.through_none_state(s, 0) >= 0) {
+      const double each = m * (p.p_through_none - p.p_relocate) / n_cf;
+      for (int c = 0; c < n_cf; ++c) predicted_[space_.through_none_state(s, c)] += each;
+      jump += m * p.p_relocate;
+    } else {
+      jump += m * p.p_through_none;
+    }
   }
   for (int c = 0; c < n_cf; ++c) {
     const double mass = cf_mass_[c] + jump / n_cf;

@@ -75,7 +75,8 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   if (node.IsNull()) return p;
   cfid::yaml::check_keys(
       node, file, kContext,
-      {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "pose_move", "neighbour_pose",
+      {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
+       "through_none_pose",
        "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
        "gate_width", "outlier_probability", "occam", "occam_weight", "soft_membership", "occam_samples", "resampling", "resample_threshold", "roughening",
@@ -86,11 +87,16 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   read(node, "p_stay", p.p_stay, file, kContext);
   read(node, "p_neighbour", p.p_neighbour, file, kContext);
   read(node, "p_through_none", p.p_through_none, file, kContext);
+  read(node, "p_relocate", p.p_relocate, file, kContext);
   read(node, "pose_move", p.pose_move, file, kContext);
   p.neighbour_pose = parse_choice<NeighbourPose>(
       node, "neighbour_pose", file,
       {{"nearest", NeighbourPose::kNearest}, {"uniform", NeighbourPose::kUniform}},
       p.neighbour_pose);
+  p.through_none_pose = parse_choice<NeighbourPose>(
+      node, "through_none_pose", file,
+      {{"nearest", NeighbourPose::kNearest}, {"uniform", NeighbourPose::kUniform}},
+      p.through_none_pose);
   p.measurement = parse_choice<MeasurementModel>(
       node, "measurement", file,
       {{"paper", MeasurementModel::kPaper}, {"noise_aware", MeasurementModel::kNoiseAware}},
@@ -146,6 +152,10 @@ void validate(const FilterParams& p, const std::string& where) {
   const double sum = p.p_stay + p.p_neighbour + p.p_through_none;
   need(std::abs(sum - 1) < 1e-9,
        "filter.p_stay + p_neighbour + p_through_none: must sum to 1, got " + num(sum));
+  probability(p.p_relocate, "p_relocate");
+  need(!(p.p_relocate > p.p_through_none),
+       "filter.p_relocate: must be <= p_through_none (it is a part of it), got " +
+           num(p.p_relocate) + " > " + num(p.p_through_none));
   probability(p.pose_move, "pose_move");
   need(std::isfinite(p.force_threshold),
        "filter.force_threshold: must be finite (< 0 means the task's)");

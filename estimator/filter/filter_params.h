@@ -37,9 +37,17 @@ struct FilterParams {
   double p_stay = 0.995;           // stay in its CF
   double p_neighbour = 0.004;      // move to a graph neighbour (uniform among them)
   double p_through_none = 0.001;   // lose and regain contact unseen: any CF (uniform)
+  // Of p_through_none, the part that lands on a uniform CF and pose: the filter's own loss of
+  // track (the true state lies where the system model cannot take it). The rest lands as
+  // through_none_pose says.
+  double p_relocate = 1e-7;
   // Pose walk inside a CF: per step, move to a uniformly chosen PoseSample::neighbours entry.
   double pose_move = 0.01;
   NeighbourPose neighbour_pose = NeighbourPose::kNearest;
+  // Where a particle lands when it loses and regains contact unseen (p_through_none -
+  // p_relocate): kNearest, the new CF's pose nearest its own (B cannot move far in one
+  // sample); kUniform, a uniform pose (every pose is one jump away).
+  NeighbourPose through_none_pose = NeighbourPose::kNearest;
 
   // Measurement model.
   MeasurementModel measurement = MeasurementModel::kNoiseAware;

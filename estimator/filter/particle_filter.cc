@@ -122,7 +122,11 @@ int ParticleFilter::transition(int s) {
     const int entry = space_.entry_state(s, k);
     return entry >= 0 ? entry : uniform_state_of(nb[k]);
   }
-  return uniform_state_of(static_cast<int>(rng_.below(n_cf)));
+  // Through "no contact": the last p_relocate of the interval lands anywhere.
+  const int c = static_cast<int>(rng_.below(n_cf));
+  if (u >= 1 - p.p_relocate) return uniform_state_of(c);
+  const int landing = space_.through_none_state(s, c);
+  return landing >= 0 ? landing : uniform_state_of(c);
 }
 
 void ParticleFilter::marginals(StepStatus& status) {

@@ -193,29 +193,38 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     pn_offset_.push_back(static_cast<int>(pose_nb_.size()));
   }
 
-  // Landing poses along graph edges: the nearest pose sample of the new CF.
+  // Landing poses: the nearest pose sample of the new CF, along graph edges (neighbour_pose)
+  // and through "no contact" (through_none_pose).
+  const double radius = model::body_radius(model.task);
+  auto nearest_state = [&](int s, int to) {
+    int best = first_state(to);
+    if (pose_of_[s] < 0 || pose_of_[best] < 0) return best;
+    const model::Pose& from = model.cfs[cf_of_[s]].poses[pose_of_[s]].pose;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int p = 0; p < n_poses(to); ++p) {
+      const double d = model::pose_distance(model.task, radius, from, model.cfs[to].poses[p].pose);
+      if (d < best_d) {
+        best_d = d;
+        best = first_state(to) + p;
+      }
+    }
+    return best;
+  };
+  if (params.through_none_pose == NeighbourPose::kNearest) {
+    through_none_.assign(static_cast<size_t>(n_states) * n_cf_, -1);
+    for (int s = 1; s < n_states; ++s)
+      for (int to = 0; to < n_cf_; ++to)
+        through_none_[static_cast<size_t>(s) * n_cf_ + to] = nearest_state(s, to);
+  }
   if (params.neighbour_pose == NeighbourPose::kNearest) {
-    const double radius = model::body_radius(model.task);
     entry_offset_.push_back(0);
     for (int s = 0; s < n_states; ++s) {
       if (s > 0) {
         const int c = cf_of_[s];
-        for (int k = cn_offset_[c]; k < cn_offset_[c + 1]; ++k) {
-          const int to = cf_nb_[k];
-          int best = first_state(to);
-          if (pose_of_[s] >= 0 && pose_of_[best] >= 0) {
-            const model::Pose& from = model.cfs[c].poses[pose_of_[s]].pose;
-            double best_d = std::numeric_limits<double>::infinity();
-            for (int p = 0; p < n_poses(to); ++p) {
-              const double d = model::pose_distance(model.task, radius, from, model.cfs[to].poses[p].pose);
-              if (d < best_d) {
-                best_d = d;
-                best = first_state(to) + p;
-              }
-            }
-          }
-          entry_.push_back(best);
-        }
+        for (int k = cn_offset_[c]; k < cn_offset_[c + 1]; ++k)
+          entry_.push_back(through_none_.empty()
+                               ? nearest_state(s, cf_nb_[k])
+                               : through_none_[static_cast<size_t>(s) * n_cf_ + cf_nb_[k]]);
       }
       entry_offset_.push_back(static_cast<int>(entry_.size()));
     }
@@ -268,7 +277,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   }
   // Tables are final: release any slack so that bytes() is what stays allocated.
   for (auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_, &cf_nb_,
-                  &f_off_, &e_off_, &ff_off_, &fe_off_, &entry_offset_, &entry_})
+                  &f_off_, &e_off_, &ff_off_, &fe_off_, &entry_offset_, &entry_, &through_none_})
     v->shrink_to_fit();
   f_.shrink_to_fit();
   e_.shrink_to_fit();
@@ -365,7 +374,7 @@ size_t StateSpace::bytes() const {
   size_t b = sizeof(*this);
   for (const auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_,
                         &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_, &entry_offset_,
-                        &entry_})
+                        &entry_, &through_none_})
     b += v->capacity() * sizeof(int);
   b += (f_.capacity() + e_.capacity()) * sizeof(float);
   for (const auto* v : {&ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);

@@ -10,9 +10,11 @@
 //   p_neighbour:     a uniform graph neighbour c' of c (stay if none), at the pose of c'
 //                    nearest s's pose (neighbour_pose: nearest; B's pose is continuous through
 //                    a contact change), or at a uniform pose of c' (neighbour_pose: uniform)
-//   p_through_none:  contact lost and regained between samples: a uniform CF, a uniform pose
-//                    (uniform on purpose: the pose-continuous jump was tried and makes the
-//                    exact posterior hinge on rare, amplified masses no particle set holds)
+//   p_through_none:  contact lost and regained between samples: a uniform CF, at its pose
+//                    nearest s's pose (through_none_pose: nearest: B cannot move far within
+//                    one sample) or at a uniform pose (through_none_pose: uniform); of it,
+//                    p_relocate goes to a uniform CF and pose whatever through_none_pose says
+//                    (the filter's own loss of track)
 // and from "no contact" to a uniform CF and pose. Below force_threshold the state is "no
 // contact" with certainty, so those steps reset the belief to "no contact".
 //
@@ -81,6 +83,12 @@ class StateSpace {
   int entry_state(int state, int k) const {
     return entry_.empty() ? -1 : entry_[static_cast<size_t>(entry_offset_[state]) + k];
   }
+  // The state a particle in `state` (a CF state) lands on when it loses and regains contact
+  // into CF `cf`: that CF's pose nearest its own with through_none_pose: nearest; -1 with
+  // uniform (draw a uniform pose of `cf`).
+  int through_none_state(int state, int cf) const {
+    return through_none_.empty() ? -1 : through_none_[static_cast<size_t>(state) * n_cf_ + cf];
+  }
   double force_threshold() const { return force_threshold_; }
   const FilterParams& params() const { return params_; }
 
@@ -106,6 +114,7 @@ class StateSpace {
   std::vector<int> pn_offset_, pose_nb_;  // pose neighbours as state indices
   std::vector<int> cn_offset_, cf_nb_;
   std::vector<int> entry_offset_, entry_;  // per state, per graph neighbour: nearest pose state
+  std::vector<int> through_none_;          // per state, per CF: nearest pose state (or empty)
   // Per state: facet rows (dim_ numbers each), complement rows, force-cone facets and
   // complement (force_dim_ numbers each); offsets are row counts.
   std::vector<int> f_off_, e_off_, ff_off_, fe_off_;

@@ -1,6 +1,14 @@
 // The particle filter against the exact filter on the bundled models (config/tasks/*.yaml,
 // built with the model builder): CF marginal within 0.02 total variation at 20,000
-// particles, averaged over a simulated run through the graph.
+// particles, averaged over simulated demonstrations (cfid simulate's random walks: B's pose
+// moves continuously, as a demonstrator moves it), with the shipped config/estimator.yaml.
+//
+// CFID_TEST_LANDING picks filter.through_none_pose: "uniform" (the default here) or "nearest"
+// (the shipped value). With nearest landings the exact posterior can hinge on pose paths so
+// rare that no particle set holds them (a mass of e^-20 amplified by a small, persistent
+// likelihood advantage), so the two filters part in ambiguous stretches; the kernel test in
+// test_particle_filter.cc checks that the particle filter samples those landings exactly,
+// and benchmarks/pf_vs_exact.sh measures the gap (README, "Particle filter against exact").
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -14,7 +22,7 @@
 #include "estimator/filter/exact_filter.h"
 #include "estimator/filter/model_cache.h"
 #include "estimator/filter/particle_filter.h"
-#include "tests/estimator/filter/small_models.h"
+#include "estimator/simulate/simulate.h"
 #include "tests/test_paths.h"
 
 namespace fs = std::filesystem;
@@ -57,41 +65,39 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
       WARN(task << ": the model builder failed, filter not checked on it: " << e.what());
       continue;
     }
-    // A walk through the graph: none, CF, neighbour, neighbour, none, another CF.
-    std::vector<int> walk = {-1, 0};
-    for (int k = 0; k < 3; ++k) {
-      const auto& nb = m.cfs[walk.back()].neighbours;
-      walk.push_back(nb.empty() ? walk.back() : nb[(k * 7) % nb.size()]);
-    }
-    walk.push_back(-1);
-    walk.push_back(m.n_cf() - 1);
-    const auto demo = cfid::test::simulate_demo(m, walk, 400, 5);
-    // CFID_TEST_PARTICLES (default 20,000) and CFID_TEST_MAX_TV (default 0.02): CTest runs
-    // some configurations at more particles (tests/estimator/filter/CMakeLists.txt says which
-    // and why).
+    // CFID_TEST_PARTICLES (default 20,000) and CFID_TEST_MAX_TV (default 0.02).
     const char* np = std::getenv("CFID_TEST_PARTICLES");
     const char* max_tv = std::getenv("CFID_TEST_MAX_TV");
-    FilterParams p;
+    FilterParams p = load_filter_params(cfid::test::source_dir() + "/config/estimator.yaml");
     p.particles = np ? std::atoi(np) : 20000;
-    // CFID_TEST_OCCAM_WEIGHT: the untempered likelihood (1) or the shipped default (unset).
+    // CFID_TEST_OCCAM_WEIGHT: e.g. the untempered likelihood (1) instead of the shipped value.
     if (const char* ow = std::getenv("CFID_TEST_OCCAM_WEIGHT")) p.occam_weight = std::atof(ow);
+    const char* landing = std::getenv("CFID_TEST_LANDING");
+    p.through_none_pose = landing && std::string(landing) == "nearest" ? NeighbourPose::kNearest
+                                                                       : NeighbourPose::kUniform;
     REQUIRE(p.particles > 0);
     p.memory_budget = size_t(1) << 30;
-    ParticleFilter pf(m, p);
-    ExactFilter ex(m, p);
     double tv_sum = 0;
     int n = 0;
-    for (const auto& s : demo) {
-      pf.step(s.w);
-      if (!ex.step(s.w).in_contact) continue;
-      tv_sum += 0.5 * (pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum();
-      ++n;
+    for (uint64_t walk_seed : {1, 2}) {
+      cfid::simulate::SimParams sp;
+      sp.seed = walk_seed;
+      const auto demo =
+          cfid::simulate::simulate(m, cfid::simulate::random_walk(m, sp, walk_seed), sp);
+      ParticleFilter pf(m, p);
+      ExactFilter ex(m, p);
+      for (const auto& s : demo.samples) {
+        pf.step(s.w);
+        if (!ex.step(s.w).in_contact) continue;
+        tv_sum += 0.5 * (pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum();
+        ++n;
+      }
     }
     const double tv = tv_sum / std::max(1, n);
-    INFO(task << ": " << m.n_cf() << " CFs, " << pf.states().n_states() << " states, mean TV "
-              << tv);
-    std::printf("%s: %d CFs, %d states, %d particles, occam_weight %g, mean TV %.4f\n",
-                task.c_str(), m.n_cf(), pf.states().n_states(), p.particles, p.occam_weight, tv);
+    INFO(task << ": " << m.n_cf() << " CFs, mean TV " << tv);
+    std::printf("%s: %d CFs, %d particles, occam_weight %g, landing %s, mean TV %.4f over %d samples\n",
+                task.c_str(), m.n_cf(), p.particles, p.occam_weight, landing ? landing : "uniform",
+                tv, n);
     CHECK(tv < (max_tv ? std::atof(max_tv) : 0.02));
   }
 #endif

@@ -36,6 +36,12 @@ TEST_CASE("filter params: keys are read") {
   CHECK(p.resampling == Resampling::kStratified);
   CHECK(p.memory_budget == 2u * 1024 * 1024);
   CHECK(p.use_resulting_cone);
+  const FilterParams q = parse(
+      "filter:\n  p_relocate: 0.0001\n  through_none_pose: uniform\n  neighbour_pose: uniform\n");
+  CHECK(q.p_relocate == 0.0001);
+  CHECK(q.through_none_pose == NeighbourPose::kUniform);
+  CHECK(q.neighbour_pose == NeighbourPose::kUniform);
+  CHECK(FilterParams().through_none_pose == NeighbourPose::kNearest);
 }
 
 TEST_CASE("filter params: errors name file, line and key") {
@@ -54,6 +60,11 @@ TEST_CASE("filter params: validated as a whole, every problem listed") {
   FilterParams p;
   p.resample_threshold = 1.5;
   CHECK_THROWS_AS(validate(p), cfid::InputError);
+  // p_relocate is a part of p_through_none.
+  CHECK_THAT(error_of("filter:\n  p_through_none: 0.001\n  p_stay: 0.995\n  p_relocate: 0.01\n"),
+             Catch::Contains("filter.p_relocate") && Catch::Contains("p_through_none"));
+  CHECK_THAT(error_of("filter:\n  through_none_pose: far\n"),
+             Catch::Contains("est.yaml:2:22") && Catch::Contains("nearest, uniform"));
 }
 
 TEST_CASE("the shipped config/estimator.yaml loads") {

@@ -8,8 +8,10 @@
 
 #include "common/errors.h"
 #include "estimator/filter/exact_filter.h"
+#include "estimator/filter/model_cache.h"
 #include "estimator/filter/particle_filter.h"
 #include "tests/estimator/filter/small_models.h"
+#include "tests/test_paths.h"
 
 using namespace cfid::filter;
 using cfid::test::corner_model_2d;
@@ -84,6 +86,7 @@ TEST_CASE("the exact filter's prediction conserves probability and follows the g
   p.p_stay = 0.5;
   p.p_neighbour = 0.5;
   p.p_through_none = 0;
+  p.p_relocate = 0;
   p.outlier_probability = 0.5;  // a nearly flat likelihood: the prediction dominates
   p.sigma_force = 1e6;
   p.sigma_torque = 1e6;
@@ -95,6 +98,59 @@ TEST_CASE("the exact filter's prediction conserves probability and follows the g
   ex.step(z);  // from no contact: uniform over CFs
   for (int c = 0; c < m.n_cf(); ++c) CHECK(ex.cf_belief()[c] == Approx(0.25).margin(1e-6));
   CHECK(ex.state_belief().sum() == Approx(1.0));
+}
+
+TEST_CASE("the particle filter samples the exact filter's transition kernel") {
+  // A flat likelihood: neither filter's update changes anything, so after k steps the
+  // particles' histogram over states is k draws of ParticleFilter::transition and the exact
+  // belief is k applications of ExactFilter::predict. Every kind of move is exercised, on the
+  // bundled rect_corner_2d model (194 states), whose nearest-pose landings make the result
+  // non-uniform.
+  const auto m = load_or_build_model(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml",
+                                     cfid::test::build_dir() + "/cache", nullptr);
+  FilterParams p;
+  p.particles = 400000;
+  p.memory_budget = size_t(1) << 30;
+  p.p_stay = 0.3;
+  p.p_neighbour = 0.3;
+  p.p_through_none = 0.4;
+  p.pose_move = 0.5;
+  p.outlier_probability = 0.5;
+  p.sigma_force = 1e6;
+  p.sigma_torque = 1e6;
+  p.gate_width = 1e6;
+  p.occam = false;
+  cfid::Wrench z = cfid::Wrench::Zero();
+  z[1] = 5;
+  for (double relocate : {0.0, 0.1}) {
+    for (NeighbourPose landing : {NeighbourPose::kNearest, NeighbourPose::kUniform}) {
+      p.p_relocate = relocate;
+      p.through_none_pose = landing;
+      p.neighbour_pose = landing;
+      ParticleFilter pf(m, p);
+      ExactFilter ex(m, p);
+      for (int k = 0; k < 4; ++k) {
+        pf.step(z);
+        ex.step(z);
+      }
+      const int n = pf.states().n_states();
+      Eigen::VectorXd hist = Eigen::VectorXd::Zero(n);
+      for (int32_t s : pf.workspace().state) hist[s] += 1.0 / p.particles;
+      const double tv = 0.5 * (hist - ex.state_belief()).cwiseAbs().sum();
+      // Sampling noise alone: about sqrt(n / (2 pi N)) = 0.009 at 194 states.
+      INFO("relocate " << relocate << ", nearest " << (landing == NeighbourPose::kNearest)
+                       << ": state-level TV " << tv);
+      CHECK(tv < 0.02);
+      CHECK(pf.counters().resamples == 0);
+    }
+  }
+  // The check has teeth: one step apart, the exact beliefs differ by far more than 0.02.
+  p.p_relocate = 0;
+  p.through_none_pose = p.neighbour_pose = NeighbourPose::kNearest;
+  ExactFilter a(m, p), b(m, p);
+  for (int k = 0; k < 4; ++k) a.step(z);
+  for (int k = 0; k < 5; ++k) b.step(z);
+  CHECK(0.5 * (a.state_belief() - b.state_belief()).cwiseAbs().sum() > 0.05);
 }
 
 TEST_CASE("no contact, invalid input and determinism") {

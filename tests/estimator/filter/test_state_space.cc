@@ -2,7 +2,7 @@
 // the Occam factor is a density (it integrates to about 1 over a sphere of wrenches, for narrow
 // and wide cones alike), and graph moves land on the new CF's nearest pose (brute force over
 // the poses; for the paper's example, the flush goal and the tilted two-vertex CF meet at the
-// two-vertex CF's flattest pose).
+// two-vertex CF's flattest pose), and so do jumps through "no contact".
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -108,4 +108,34 @@ TEST_CASE("graph moves land on the new CF's nearest pose") {
   p.neighbour_pose = NeighbourPose::kUniform;
   const StateSpace uniform(m, p);
   CHECK(uniform.entry_state(1, 0) == -1);
+}
+
+TEST_CASE("jumps through no contact land on each CF's nearest pose") {
+  const auto m = rect_model();
+  FilterParams p;
+  const StateSpace space(m, p);
+  const double radius = cfid::model::body_radius(m.task);
+  for (int s = 1; s < space.n_states(); ++s) {
+    const auto& from = m.cfs[space.cf_of(s)].poses[space.pose_of(s)].pose;
+    for (int c = 0; c < m.n_cf(); ++c) {
+      const int j = space.through_none_state(s, c);
+      REQUIRE(space.cf_of(j) == c);
+      const double d =
+          cfid::model::pose_distance(m.task, radius, from, m.cfs[c].poses[space.pose_of(j)].pose);
+      for (int q = 0; q < space.n_poses(c); ++q)
+        CHECK(d <= cfid::model::pose_distance(m.task, radius, from, m.cfs[c].poses[q].pose) + 1e-12);
+    }
+    // Into its own CF: it stays where it is.
+    CHECK(space.through_none_state(s, space.cf_of(s)) == s);
+  }
+  // Graph moves and jumps agree where both go.
+  for (int s = 1; s < space.n_states(); ++s) {
+    int count = 0;
+    const int* nb = space.cf_neighbours(space.cf_of(s), count);
+    for (int k = 0; k < count; ++k) CHECK(space.entry_state(s, k) == space.through_none_state(s, nb[k]));
+  }
+  p.through_none_pose = NeighbourPose::kUniform;
+  const StateSpace uniform(m, p);
+  CHECK(uniform.through_none_state(1, 0) == -1);
+  CHECK(uniform.entry_state(1, 0) == space.entry_state(1, 0));  // graph moves unchanged
 }
