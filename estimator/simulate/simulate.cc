@@ -160,7 +160,9 @@ class Walker {
   }
 
   // Fills visit.keys from t_begin to t_end, starting near `previous` (or anywhere when null).
-  void walk(Visit& visit, const model::Pose* previous) {
+  // With a next CF (>= 0) and approach_share > 0, the last approach_share of the time before
+  // t_switch walks the shortest way to the pose nearest the next CF's poses.
+  void walk(Visit& visit, const model::Pose* previous, int next_cf, double t_switch) {
     const ContactFormation& cf = model_.cfs[visit.cf];
     const int n = static_cast<int>(cf.poses.size());
     int pose = rng_.below(n);
@@ -171,21 +173,73 @@ class Walker {
         if (d < best) best = d, pose = i;
       }
     }
+    const bool approach = next_cf >= 0 && params_.approach_share > 0;
+    const double t_approach =
+        approach ? t_switch - params_.approach_share * (t_switch - visit.t_begin) : visit.t_end;
     double t = visit.t_begin;
-    for (;;) {
+    auto push = [&](double at) {
       PoseKey key;
       key.pose = pose;
-      key.t = t;
+      key.t = at;
       key.u = draw_direction(cf.poses[pose], attribution(visit.cf, pose), params_, rng_);
       visit.keys.push_back(key);
-      if (t > visit.t_end) break;
-      t += params_.pose_blend_s + rng_.uniform(params_.pose_hold_s);
+    };
+    for (;;) {
+      push(t);
+      if (t > visit.t_end) return;
+      const double next_t = t + params_.pose_blend_s + rng_.uniform(params_.pose_hold_s);
+      if (approach && next_t >= t_approach) break;
+      t = next_t;
       const auto& nb = cf.poses[pose].neighbours;
       if (!nb.empty()) pose = nb[rng_.below(static_cast<int>(nb.size()))];
+    }
+    // The approach: the shortest path over pose neighbours to the meeting pose, its steps
+    // spread evenly over [t_approach, t_switch]; then the meeting pose until the end.
+    const std::vector<int> path = path_to(visit.cf, pose, meeting_pose(visit.cf, next_cf));
+    const double t0 = std::max(t, t_approach);
+    const double step = path.size() > 1 ? (t_switch - t0) / static_cast<double>(path.size()) : 0;
+    for (size_t k = 1; k < path.size(); ++k) {
+      pose = path[k];
+      const double at = t0 + step * static_cast<double>(k);
+      if (at > visit.keys.back().t) push(at);
+      else visit.keys.back().pose = pose, visit.keys.back().u = draw_direction(
+               cf.poses[pose], attribution(visit.cf, pose), params_, rng_);
     }
   }
 
  private:
+  // The pose of `cf` nearest any pose of `next`.
+  int meeting_pose(int cf, int next) const {
+    const auto& a = model_.cfs[cf].poses;
+    const auto& b = model_.cfs[next].poses;
+    int best_i = 0;
+    double best = 1e300;
+    for (size_t i = 0; i < a.size(); ++i)
+      for (const auto& q : b) {
+        const double d = pose_distance(a[i].pose, q.pose, model_.task.dim);
+        if (d < best) best = d, best_i = static_cast<int>(i);
+      }
+    return best_i;
+  }
+  // Shortest path from -> to over PoseSample::neighbours (breadth first); {from} when `to`
+  // cannot be reached.
+  std::vector<int> path_to(int cf, int from, int to) const {
+    const auto& poses = model_.cfs[cf].poses;
+    std::vector<int> parent(poses.size(), -1);
+    std::vector<int> queue = {from};
+    parent[from] = from;
+    for (size_t head = 0; head < queue.size() && parent[to] < 0; ++head)
+      for (int j : poses[queue[head]].neighbours)
+        if (j >= 0 && j < static_cast<int>(poses.size()) && parent[j] < 0) {
+          parent[j] = queue[head];
+          queue.push_back(j);
+        }
+    if (parent[to] < 0) return {from};
+    std::vector<int> path = {to};
+    while (path.back() != from) path.push_back(parent[path.back()]);
+    return {path.rbegin(), path.rend()};
+  }
+
   const Model& model_;
   const SimParams& params_;
   Rng& rng_;
@@ -265,6 +319,7 @@ void validate(const SimParams& p) {
   check_range(p.gap_s, "gap_s", 0, true);
   check_range(p.pose_hold_s, "pose_hold_s", 0, true);
   check_value(p.pose_blend_s, "pose_blend_s", 0, 60, false);
+  check_value(p.approach_share, "approach_share", 0, 1, false);
   check_value(p.load_share_min, "load_share_min", 0, 1, true);
   check_value(p.generator_skew, "generator_skew", 0.1, 10, true);
   check_value(p.force_noise, "force_noise", 0, 1e3, false);
@@ -288,7 +343,7 @@ SimParams load_sim_params(const std::string& path) {
   if (!root.IsMap()) throw InputError(path + ": expected a map of simulator parameters");
   yaml::check_keys(root, path, "",
                    {"seed", "sample_rate_hz", "force", "dwell_s", "ramp_s", "transition_s",
-                    "start_gap_s", "end_gap_s", "gap_s", "pose_hold_s", "pose_blend_s",
+                    "start_gap_s", "end_gap_s", "gap_s", "pose_hold_s", "pose_blend_s", "approach_share",
                     "load_share_min", "generator_skew", "force_noise", "torque_noise", "force_bias_max",
                     "torque_bias_max", "walk_length", "walk_gap_probability"});
   auto range = [&](const char* key, Range& r) {
@@ -316,6 +371,7 @@ SimParams load_sim_params(const std::string& path) {
   range("gap_s", p.gap_s);
   range("pose_hold_s", p.pose_hold_s);
   yaml::read(root, "pose_blend_s", p.pose_blend_s, path, "");
+  yaml::read(root, "approach_share", p.approach_share, path, "");
   yaml::read(root, "load_share_min", p.load_share_min, path, "");
   yaml::read(root, "generator_skew", p.generator_skew, path, "");
   yaml::read(root, "force_noise", p.force_noise, path, "");
@@ -452,13 +508,15 @@ SimulatedDemo simulate(const Model& model, const std::vector<std::string>& seque
       period.visits.push_back(std::move(v));
     }
     period.t_end = cursor;
-    for (auto& v : period.visits) {
-      walker.walk(v, previous_pose);
+    for (size_t k = 0; k < period.visits.size(); ++k) {
+      Visit& v = period.visits[k];
+      const int next_cf = k + 1 < period.visits.size() ? period.visits[k + 1].cf : -1;
+      walker.walk(v, previous_pose, next_cf, v.t_end - params.transition_s);
       // The next CF starts near where this one is at the start of the blend.
       const double t_switch = v.t_end - params.transition_s;
-      size_t k = 0;
-      while (k + 1 < v.keys.size() && v.keys[k + 1].t <= t_switch) ++k;
-      previous_pose = &model.cfs[v.cf].poses[v.keys[k].pose].pose;
+      size_t key = 0;
+      while (key + 1 < v.keys.size() && v.keys[key + 1].t <= t_switch) ++key;
+      previous_pose = &model.cfs[v.cf].poses[v.keys[key].pose].pose;
     }
     periods.push_back(std::move(period));
     t = cursor + (r + 1 < runs.size() ? std::max(smallest_gap, rng.uniform(params.gap_s))

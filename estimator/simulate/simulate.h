@@ -7,6 +7,8 @@
 //   holding each for a while and blending to the next; the noise-free wrench is a positive
 //   combination of the current pose cone's generators, every principal contact carrying a share
 //   of the load, scaled to a force magnitude that varies smoothly.
+// - With approach_share, before a change to a neighbouring CF the pose walks to where the two
+//   CFs' pose sets meet; the next CF starts at its pose nearest the last one.
 // - Between neighbouring CFs the wrench blends from one CF's wrench to the other's; the label
 //   switches in the middle of the blend. "none" in the sequence is a no-contact gap: the force
 //   ramps down to zero, stays there, and builds up again.
@@ -42,6 +44,14 @@ struct SimParams {
   Range gap_s = {0.3, 0.8};         // a "none" step in the sequence
   Range pose_hold_s = {0.15, 0.5};  // time at one pose sample before moving to a neighbour
   double pose_blend_s = 0.1;        // moving between two pose samples
+  // Before a change to a neighbouring CF, B's pose walks (along PoseSample::neighbours, the
+  // shortest way) to the pose of its CF nearest the next CF's poses, over this last share of
+  // the stay: B's pose is continuous, so a block tilted on two vertices rotates flat before it
+  // lies flush. 0 (the default): the walk stays random to the end and the next CF starts at
+  // its pose nearest wherever B is, a jump when the two CFs' poses lie apart. The approach is
+  // the more faithful and the harder case: the flush goal is then entered from the two-vertex
+  // CF's flattest tilt, whose cone lies inside the goal's (README, "Figures").
+  double approach_share = 0.0;
   double load_share_min = 0.25;     // each principal contact carries at least this share (0..1)
   // Within a principal contact, generator j gets weight u_j^skew (u_j uniform): 1 spreads the
   // load over the contact (a demonstrator pressing into it; the physics-dev demonstrations

@@ -304,3 +304,35 @@ TEST_CASE("on the bundled rect_corner_2d model: walks follow the graph, wrenches
     CHECK(checked > 100);
   }
 }
+
+TEST_CASE("with approach_share, B walks to where the two CFs' poses meet before a change") {
+  const auto m = cfid::test::corner_model_2d();
+  // B.v0/A.e0 meets B.e0/A.e0 at its flat pose (theta = 0, pose 3: the other poses are as far
+  // in x and tilted); B.e0/A.e0 meets B.e0/A.e0 + B.v1/A.e1 at its pose nearest the wall
+  // (x = 0.13, pose 4).
+  const std::vector<std::string> seq = {"B.v0/A.e0", "B.e0/A.e0", "B.e0/A.e0 + B.v1/A.e1"};
+  const int meeting[2] = {3, 4};
+  auto poses_before_changes = [&](const sim::SimulatedDemo& demo) {
+    std::vector<int> out;  // the pose of the last sample before each blend
+    for (size_t i = 1; i < demo.samples.size(); ++i)
+      if (demo.cf_blend[i] >= 0 && demo.cf_blend[i - 1] < 0 && demo.cf_index[i - 1] >= 0)
+        out.push_back(demo.pose_index[i - 1]);
+    return out;
+  };
+  int elsewhere_without = 0;
+  for (uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    SimParams p;
+    p.seed = seed;
+    p.approach_share = 0.5;
+    const auto with = poses_before_changes(sim::simulate(m, seq, p));
+    REQUIRE(with.size() == 2);
+    CHECK(with[0] == meeting[0]);
+    CHECK(with[1] == meeting[1]);
+    p.approach_share = 0;
+    const auto without = poses_before_changes(sim::simulate(m, seq, p));
+    REQUIRE(without.size() == 2);
+    elsewhere_without += (without[0] != meeting[0]) + (without[1] != meeting[1]);
+  }
+  // Without the approach the random walk ends anywhere: the check above has teeth.
+  CHECK(elsewhere_without >= 3);
+}
