@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace cfid::yaml {
 
@@ -40,8 +42,16 @@ void check_keys(const YAML::Node& map, const std::string& file, const std::strin
     throw InputError(where(file, map) + ": '" + (context.empty() ? "document" : context) +
                      "' must be a mapping");
   }
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
+    // yaml-cpp keeps both entries of a repeated key and lookups see the first: refuse it
+    // rather than let one of two values win silently.
+    for (const auto& [name, mark] : seen)
+      if (name == k)
+        throw InputError(where(file, kv.first) + ": key '" + key_name(context, k.c_str()) +
+                         "' given twice (first at line " + std::to_string(mark.line + 1) + ")");
+    seen.emplace_back(k, kv.first.Mark());
     bool ok = false;
     for (const char* a : allowed) ok = ok || k == a;
     if (!ok) {

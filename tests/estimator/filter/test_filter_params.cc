@@ -51,6 +51,10 @@ TEST_CASE("filter params: errors name file, line and key") {
              Catch::Contains("est.yaml:2:16") && Catch::Contains("noise_aware"));
   CHECK_THAT(error_of("filter:\n  memory_budget: lots\n"), Catch::Contains("filter.memory_budget"));
   CHECK_THAT(error_of("filter:\n  seed: -3\n"), Catch::Contains("filter.seed"));
+  // A key given twice is refused (yaml-cpp would quietly use one of the two).
+  CHECK_THAT(error_of("filter:\n  particles: 10\n  particles: 20\n"),
+             Catch::Contains("est.yaml:3:3") && Catch::Contains("given twice") &&
+                 Catch::Contains("first at line 2"));
 }
 
 TEST_CASE("filter params: validated as a whole, every problem listed") {
