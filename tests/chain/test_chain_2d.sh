@@ -4,10 +4,14 @@
 # lcm-logger. Checks what holds independently of how well the filter identifies:
 # - a plan was written and `cfid plan check` accepts it against the model;
 # - `cfid export` of the recorded log (the exporter offline, fed by the log instead of live
-#   LCM) gives the same sequence of CFs as the live exporter.
+#   LCM) gives the same sequence of CFs as the live exporter;
+# and against the simulated truth: the identified sequence is within edit distance 1 of the
+# demonstrated one (the quick start's seed is identified exactly; over seeds 1-7, 5 are, and
+# the misses drop or repeat the goal: README "Figures").
 set -euo pipefail
 src=${CFID_SOURCE_DIR:?}
 bin=${CFID_BIN:?}
+. "$src/tests/chain/sequences.sh"
 out=$(mktemp -d /tmp/cfid_chain_XXXXXX)
 trap 'rm -rf "$out"' EXIT
 export CFID_LCM_URL="udpm://239.255.76.67:7681?ttl=0"
@@ -22,4 +26,10 @@ offline=$(sed -n 's/^  - cf: "\(.*\)"$/\1/p' "$offline_plan")
 if [ "$live" != "$offline" ]; then
   echo "FAIL: live and offline (from the log) plans differ"; diff <(echo "$live") <(echo "$offline") || true; exit 1
 fi
+demonstrated=$(truth_sequence "$out/demo.truth.json")
+[ -n "$demonstrated" ] || { echo "FAIL: no demonstrated sequence in demo.truth.json"; exit 1; }
+distance=$(edit_distance "$demonstrated" "$live")
+echo "demonstrated: $(echo "$demonstrated" | paste -sd';' -)"
+echo "identified:   $(echo "$live" | paste -sd';' -)  (edit distance $distance)"
+[ "$distance" -le 1 ] || { echo "FAIL: the identified sequence is $distance edits from the demonstrated one"; exit 1; }
 echo "ok: live plan checks, offline export of the log gives the same $(echo "$live" | wc -l) steps"

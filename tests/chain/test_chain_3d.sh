@@ -7,12 +7,14 @@
 # - the plan names another model than the one the chain was run with;
 # - `cfid export` of the recorded log (the exporter offline) gives another CF sequence than
 #   the live exporter.
-# Prints the demonstrated sequence (from the simulator's truth.json) beside the identified one
-# with their edit distance; a mismatch there is reported, not failed (identification of the 3D
-# task from wrenches alone is not exact).
+# - the first CF identified is not the first one demonstrated (simulator truth).
+# Prints the demonstrated sequence beside the identified one with their edit distance; a
+# mismatch there is reported, not failed (identification of the 3D task from wrenches alone
+# is far from exact: about 0.6 frame accuracy, README "Figures").
 set -euo pipefail
 src=${CFID_SOURCE_DIR:?}
 bin=${CFID_BIN:?}
+. "$src/tests/chain/sequences.sh"
 task=config/tasks/block_corner_3d.yaml
 name=block_corner_3d
 out=$(mktemp -d /tmp/cfid_chain3d_XXXXXX)
@@ -65,19 +67,16 @@ n_plans=$(echo "$live_all" | grep -c '^-- end of plan')
 [ "$n_plans" = 1 ] || echo "note: the live exporter split the demonstration into $n_plans plans; plan.yaml is the last"
 
 # Demonstrated (simulator truth) against identified (live plan): printed, not failed.
-demonstrated=$(awk '/"sequence": \[/ { f = 1; next } f && /\]/ { exit }
-                    f { sub(/^ *"/, ""); sub(/",?[ \r]*$/, ""); print }' "$run/demo.truth.json")
+demonstrated=$(truth_sequence "$run/demo.truth.json")
 [ -n "$demonstrated" ] || { echo "FAIL: no demonstrated sequence in demo.truth.json"; exit 1; }
-distance=$(awk 'FNR == 1 { file++ } file == 1 { a[++n] = $0 } file == 2 { b[++m] = $0 }
-  END { for (j = 0; j <= m; j++) d[0, j] = j
-        for (i = 1; i <= n; i++) { d[i, 0] = i
-          for (j = 1; j <= m; j++) { c = d[i-1, j-1] + (a[i] != b[j])
-            if (d[i-1, j] + 1 < c) c = d[i-1, j] + 1
-            if (d[i, j-1] + 1 < c) c = d[i, j-1] + 1
-            d[i, j] = c } }
-        print d[n, m] }' <(echo "$demonstrated") <(echo "$live"))
+distance=$(edit_distance "$demonstrated" "$live")
 echo "demonstrated ($(echo "$demonstrated" | wc -l) steps): $(echo "$demonstrated" | paste -sd';' -)"
 echo "identified   ($(echo "$live" | wc -l) steps): $(echo "$live" | paste -sd';' -)"
+# Against the truth, what the 3D filter does reliably: the first contact is identified first.
+first_demonstrated=$(echo "$demonstrated" | head -1)
+first_identified=$(echo "$live" | head -1)
+[ "$first_identified" = "$first_demonstrated" ] ||
+  { echo "FAIL: the first CF identified is '$first_identified', demonstrated '$first_demonstrated'"; exit 1; }
 if [ "$distance" = 0 ]; then
   echo "sequence: identified exactly"
 else
