@@ -73,8 +73,8 @@ distance=$(edit_distance "$demonstrated" "$live")
 echo "demonstrated ($(echo "$demonstrated" | wc -l) steps): $(echo "$demonstrated" | paste -sd';' -)"
 echo "identified   ($(echo "$live" | wc -l) steps): $(echo "$live" | paste -sd';' -)"
 # Against the truth, what the 3D filter does reliably: the first contact is identified first.
-first_demonstrated=$(echo "$demonstrated" | head -1)
-first_identified=$(echo "$live" | head -1)
+first_demonstrated=$(sed -n 1p <<< "$demonstrated")
+first_identified=$(sed -n 1p <<< "$live")
 [ "$first_identified" = "$first_demonstrated" ] ||
   { echo "FAIL: the first CF identified is '$first_identified', demonstrated '$first_demonstrated'"; exit 1; }
 if [ "$distance" = 0 ]; then
