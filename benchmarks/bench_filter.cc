@@ -1,7 +1,8 @@
 // cfid-bench-filter: the particle filter's step time (predict, update, resample) for 1k, 10k
 // and 100k particles on each bundled model (config/tasks/*.yaml, built and cached) or on the
 // model files given as arguments, with the filter settings of the estimator config (particles
-// replaced). Prints median and p99 per configuration.
+// replaced). Prints median and p99 per configuration, and the distinct states whose likelihood
+// a step evaluates.
 //
 //   build/bin/cfid-bench-filter [MODEL.cfm|TASK.yaml ...] [--steps N] [--cache-dir DIR]
 //                               [--config config/estimator.yaml]
@@ -72,6 +73,7 @@ void bench(const std::string& name, const model::Model& m, int steps,
     std::vector<double> us;
     us.reserve(steps);
     int resampled = 0;
+    const uint64_t evaluated0 = pf.counters().states_evaluated;
     for (int k = 200; k < steps + 200; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto s = pf.step(demo[k]);
@@ -80,11 +82,14 @@ void bench(const std::string& name, const model::Model& m, int steps,
       resampled += s.resampled ? 1 : 0;
     }
     std::sort(us.begin(), us.end());
+    // Distinct occupied states per step: the likelihood evaluations, the step's other cost.
+    const double evaluated =
+        static_cast<double>(pf.counters().states_evaluated - evaluated0) / steps;
     std::printf("%-22s %4d CFs %6d states %7d particles: median %8.1f us  p99 %8.1f us  "
-                "(resampled %4.1f%% of steps, %.2f MiB)\n",
+                "(resampled %4.1f%% of steps, %.0f states evaluated per step, %.2f MiB)\n",
                 name.c_str(), m.n_cf(), pf.states().n_states(), particles, us[us.size() / 2],
                 us[static_cast<size_t>(0.99 * (us.size() - 1))], 100.0 * resampled / steps,
-                pf.memory().total / (1024.0 * 1024.0));
+                evaluated, pf.memory().total / (1024.0 * 1024.0));
   }
 }
 

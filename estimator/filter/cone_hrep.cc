@@ -210,9 +210,108 @@ void facet_parts(const float* facets, int k, const float* complement, int e, int
   facet_parts_t(facets, k, complement, e, n, w, off2, worst);
 }
 
+void facet_parts(const double* facets, int k, const double* complement, int e, int n,
+                 const double* w, double& off2, double& worst) {
+  facet_parts_t(facets, k, complement, e, n, w, off2, worst);
+}
+
 double facet_distance(const double* facets, int k, const double* complement, int e, int n,
                       const double* w) {
   return facet_distance_t(facets, k, complement, e, n, w);
+}
+
+namespace {
+
+template <typename T>
+int append_blocks(const double* rows, int k, int n, std::vector<T>& out) {
+  const int blocks = (k + kFacetBlock - 1) / kFacetBlock;
+  for (int b = 0; b < blocks; ++b) {
+    for (int j = 0; j < n; ++j) {
+      for (int l = 0; l < kFacetBlock; ++l) {
+        const int row = std::min(b * kFacetBlock + l, k - 1);  // padding: the last facet again
+        out.push_back(static_cast<T>(rows[static_cast<size_t>(row) * n + j]));
+      }
+    }
+  }
+  return blocks;
+}
+
+}  // namespace
+
+int append_facet_blocks(const double* rows, int k, int n, std::vector<float>& out) {
+  return append_blocks(rows, k, n, out);
+}
+int append_facet_blocks(const double* rows, int k, int n, std::vector<double>& out) {
+  return append_blocks(rows, k, n, out);
+}
+
+namespace {
+
+// Each lane's sum runs over j in order, as facet_parts_n does (0 + x is exact, so starting from
+// the first product changes nothing); no FMA contraction in either clone (the avx2 target does
+// not include FMA), so the result is the same on every machine.
+template <int N, typename T>
+inline __attribute__((always_inline)) double block_max_n(const T* b, int n_blocks, int n,
+                                                         const double* w) {
+  const int dim = N > 0 ? N : n;
+  double best[kFacetBlock];
+  for (int l = 0; l < kFacetBlock; ++l) best[l] = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n_blocks; ++k, b += dim * kFacetBlock) {
+    double acc[kFacetBlock];
+    for (int l = 0; l < kFacetBlock; ++l) acc[l] = static_cast<double>(b[l]) * w[0];
+    for (int j = 1; j < dim; ++j)
+      for (int l = 0; l < kFacetBlock; ++l) acc[l] += static_cast<double>(b[j * kFacetBlock + l]) * w[j];
+    for (int l = 0; l < kFacetBlock; ++l) best[l] = acc[l] > best[l] ? acc[l] : best[l];
+  }
+  double m = best[0];
+  for (int l = 1; l < kFacetBlock; ++l) m = best[l] > m ? best[l] : m;
+  return m;
+}
+
+// x86-64: an AVX2 clone and a baseline one, picked at load time (no -march needed); elsewhere
+// (ARM: NEON is baseline) the plain build.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+#define CFID_FACET_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CFID_FACET_CLONES
+#endif
+
+CFID_FACET_CLONES double block_max_3(const float* b, int nb,
+                                                                       const double* w) {
+  return block_max_n<3>(b, nb, 3, w);
+}
+CFID_FACET_CLONES double block_max_6(const float* b, int nb,
+                                                                       const double* w) {
+  return block_max_n<6>(b, nb, 6, w);
+}
+// Force cones (the friction-cone gate): double tables, 2 or 3 dimensions.
+CFID_FACET_CLONES double block_max_d2(const double* b, int nb,
+                                                                        const double* w) {
+  return block_max_n<2>(b, nb, 2, w);
+}
+CFID_FACET_CLONES double block_max_d3(const double* b, int nb,
+                                                                        const double* w) {
+  return block_max_n<3>(b, nb, 3, w);
+}
+
+}  // namespace
+
+double facet_block_max(const float* blocks, int n_blocks, int n, const double* w) {
+  if (n_blocks <= 0) return -std::numeric_limits<double>::infinity();
+  switch (n) {
+    case 3: return block_max_3(blocks, n_blocks, w);
+    case 6: return block_max_6(blocks, n_blocks, w);
+    default: return block_max_n<0>(blocks, n_blocks, n, w);
+  }
+}
+
+double facet_block_max(const double* blocks, int n_blocks, int n, const double* w) {
+  if (n_blocks <= 0) return -std::numeric_limits<double>::infinity();
+  switch (n) {
+    case 2: return block_max_d2(blocks, n_blocks, w);
+    case 3: return block_max_d3(blocks, n_blocks, w);
+    default: return block_max_n<0>(blocks, n_blocks, n, w);
+  }
 }
 
 double exact_cone_distance(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {

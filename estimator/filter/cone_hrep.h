@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace cfid::filter {
 
 struct ConeHRep {
@@ -33,6 +35,21 @@ double facet_distance(const double* facets, int k, const double* complement, int
 // value (negative inside; -inf without facets). facet_distance = sqrt(off2 + max(worst, 0)^2).
 void facet_parts(const float* facets, int k, const float* complement, int e, int n,
                  const double* w, double& off2, double& worst);
+void facet_parts(const double* facets, int k, const double* complement, int e, int n,
+                 const double* w, double& off2, double& worst);
+
+// The filter's facet tables for the hot loop: facets in blocks of kFacetBlock, dimension-major
+// (block[j * kFacetBlock + l] is component j of facet l), the last block padded with copies of
+// its last facet (the maximum is unchanged), so that the loop runs across facets in SIMD lanes.
+constexpr int kFacetBlock = 8;
+// Appends k row-major facet rows of n numbers to `out` in that layout; returns the blocks added.
+int append_facet_blocks(const double* rows, int k, int n, std::vector<float>& out);
+int append_facet_blocks(const double* rows, int k, int n, std::vector<double>& out);
+// The largest facet value max_k F_k w over n_blocks such blocks of n-dimensional facets (-inf
+// without blocks); each F_k w is summed in double in the same order as facet_parts, so the two
+// agree to the last bit. Compiled for AVX2 and for baseline x86-64, picked at load time.
+double facet_block_max(const float* blocks, int n_blocks, int n, const double* w);
+double facet_block_max(const double* blocks, int n_blocks, int n, const double* w);
 
 // The exact Euclidean distance from w to { G a : a >= 0 } by non-negative least squares
 // (Lawson-Hanson). Slow; used as a reference in tests and tools, not on the filter's hot path.

@@ -35,8 +35,10 @@ void FilterWorkspace::allocate(int particles, int n_states, int n_cf) {
   ll_cache.assign(n_states, 0.0);
   ll_stamp.assign(n_states, 0);
   lik_cache.assign(n_states, 0.0);
-  lik_stamp.assign(n_states, 0);
+  touched.assign(n_states, 0);
+  touched_bits.assign((static_cast<size_t>(n_states) + 63) / 64, 0);
   state_mass.assign(n_states, 0.0);
+  cf_partial.assign(static_cast<size_t>(kPartialSums) * (n_cf + 1), 0.0);
   cf_belief = Eigen::VectorXd::Zero(n_cf);
   p_none = 1;
   stamp = 0;
@@ -45,15 +47,18 @@ void FilterWorkspace::allocate(int particles, int n_states, int n_cf) {
 size_t FilterWorkspace::bytes_for(int particles, int n_states, int n_cf) {
   const size_t n = static_cast<size_t>(particles), s = static_cast<size_t>(n_states);
   return sizeof(FilterWorkspace) + n * (2 * sizeof(int32_t) + sizeof(double)) +
-         s * (3 * sizeof(double) + 2 * sizeof(uint32_t)) + static_cast<size_t>(n_cf) * sizeof(double);
+         s * (3 * sizeof(double) + sizeof(uint32_t) + sizeof(int32_t)) +
+         static_cast<size_t>(kPartialSums) * (n_cf + 1) * sizeof(double) +
+         (s + 63) / 64 * sizeof(uint64_t) + static_cast<size_t>(n_cf) * sizeof(double);
 }
 
 size_t FilterWorkspace::bytes() const {
   return sizeof(FilterWorkspace) + state.capacity() * sizeof(int32_t) +
          state_next.capacity() * sizeof(int32_t) + w.capacity() * sizeof(double) +
          ll_cache.capacity() * sizeof(double) + ll_stamp.capacity() * sizeof(uint32_t) +
-         lik_cache.capacity() * sizeof(double) + lik_stamp.capacity() * sizeof(uint32_t) +
-         state_mass.capacity() * sizeof(double) +
+         lik_cache.capacity() * sizeof(double) + touched.capacity() * sizeof(int32_t) +
+         state_mass.capacity() * sizeof(double) + cf_partial.capacity() * sizeof(double) +
+         touched_bits.capacity() * sizeof(uint64_t) +
          static_cast<size_t>(cf_belief.size()) * sizeof(double);
 }
 
@@ -83,6 +88,11 @@ ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& pa
                       " bytes (raise filter.memory_budget or lower filter.particles)");
   }
   ws_.allocate(n_, space_.n_states(), space_.n_cf());
+  const FilterParams& p = space_.params();
+  pose_mass_ = p.pose_move > 0 ? p.p_stay * p.pose_move : 0.0;
+  stay_mass_ = p.pose_move > 0 ? p.p_stay * (1 - p.pose_move) : p.p_stay;
+  move_mass_ = 1 - stay_mass_;
+  log_stay_ = std::log(stay_mass_);  // 0: nobody moves; -inf: everybody does
   reset();
 }
 
@@ -92,6 +102,8 @@ void ParticleFilter::reset() {
   std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
   ws_.cf_belief.setZero();
   ws_.p_none = 1;
+  all_none_ = true;
+  all_live_ = true;
   counters_ = FilterCounters{};
 }
 
@@ -101,19 +113,26 @@ void ParticleFilter::pose_step(int32_t& s) {
   if (count > 0) s = nb[rng_.below(static_cast<uint32_t>(count))];
 }
 
-int ParticleFilter::transition(int s) {
+int ParticleFilter::from_none() {
+  const int c = static_cast<int>(rng_.below(space_.n_cf()));
+  return space_.first_state(c) + static_cast<int>(rng_.below(space_.n_poses(c)));
+}
+
+int ParticleFilter::move(int s) {
   const FilterParams& p = space_.params();
   const int n_cf = space_.n_cf();
   auto uniform_state_of = [&](int c) {
     return space_.first_state(c) + static_cast<int>(rng_.below(space_.n_poses(c)));
   };
-  if (s == 0) return uniform_state_of(static_cast<int>(rng_.below(n_cf)));
-  const double u = rng_.uniform();
-  if (u < p.p_stay) {
+  // Given no outright stay, u is uniform on the rest of [0, 1): the pose steps of the stay
+  // interval (mass pose_mass_), then [p_stay, 1).
+  const double v = rng_.uniform() * move_mass_;
+  if (v < pose_mass_) {
     int32_t out = s;
-    if (p.pose_move > 0 && rng_.uniform() < p.pose_move) pose_step(out);
+    pose_step(out);
     return out;
   }
+  const double u = p.p_stay + (v - pose_mass_);
   if (u < p.p_stay + p.p_neighbour) {
     int count = 0;
     const int* nb = space_.cf_neighbours(space_.cf_of(s), count);
@@ -129,18 +148,63 @@ int ParticleFilter::transition(int s) {
   return landing >= 0 ? landing : uniform_state_of(c);
 }
 
-void ParticleFilter::marginals(StepStatus& status) {
-  ws_.cf_belief.setZero();
-  double none = 0, sum_sq = 0;
-  for (int i = 0; i < n_; ++i) {
-    const double w = ws_.w[i];
-    const int c = space_.cf_of(ws_.state[i]);
-    if (c < 0) none += w;
-    else ws_.cf_belief[c] += w;
-    sum_sq += w * w;
+void ParticleFilter::predict() {
+  int32_t* state = ws_.state.data();
+  if (all_none_) {
+    for (int i = 0; i < n_; ++i) state[i] = from_none();
+    all_none_ = false;
+    return;
   }
+  if (!(log_stay_ < 0)) return;  // stay_mass_ 1: nobody moves
+  // The number of outright stays before the next mover is geometric: P(gap >= k) =
+  // stay_mass_^k = P(U <= stay_mass_^k) for U uniform in (0, 1], i.e. gap = floor(log U /
+  // log stay_mass_). Each particle still stays independently with probability stay_mass_.
+  for (int i = -1;;) {
+    const double gap = std::floor(std::log(1.0 - rng_.uniform()) / log_stay_);
+    if (!(gap < static_cast<double>(n_ - 1 - i))) break;
+    i += 1 + static_cast<int>(gap);
+    state[i] = move(state[i]);
+  }
+}
+
+void ParticleFilter::marginals(StepStatus& status, double scale) {
+  constexpr int kP = FilterWorkspace::kPartialSums;
+  const int slots = space_.n_cf() + 1;  // slot 0: "no contact", slot c + 1: CF c
+  double* partial = ws_.cf_partial.data();
+  std::fill(ws_.cf_partial.begin(), ws_.cf_partial.end(), 0.0);
+  double sum_sq[kP] = {};
+  bool live = true;
+  double* w = ws_.w.data();
+  const int32_t* state = ws_.state.data();
+  int i = 0;
+  for (; i + kP <= n_; i += kP) {
+    for (int l = 0; l < kP; ++l) {
+      const double wi = w[i + l] * scale;
+      w[i + l] = wi;
+      partial[l * slots + space_.cf_of(state[i + l]) + 1] += wi;
+      sum_sq[l] += wi * wi;
+      live = live && wi > 0;
+    }
+  }
+  for (; i < n_; ++i) {
+    const double wi = w[i] * scale;
+    w[i] = wi;
+    partial[space_.cf_of(state[i]) + 1] += wi;
+    sum_sq[0] += wi * wi;
+    live = live && wi > 0;
+  }
+  all_live_ = live;
+  double none = 0;
+  for (int l = 0; l < kP; ++l) none += partial[l * slots];
+  for (int c = 0; c < space_.n_cf(); ++c) {
+    double b = 0;
+    for (int l = 0; l < kP; ++l) b += partial[l * slots + c + 1];
+    ws_.cf_belief[c] = b;
+  }
+  double sq = 0;
+  for (int l = 0; l < kP; ++l) sq += sum_sq[l];
   ws_.p_none = none;
-  status.ess = sum_sq > 0 ? 1.0 / sum_sq : 0;
+  status.ess = sq > 0 ? 1.0 / sq : 0;
   status.most_likely = -1;
   status.p_most_likely = none;
   for (int c = 0; c < space_.n_cf(); ++c) {
@@ -164,6 +228,7 @@ void ParticleFilter::resample() {
   }
   ws_.state.swap(ws_.state_next);
   std::fill(ws_.w.begin(), ws_.w.end(), step);
+  all_live_ = true;
   const double rough = space_.params().roughening;
   if (rough > 0) {
     for (int j = 0; j < n_; ++j)
@@ -228,7 +293,8 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   }
   if (!space_.in_contact(z)) {
     std::fill(ws_.state.begin(), ws_.state.end(), 0);
-      std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
+    std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
+    all_none_ = true;
     marginals(status);
     return status;
   }
@@ -240,41 +306,75 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   // A new cache generation; on wrap-around clear the stamps.
   if (++ws_.stamp == 0) {
     std::fill(ws_.ll_stamp.begin(), ws_.ll_stamp.end(), 0);
-    std::fill(ws_.lik_stamp.begin(), ws_.lik_stamp.end(), 0);
     ws_.stamp = 1;
   }
-  // Predict, and the likelihood once per distinct state; `best` over live particles scales
-  // the weights (linear weights times exp(ll - best): one exp per state, not per particle).
-  double best = kNegInf;
-  for (int i = 0; i < n_; ++i) {
-    const int s = transition(ws_.state[i]);
-    ws_.state[i] = s;
-    if (ws_.ll_stamp[s] != ws_.stamp) {
-      ws_.ll_cache[s] = space_.log_likelihood(s, m);
-      ws_.ll_stamp[s] = ws_.stamp;
+  predict();
+  // The likelihood once per distinct state; `best` over live particles scales the weights
+  // (linear weights times exp(ll - best): one exp per state, not per particle).
+  const int32_t* state = ws_.state.data();
+  double* w = ws_.w.data();
+  double* ll = ws_.ll_cache.data();
+  uint32_t* ll_stamp = ws_.ll_stamp.data();
+  int32_t* touched = ws_.touched.data();
+  const uint32_t stamp = ws_.stamp;
+  const int n = n_;
+  int n_touched = 0;
+  for (int i = 0; i < n; ++i) {
+    const int s = state[i];
+    if (ll_stamp[s] != stamp) {
+      ll_stamp[s] = stamp;
+      touched[n_touched++] = s;
     }
-    if (ws_.w[i] > 0 && ws_.ll_cache[s] > best) best = ws_.ll_cache[s];
+  }
+  counters_.states_evaluated += static_cast<uint64_t>(n_touched);
+  // In ascending state order (through the bit set), so that the facet tables stream through
+  // memory in order (the tables of the 3D models are tens of MiB: this loop is bound by
+  // memory, not arithmetic), with the next states' tables prefetched.
+  uint64_t* bits = ws_.touched_bits.data();
+  for (int t = 0; t < n_touched; ++t) bits[touched[t] >> 6] |= uint64_t(1) << (touched[t] & 63);
+  for (int word = 0, t = 0; t < n_touched; ++word) {
+    for (uint64_t b = bits[word]; b != 0; b &= b - 1) touched[t++] = word * 64 + __builtin_ctzll(b);
+    bits[word] = 0;
+  }
+  constexpr int kPrefetchAhead = 2;
+  for (int t = 0; t < kPrefetchAhead && t < n_touched; ++t) space_.prefetch(touched[t]);
+  double best = kNegInf;
+  for (int t = 0; t < n_touched; ++t) {
+    if (t + kPrefetchAhead < n_touched) space_.prefetch(touched[t + kPrefetchAhead]);
+    const int s = touched[t];
+    ll[s] = space_.log_likelihood(s, m);
+    best = ll[s] > best ? ll[s] : best;
+  }
+  if (!all_live_) {  // some weight is 0: the best over the live particles only
+    best = kNegInf;
+    for (int i = 0; i < n; ++i)
+      if (w[i] > 0 && ll[state[i]] > best) best = ll[state[i]];
   }
   double sum = 0;
   if (best > kNegInf) {
-    for (int i = 0; i < n_; ++i) {
-      const int s = ws_.state[i];
-      if (ws_.lik_stamp[s] != ws_.stamp) {
-        ws_.lik_cache[s] = std::exp(ws_.ll_cache[s] - best);
-        ws_.lik_stamp[s] = ws_.stamp;
+    double* lik = ws_.lik_cache.data();
+    for (int t = 0; t < n_touched; ++t) lik[touched[t]] = std::exp(ll[touched[t]] - best);
+    constexpr int kP = FilterWorkspace::kPartialSums;
+    double part[kP] = {};
+    int i = 0;
+    for (; i + kP <= n; i += kP) {
+      for (int l = 0; l < kP; ++l) {
+        const double wi = w[i + l] * lik[state[i + l]];
+        w[i + l] = wi;
+        part[l] += wi;
       }
-      const double w = ws_.w[i] * ws_.lik_cache[s];
-      ws_.w[i] = w;
-      sum += w;
     }
+    for (; i < n; ++i) {
+      const double wi = w[i] * lik[state[i]];
+      w[i] = wi;
+      part[0] += wi;
+    }
+    for (int l = 0; l < kP; ++l) sum += part[l];
   }
-  if (!(sum > 0) || !std::isfinite(sum)) {
-    restart_from_likelihood(m, status);
-  } else {
-    const double inv = 1.0 / sum;
-    for (int i = 0; i < n_; ++i) ws_.w[i] *= inv;
-  }
-  marginals(status);
+  double scale = 1.0;
+  if (!(sum > 0) || !std::isfinite(sum)) restart_from_likelihood(m, status);
+  else scale = 1.0 / sum;
+  marginals(status, scale);  // and the normalisation
   last_ess_ = status.ess;
   if (status.ess < space_.params().resample_threshold * n_) {
     resample();

@@ -7,7 +7,8 @@
 // would exceed params.memory_budget, saying by how much.
 //
 // Each step: invalid input (NaN / inf) is counted and skipped; below force_threshold the
-// belief is "no contact"; otherwise predict (system model), update (log-likelihoods evaluated
+// belief is "no contact"; otherwise predict (system model; only the particles that do not
+// simply stay draw random numbers, found by geometric gaps), update (log-likelihoods evaluated
 // once per distinct state and cached; weights multiplied by exp(ll - best ll), one exp per
 // state, then normalised, so nothing under- or overflows), and resample
 // (systematic or stratified) when ESS / N < resample_threshold, then roughening.
@@ -49,6 +50,7 @@ struct FilterCounters {
   uint64_t resamples = 0;
   uint64_t restarts = 0;
   uint64_t no_state_admits = 0;
+  uint64_t states_evaluated = 0;  // likelihood evaluations (distinct occupied states per step)
 };
 
 struct MemoryReport {
@@ -70,11 +72,16 @@ struct FilterWorkspace {
   std::vector<double> ll_cache;            // per state: log-likelihood of this step
   std::vector<uint32_t> ll_stamp;          // per state: step stamp of ll_cache
   std::vector<double> lik_cache;           // per state: exp(ll - this step's best ll)
-  std::vector<uint32_t> lik_stamp;         // per state: step stamp of lik_cache
+  std::vector<int32_t> touched;            // the distinct states occupied this step
+  std::vector<uint64_t> touched_bits;      // the same as a bit set: visits them in order
   std::vector<double> state_mass;          // per state: for restarts (likelihood mass)
+  std::vector<double> cf_partial;          // kPartialSums x (n_cf + 1): marginal partial sums
   Eigen::VectorXd cf_belief;               // per CF: marginal posterior
   double p_none = 1;
   uint32_t stamp = 0;
+  // Independent accumulators in the per-particle sums: a chain of dependent adds (or adds to
+  // one memory slot) costs its latency per particle.
+  static constexpr int kPartialSums = 4;
 
   void allocate(int particles, int n_states, int n_cf);
   size_t bytes() const;
@@ -101,11 +108,14 @@ class ParticleFilter {
   int particles() const { return n_; }
 
  private:
-  int transition(int s);
+  int from_none();        // the system model from "no contact"
+  int move(int s);        // the system model given that s does not simply stay
+  void predict();
   void pose_step(int32_t& s);
   void resample();
   void restart_from_likelihood(const Measurement& m, StepStatus& status);
-  void marginals(StepStatus& status);
+  // CF marginals and ESS; scales the weights by `scale` on the way (the normalisation).
+  void marginals(StepStatus& status, double scale = 1.0);
 
   const model::Model& model_;
   StateSpace space_;
@@ -115,6 +125,17 @@ class ParticleFilter {
   Rng rng_;
   FilterCounters counters_;
   double last_ess_ = 0;
+  // Every particle is in "no contact" (after reset() and below the force threshold); otherwise
+  // none is, as every move from a CF state lands on a CF state.
+  bool all_none_ = true;
+  // Every weight is positive, so the best likelihood over live particles is the best over
+  // occupied states (set where the weights are final: marginals(), resample()).
+  bool all_live_ = true;
+  // The system model split for predict(): a particle keeps its state outright with
+  // probability stay_mass_ = p_stay (1 - pose_move); the others ("movers") draw the rest of
+  // the kernel. The gaps between movers are geometric, so the RNG runs per mover, not per
+  // particle.
+  double stay_mass_ = 1, pose_mass_ = 0, move_mass_ = 0, log_stay_ = 0;
 };
 
 }  // namespace cfid::filter

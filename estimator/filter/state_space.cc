@@ -56,6 +56,39 @@ void scale_cone(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, const Eigen:
 
 constexpr double kPi = 3.14159265358979323846;
 
+// log_likelihood's shortcut: the blocks whose maximum bounds the state's from below.
+constexpr int kBoundBlocks = 2;
+
+// The rows reordered so that the first `count` are spread over the sphere (farthest-point
+// order: each next row the one least aligned with those taken). Their maximum against any w
+// is then a good lower bound of the maximum over all rows (log_likelihood's shortcut); the
+// order of the rest does not matter, nor does the order change any maximum.
+Eigen::MatrixXd spread_first(const Eigen::MatrixXd& rows, int count) {
+  const int k = static_cast<int>(rows.rows());
+  if (k <= 1) return rows;
+  std::vector<int> order;
+  std::vector<bool> taken(k, false);
+  std::vector<double> closest(k, -std::numeric_limits<double>::infinity());
+  int next = 0;
+  for (int t = 0; t < std::min(count, k); ++t) {
+    order.push_back(next);
+    taken[next] = true;
+    int pick = -1;
+    for (int i = 0; i < k; ++i) {
+      if (taken[i]) continue;
+      closest[i] = std::max(closest[i], rows.row(i).dot(rows.row(next)));
+      if (pick < 0 || closest[i] < closest[pick]) pick = i;
+    }
+    if (pick < 0) break;
+    next = pick;
+  }
+  for (int i = 0; i < k; ++i)
+    if (!taken[i]) order.push_back(i);
+  Eigen::MatrixXd out(k, rows.cols());
+  for (int i = 0; i < k; ++i) out.row(i) = rows.row(order[i]);
+  return out;
+}
+
 // log Phi(x), Phi the standard normal CDF, without underflow for very negative x.
 double log_normal_cdf(double x) {
   if (x > -5) return std::log(0.5 * std::erfc(-x / std::sqrt(2.0)));
@@ -264,15 +297,23 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
         blurred_fractions(fs, es, params.occam_samples, delta, kBlurGrid, params.soft_membership, frac);
       for (int j = 0; j < kBlurGrid; ++j)
         log_extent_.push_back(params.occam ? std::log(frac[j]) + log_sphere_area(rank) : 0.0);
-      append_rows(f_, fs);
+      {
+        const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows =
+            spread_first(fs, kBoundBlocks * kFacetBlock);
+        append_facet_blocks(rows.data(), static_cast<int>(rows.rows()), dim_, f_);
+      }
       append_rows(e_, es);
       const ConeHRep force = low_dim_cone_facets(cone.generators.topRows(force_dim_));
-      append_rows(ff_, force.facets);
+      {
+        const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows =
+            force.facets;
+        append_facet_blocks(rows.data(), static_cast<int>(rows.rows()), force_dim_, ff_);
+      }
       append_rows(fe_, force.complement);
     }
-    f_off_.push_back(static_cast<int>(f_.size()) / dim_);
+    f_off_.push_back(static_cast<int>(f_.size()) / (dim_ * kFacetBlock));
     e_off_.push_back(static_cast<int>(e_.size()) / dim_);
-    ff_off_.push_back(static_cast<int>(ff_.size()) / force_dim_);
+    ff_off_.push_back(static_cast<int>(ff_.size()) / (force_dim_ * kFacetBlock));
     fe_off_.push_back(static_cast<int>(fe_.size()) / force_dim_);
   }
   // Tables are final: release any slack so that bytes() is what stays allocated.
@@ -311,60 +352,103 @@ void StateSpace::prepare(const Wrench& z, Measurement& m) const {
     v2 += m.v[i] * m.v[i];
   }
   m.v_norm = std::sqrt(v2);
+  // The per-measurement terms of log_likelihood (the same expressions it used per state).
+  const double k = params_.relative_error * m.v_norm;
+  m.sigma2 = 1 + k * k;
+  m.sqrt_sigma2 = std::sqrt(m.sigma2);
+  m.log_floor = std::log(params_.outlier_probability);
+  m.occam_per_missing = 0;
+  m.log_rho = 0;
+  m.extent_x = 0;
+  m.extent_j = -1;
+  if (params_.occam) {
+    constexpr double kLogSqrt2Pi = 0.91893853320467274178;
+    m.log_rho = std::log(m.v_norm > 1 ? m.v_norm : 1.0);
+    m.occam_per_missing = kLogSqrt2Pi + 0.5 * std::log1p(k * k);
+    if (blur_step_ > 0) {
+      const double blur = m.v_norm > 0 ? std::sqrt(1 + k * k) / m.v_norm : 1.0;
+      double x = (blur - blur_lo_) / blur_step_;
+      x = x < 0 ? 0 : (x > kBlurGrid - 1 ? kBlurGrid - 1 : x);
+      m.extent_x = x;
+      m.extent_j = x >= kBlurGrid - 1 ? kBlurGrid - 2 : static_cast<int>(x);
+    }
+    m.log_floor -= params_.occam_weight * (log_sphere_full_ + (dim_ - 1) * m.log_rho);
+  }
 }
 
 double StateSpace::log_likelihood(int s, const Measurement& m) const {
   if (s == 0) return kNegInf;
   // Friction-cone violation: the largest facet value of the force direction (the sine of the
   // angle outside one facet) and its distance from the force cone's span.
-  const double* ff = ff_.data() + static_cast<size_t>(ff_off_[s]) * force_dim_;
+  const double* ff = ff_.data() + static_cast<size_t>(ff_off_[s]) * force_dim_ * kFacetBlock;
   const double* fe = fe_.data() + static_cast<size_t>(fe_off_[s]) * force_dim_;
-  const double gate = facet_distance(ff, ff_off_[s + 1] - ff_off_[s], fe,
-                                     fe_off_[s + 1] - fe_off_[s], force_dim_, m.f_unit);
-  const float* f = f_.data() + static_cast<size_t>(f_off_[s]) * dim_;
+  double gate_off2 = 0, unused_worst = 0;
+  facet_parts(static_cast<const double*>(nullptr), 0, fe, fe_off_[s + 1] - fe_off_[s], force_dim_,
+              m.f_unit, gate_off2, unused_worst);
+  const double gate_worst = facet_block_max(ff, ff_off_[s + 1] - ff_off_[s], force_dim_, m.f_unit);
+  const double gate_out = gate_worst > 0 ? gate_worst : 0;
+  const double gate = std::sqrt(gate_off2 + gate_out * gate_out);  // facet_distance
+  const float* f = f_.data() + static_cast<size_t>(f_off_[s]) * dim_ * kFacetBlock;
   const float* e = e_.data() + static_cast<size_t>(e_off_[s]) * dim_;
-  const int nf = f_off_[s + 1] - f_off_[s];
-  double off = 0, worst = 0;  // squared distance from the span, largest facet value
-  facet_parts(f, nf, e, e_off_[s + 1] - e_off_[s], dim_, m.v, off, worst);
-  const double outside = worst > 0 ? worst : 0;
-  const double d2 = off + outside * outside;  // facet_distance squared
+  const int facet_blocks = f_off_[s + 1] - f_off_[s];
+  double off = 0, unused = 0;  // squared distance from the span
+  facet_parts(static_cast<const float*>(nullptr), 0, e, e_off_[s + 1] - e_off_[s], dim_, m.v, off,
+              unused);
   if (params_.measurement == MeasurementModel::kPaper) {
+    const double worst = facet_block_max(f, facet_blocks, dim_, m.v);  // largest facet value
+    const double outside = worst > 0 ? worst : 0;
+    const double d2 = off + outside * outside;  // facet_distance squared
     if (gate > gate_sine_ + 1e-9) return kNegInf;
     return -std::sqrt(d2);
   }
-  const double k = params_.relative_error * m.v_norm;
   const double g = gate / params_.gate_width;
-  const double sigma2 = 1 + k * k;
-  double main;
-  if (params_.soft_membership) {
-    // The cone's indicator blurred by the measurement's noise: Gaussian across the cone's span
-    // (off), and Phi of the signed distance to the nearest facet inside it, so a wrench on a
-    // facet is half as likely as one deep inside (half its noise lies outside).
-    main = -0.5 * (off / sigma2 + g * g) + (nf > 0 ? log_normal_cdf(-worst / std::sqrt(sigma2)) : 0.0);
-  } else {
-    main = -0.5 * (d2 / sigma2 + g * g);
-  }
-  double floor = std::log(params_.outlier_probability);
-  if (params_.occam) {
-    // Densities in scaled wrench units at radius rho = |z_s|.
-    constexpr double kLogSqrt2Pi = 0.91893853320467274178;
-    const double log_rho = std::log(m.v_norm > 1 ? m.v_norm : 1.0);
-    const int missing = dim_ - rank_[s];
-    // The state's extent at this measurement's angular blur, interpolated on the grid.
-    const double* ext = log_extent_.data() + static_cast<size_t>(s) * kBlurGrid;
-    double extent = ext[0];
-    if (blur_step_ > 0) {
-      const double blur = m.v_norm > 0 ? std::sqrt(1 + k * k) / m.v_norm : 1.0;
-      double x = (blur - blur_lo_) / blur_step_;
-      x = x < 0 ? 0 : (x > kBlurGrid - 1 ? kBlurGrid - 1 : x);
-      const int j = x >= kBlurGrid - 1 ? kBlurGrid - 2 : static_cast<int>(x);
-      extent = ext[j] + (x - j) * (ext[j + 1] - ext[j]);
+  // The log-likelihood before the outlier floor, given the largest facet value (non-increasing
+  // in it).
+  auto main_of = [&](double worst) {
+    double main;
+    if (params_.soft_membership) {
+      // The cone's indicator blurred by the measurement's noise: Gaussian across the cone's
+      // span (off), and Phi of the signed distance to the nearest facet inside it, so a wrench
+      // on a facet is half as likely as one deep inside (half its noise lies outside).
+      main = -0.5 * (off / m.sigma2 + g * g) +
+             (facet_blocks > 0 ? log_normal_cdf(-worst / m.sqrt_sigma2) : 0.0);
+    } else {
+      const double outside = worst > 0 ? worst : 0;
+      const double d2 = off + outside * outside;  // facet_distance squared
+      main = -0.5 * (d2 / m.sigma2 + g * g);
     }
-    const double w = params_.occam_weight;
-    main -= w * (missing * (kLogSqrt2Pi + 0.5 * std::log1p(k * k)) + extent +
-                 (rank_[s] - 1) * log_rho);
-    floor -= w * (log_sphere_full_ + (dim_ - 1) * log_rho);
+    if (params_.occam) {
+      // Densities in scaled wrench units at radius rho = |z_s|.
+      const int missing = dim_ - rank_[s];
+      // The state's extent at this measurement's angular blur, interpolated on the grid.
+      const double* ext = log_extent_.data() + static_cast<size_t>(s) * kBlurGrid;
+      double extent = ext[0];
+      if (m.extent_j >= 0) {
+        const int j = m.extent_j;
+        extent = ext[j] + (m.extent_x - j) * (ext[j + 1] - ext[j]);
+      }
+      main -= params_.occam_weight *
+              (missing * m.occam_per_missing + extent + (rank_[s] - 1) * m.log_rho);
+    }
+    return main;
+  };
+  const double floor = m.log_floor;
+  // The first blocks' facets are spread over the sphere (spread_first): their maximum is a
+  // lower bound of the maximum, so main_of(it) bounds main from above. A state that far below
+  // the floor has log-likelihood exactly `floor` (floor + log1p(e^-60) rounds to floor for
+  // |floor| > 1e-9), so the other blocks, most of the memory read, are not needed: the
+  // result is the same to the last bit. Most of the states a step weighs at 10k particles are
+  // such stragglers (landed by jumps through "no contact" in far CFs).
+  const int first = facet_blocks < kBoundBlocks ? facet_blocks : kBoundBlocks;
+  double worst = facet_block_max(f, first, dim_, m.v);
+  if (facet_blocks > first) {
+    constexpr double kHopeless = 60;  // nats below the floor; margin over rounding included
+    if (std::abs(floor) > 1e-9 && main_of(worst) < floor - kHopeless) return floor;
+    const double rest = facet_block_max(f + static_cast<size_t>(first) * dim_ * kFacetBlock,
+                                        facet_blocks - first, dim_, m.v);
+    worst = rest > worst ? rest : worst;
   }
+  const double main = main_of(worst);
   const double hi = main > floor ? main : floor;
   const double lo = main > floor ? floor : main;
   return hi + std::log1p(std::exp(lo - hi));

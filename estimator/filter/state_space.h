@@ -32,7 +32,10 @@
 //                 uniform over the cone's slice at radius |z_s| inside its span (solid-angle
 //                 fraction Omega_s by Monte Carlo at start); Z_0 is the uniform density over
 //                 the whole sphere of radius |z_s|. Without `occam`, Z = 1.
-// Distances use the cones' facet form (cone_hrep.h facet_distance).
+// Distances use the cones' facet form (cone_hrep.h facet_distance), stored in SIMD blocks
+// (cone_hrep.h kFacetBlock). noise_aware reads a state's first blocks (facets spread over the
+// sphere) and stops when their bound puts the state 60 nats under the outlier floor, where its
+// value is the floor to the last bit: the same values as reading every facet, less memory.
 #pragma once
 
 #include <Eigen/Core>
@@ -42,6 +45,7 @@
 #include <vector>
 
 #include "common/demo_csv.h"
+#include "estimator/filter/cone_hrep.h"
 #include "estimator/filter/filter_params.h"
 #include "estimator/model/model.h"
 
@@ -53,6 +57,14 @@ struct Measurement {
   double f_unit[3] = {0, 0, 0};      // force direction
   double force_norm = 0;             // |f| in N
   double v_norm = 0;
+  // The noise-aware likelihood's terms that depend on the measurement only (prepare() computes
+  // them once, not once per state).
+  double sigma2 = 1, sqrt_sigma2 = 1;  // 1 + (relative_error |z_s|)^2, and its root
+  double log_floor = 0;                // the outlier floor, with its Occam term
+  double occam_per_missing = 0;        // Occam: per dimension missing from a cone's span
+  double log_rho = 0;                  // Occam: log max(|z_s|, 1), per dimension of the span
+  double extent_x = 0;                 // Occam: the blur's position on the extent grid
+  int extent_j = -1;                   //        its cell (-1: no grid, the first extent)
 };
 
 class StateSpace {
@@ -99,6 +111,18 @@ class StateSpace {
   // log p(z | state) for an in-contact measurement; -inf for "no contact".
   double log_likelihood(int state, const Measurement& m) const;
 
+  // Hints the cache to fetch the tables log_likelihood(state, .) reads (the facet blocks, the
+  // force cone): on the 3D models the tables live in L3 and the likelihoods wait on them.
+  void prefetch(int state) const {
+    const size_t block_floats = static_cast<size_t>(dim_) * kFacetBlock;
+    const char* f = reinterpret_cast<const char*>(f_.data() + f_off_[state] * block_floats);
+    const char* f_end = reinterpret_cast<const char*>(f_.data() + f_off_[state + 1] * block_floats);
+    for (; f < f_end; f += 64) __builtin_prefetch(f);
+    const double* ff = ff_.data() + static_cast<size_t>(ff_off_[state]) * force_dim_ * kFacetBlock;
+    const double* ff_end = ff_.data() + static_cast<size_t>(ff_off_[state + 1]) * force_dim_ * kFacetBlock;
+    for (; ff < ff_end; ff += 8) __builtin_prefetch(ff);
+  }
+
   // Bytes held by the tables.
   size_t bytes() const;
 
@@ -115,10 +139,11 @@ class StateSpace {
   std::vector<int> cn_offset_, cf_nb_;
   std::vector<int> entry_offset_, entry_;  // per state, per graph neighbour: nearest pose state
   std::vector<int> through_none_;          // per state, per CF: nearest pose state (or empty)
-  // Per state: facet rows (dim_ numbers each), complement rows, force-cone facets and
-  // complement (force_dim_ numbers each); offsets are row counts.
+  // Per state: facets and force-cone facets in blocks of kFacetBlock (cone_hrep.h; f_off_ and
+  // ff_off_ count blocks), complement rows of both (dim_ / force_dim_ numbers each; e_off_ and
+  // fe_off_ count rows).
   std::vector<int> f_off_, e_off_, ff_off_, fe_off_;
-  std::vector<float> f_, e_;   // float: the hot loop reads them all (memory traffic)
+  std::vector<float> f_, e_;   // float: the hot loop's memory traffic
   std::vector<double> ff_, fe_;
   // Occam factor per state: log(Omega_s(blur) * area of the unit sphere in its span) on a
   // grid of kBlurGrid angular blurs blur_lo_ + j blur_step_, and the rank.

@@ -1,0 +1,129 @@
+// The filter's likelihood on 6-D cones with many facets (the 3D tasks' case: blocked facet
+// tables, the shortcut that stops reading a state's facets once it cannot rise above the
+// outlier floor) against the measurement model written out directly from the cones' rows:
+// scaled facet rows, the largest facet value, the row-major facet_distance for the gate.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/rng.h"
+#include "estimator/filter/state_space.h"
+
+using namespace cfid::filter;
+
+namespace {
+
+// One CF with `poses` poses; each pose's cone: generators around a centre direction c, and
+// `k` facets, random unit rows turned to face away from c (so c lies inside every facet).
+cfid::model::Model model_6d(int poses, int k, Rng& rng) {
+  cfid::model::Model m;
+  m.task.dim = 3;
+  cfid::model::ContactFormation cf;
+  cf.name = "c0";
+  for (int p = 0; p < poses; ++p) {
+    Eigen::VectorXd c(6);
+    for (int i = 0; i < 6; ++i) c[i] = 2 * rng.uniform() - 1;
+    c[2] = 1 + rng.uniform();  // pushing up
+    c.tail(3) *= 0.02;         // torques of a 2 cm lever
+    cfid::model::PoseSample pose;
+    pose.cone.generators.resize(6, 5);
+    for (int j = 0; j < 5; ++j) {
+      Eigen::VectorXd g = c;
+      for (int i = 0; i < 3; ++i) g[i] += 0.3 * (2 * rng.uniform() - 1);
+      pose.cone.generators.col(j) = g;
+    }
+    pose.cone.facets.resize(k, 6);
+    for (int r = 0; r < k; ++r) {
+      Eigen::VectorXd f(6);
+      for (int i = 0; i < 6; ++i) f[i] = 2 * rng.uniform() - 1;
+      f.normalize();
+      if (f.dot(c) > 0) f = -f;
+      pose.cone.facets.row(r) = f.transpose();
+    }
+    pose.cone.complement.resize(0, 6);
+    cf.poses.push_back(pose);
+  }
+  cf.resulting_cone = cf.poses[0].cone;
+  m.cfs.push_back(cf);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("6-D likelihoods equal the measurement model written out, hopeless states included") {
+  Rng rng(5);
+  const int poses = 30, k = 40;  // 5 blocks of 8 facets: the shortcut reads 2 of them
+  const auto m = model_6d(poses, k, rng);
+  FilterParams p;
+  p.occam = false;  // the Occam extents are Monte Carlo: not written out here
+  p.neighbour_pose = NeighbourPose::kUniform;
+  p.through_none_pose = NeighbourPose::kUniform;
+  p.force_threshold = 0.5;
+  const StateSpace space(m, p);
+  REQUIRE(space.n_states() == poses + 1);
+
+  const double scale[6] = {1 / p.sigma_force, 1 / p.sigma_force, 1 / p.sigma_force,
+                           1 / p.sigma_torque, 1 / p.sigma_torque, 1 / p.sigma_torque};
+  const double floor = std::log(p.outlier_probability);
+  int hopeless = 0, above_floor = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // Half the wrenches near one pose's cone centre, half in random directions.
+    cfid::Wrench z;
+    const auto& g0 = m.cfs[0].poses[trial % poses].cone.generators;
+    for (int i = 0; i < 6; ++i) {
+      z[i] = trial % 2 == 0 ? g0.col(0)[i] * (3 + 10 * rng.uniform())
+                            : (i < 3 ? 10.0 : 0.2) * (2 * rng.uniform() - 1);
+      z[i] += (i < 3 ? 0.05 : 0.002) * (2 * rng.uniform() - 1);
+    }
+    if (!space.in_contact(z)) continue;
+    Measurement meas;
+    space.prepare(z, meas);
+    double v[6], v_norm2 = 0;
+    for (int i = 0; i < 6; ++i) {
+      v[i] = z[i] * scale[i];
+      v_norm2 += v[i] * v[i];
+    }
+    const double kk = p.relative_error * std::sqrt(v_norm2);
+    const double sigma2 = 1 + kk * kk;
+    Eigen::Vector3d f = z.head(3);
+    const Eigen::Vector3d f_unit = f.normalized();
+    for (int pose = 0; pose < poses; ++pose) {
+      const auto& cone = m.cfs[0].poses[pose].cone;
+      // The largest scaled facet value: rows F_k S^-1, normalised.
+      double worst = -1e300;
+      for (int r = 0; r < k; ++r) {
+        Eigen::VectorXd row(6);
+        for (int i = 0; i < 6; ++i) row[i] = cone.facets(r, i) / scale[i];
+        row.normalize();
+        double d = 0;
+        for (int i = 0; i < 6; ++i) d += row[i] * v[i];
+        worst = std::max(worst, d);
+      }
+      const ConeHRep force = low_dim_cone_facets(cone.generators.topRows(3));
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ff = force.facets;
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> fe = force.complement;
+      const double gate = facet_distance(ff.data(), static_cast<int>(ff.rows()), fe.data(),
+                                         static_cast<int>(fe.rows()), 3, f_unit.data());
+      const double g = gate / p.gate_width;
+      const double outside = std::max(worst, 0.0);
+      const double main = -0.5 * (outside * outside / sigma2 + g * g);
+      const double hi = std::max(main, floor), lo = std::min(main, floor);
+      const double expected = hi + std::log1p(std::exp(lo - hi));
+      const double got = space.log_likelihood(space.state_of(0, pose), meas);
+      INFO("trial " << trial << " pose " << pose << " main " << main << " floor " << floor);
+      if (main < floor - 70) {
+        ++hopeless;
+        CHECK(got == floor);  // exactly: floor + log1p(e^-70) rounds to floor
+      } else {
+        ++above_floor;
+        // The tables hold floats: the facet values carry float rounding (|v| in the hundreds).
+        CHECK(got == Approx(expected).epsilon(1e-4).margin(1e-4));
+      }
+    }
+  }
+  // Both regimes exercised.
+  CHECK(hopeless > 100);
+  CHECK(above_floor > 100);
+}
