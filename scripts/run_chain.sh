@@ -82,10 +82,17 @@ plan=$(sed -n 's/^plan: //p' "$out/exporter.out" | tail -1)
 [ -n "$plan" ] && [ -f "$plan" ] || { echo "run_chain: no plan was written" >&2; cat "$out/exporter.err" >&2; exit 1; }
 cp "$plan" "$out/plan.yaml"
 check=$("$bin/cfid" plan check "$out/plan.yaml" --model "$out/$name.cfm" 2>&1) || true
-# The picture from the demonstration's own clock, so that the true labels line up (the log's
-# clock is the sensor's: it starts when the driver does).
-"$bin/cfid" identify --model "$out/$name.cfm" --demo "$out/demo.csv" --plan "$out/offline_plan.yaml" \
-  --plot "$out/belief.png" --labels "$out/demo.labels.csv" >/dev/null 2>"$out/identify.err" || \
+# The picture: the recorded wrenches through the same filter and decoder as the live
+# estimator (so it shows what the chain saw). A log's times count from its first event, the
+# labels from the demonstration's start: the first contact of each lines them up.
+identify=("$bin/cfid" identify --model "$out/$name.cfm" --demo "$out/run.lcmlog"
+          --plan "$out/offline_plan.yaml" --config config/estimator.yaml --decoder fixed-lag)
+"${identify[@]}" >/dev/null 2>"$out/identify.err" || true
+first_log=$(sed -n 's/^ *t_start: //p' "$out/offline_plan.yaml" 2>/dev/null | sed -n 1p)
+first_truth=$(sed -n 's/^ *"t_start": \([0-9.eE+-]*\).*/\1/p' "$out/demo.truth.json" | sed -n 1p)
+shift_s=$(awk -v a="$first_log" -v b="$first_truth" 'BEGIN { printf "%.6f", (a == "" || b == "") ? 0 : a - b }')
+"${identify[@]}" --plot "$out/belief.png" --labels "$out/demo.labels.csv" --label-shift "$shift_s" \
+  >/dev/null 2>"$out/identify.err" ||
   say "(the belief plot needs matplotlib: scripts/setup.sh installs it into .venv)"
 
 identified=$(sed -n 's/^  - cf: "\(.*\)"$/\1/p; s/^  - cf: \(.*\)$/\1/p' "$out/plan.yaml" | paste -sd';' -)

@@ -144,6 +144,8 @@ int run_identify(const Args& args) {
     p.option("beliefs", "per-sample beliefs CSV to write: t, p_none, p per CF");
     p.option("plot", "PNG to draw: wrench, beliefs, identified sequence (and labels)");
     p.option("labels", "true labels (t,cf) to draw beside the identified sequence and to score");
+    p.option("label-shift", "seconds added to every label time (a log's times count from its first "
+                            "event; labels may count from elsewhere)", "0");
     p.option("decoder", "sequence decoder: paper, viterbi or fixed-lag (default: the config's)");
     if (!p.parse(args)) return kExitOk;
     if (!p.has("demo")) throw InputError("cfid identify: --demo is required");
@@ -157,6 +159,10 @@ int run_identify(const Args& args) {
     const auto samples = decode::read_demo(p.get("demo"), p.get("channel"), &read_report);
     std::vector<LabelSample> labels;
     if (p.has("labels")) labels = read_labels_csv(p.get("labels"));
+    const double label_shift = p.get_double("label-shift");
+    if (!std::isfinite(label_shift))
+      throw InputError("--label-shift: expected a finite number of seconds");
+    for (auto& l : labels) l.t += label_shift;
     for (const auto& l : labels)
       if (l.cf != "none" && setup.model.find_cf(l.cf) < 0)
         throw InputError(p.get("labels") + ": CF '" + l.cf + "' is not in the model");

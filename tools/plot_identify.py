@@ -45,6 +45,7 @@ def main(argv):
         for k in cols:
             cols[k].append(float(r[k]))
     t = cols["t"]
+    xlabel = "t [s]"
     n_cf = len(names)
     has_labels = any(v != -2 for v in cols["label"])
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(11, 8.5),
@@ -89,7 +90,7 @@ def main(argv):
                 start = k
     ax.set_yticks([y + 0.4 for _, y in bands])
     ax.set_yticklabels([k if k != "label" else "true labels" for k, _ in bands])
-    ax.set_xlabel("t [s]")
+    ax.set_xlabel(xlabel)
     ax.legend(handles=[Patch(color=colour(c), label=f"CF{c} {names[c]}") for c in sorted(used)],
               loc="upper left", fontsize=7, ncol=3, bbox_to_anchor=(0, -0.6))
     fig.tight_layout()

@@ -32,6 +32,28 @@ for d in paper viterbi fixed-lag; do
 done
 grep -q 'model cache: ' "$tmp/err_paper.txt" || fail "second run did not use the cache"
 
+# 2b. --label-shift: labels 10 s late, shifted back, score as the originals do; a shift that is
+# not a number is refused.
+awk -F, 'NR == 1 || /^#/ { print; next } { printf "%.4f,%s\n", $1 + 10, $2 }' \
+  "$DATA/demo_000.labels.csv" > "$tmp/late.labels.csv"
+score() { grep '^frame accuracy' "$1"; }
+"$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" --particles 2000 \
+  --config config/estimator.yaml --demo "$DATA/demo_000.csv" --plan "$tmp/p_late.yaml" \
+  --labels "$tmp/late.labels.csv" --label-shift -10 > "$tmp/late.txt" 2>/dev/null || fail "--label-shift -10"
+[ "$(score "$tmp/late.txt")" = "$(score "$tmp/out.txt")" ] ||
+  fail "shifted labels score '$(score "$tmp/late.txt")', the originals '$(score "$tmp/out.txt")'"
+"$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" --particles 2000 \
+  --config config/estimator.yaml --demo "$DATA/demo_000.csv" --plan "$tmp/p_late0.yaml" \
+  --labels "$tmp/late.labels.csv" > "$tmp/late0.txt" 2>/dev/null || fail "late labels unshifted"
+[ "$(score "$tmp/late0.txt")" != "$(score "$tmp/out.txt")" ] || fail "unshifted late labels score the same"
+set +e
+"$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" --demo "$DATA/demo_000.csv" \
+  --plan "$tmp/p_nan.yaml" --labels "$tmp/late.labels.csv" --label-shift nan 2>"$tmp/nan_err.txt"
+rc=$?
+set -e
+[ $rc = 2 ] || fail "--label-shift nan: exit $rc, expected 2"
+grep -q 'label-shift' "$tmp/nan_err.txt" || fail "--label-shift nan message: $(cat "$tmp/nan_err.txt")"
+
 # 3. Bad input: exit 2, the place named, no plan written.
 head -50 "$DATA/demo_000.csv" > "$tmp/bad.csv"
 echo "0.9999,1,nan,0,0,0,0" >> "$tmp/bad.csv"
