@@ -276,21 +276,17 @@ inline __attribute__((always_inline)) double block_max_n(const T* b, int n_block
 #define CFID_FACET_CLONES
 #endif
 
-CFID_FACET_CLONES double block_max_3(const float* b, int nb,
-                                                                       const double* w) {
+CFID_FACET_CLONES double block_max_3(const float* b, int nb, const double* w) {
   return block_max_n<3>(b, nb, 3, w);
 }
-CFID_FACET_CLONES double block_max_6(const float* b, int nb,
-                                                                       const double* w) {
+CFID_FACET_CLONES double block_max_6(const float* b, int nb, const double* w) {
   return block_max_n<6>(b, nb, 6, w);
 }
 // Force cones (the friction-cone gate): double tables, 2 or 3 dimensions.
-CFID_FACET_CLONES double block_max_d2(const double* b, int nb,
-                                                                        const double* w) {
+CFID_FACET_CLONES double block_max_d2(const double* b, int nb, const double* w) {
   return block_max_n<2>(b, nb, 2, w);
 }
-CFID_FACET_CLONES double block_max_d3(const double* b, int nb,
-                                                                        const double* w) {
+CFID_FACET_CLONES double block_max_d3(const double* b, int nb, const double* w) {
   return block_max_n<3>(b, nb, 3, w);
 }
 
