@@ -99,9 +99,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   int steps = 3000;
   std::string cache = "build/cache", config = "config/estimator.yaml";
+  bool config_given = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) config = argv[++i];
+    else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) config = argv[++i], config_given = true;
     else if (!std::strcmp(argv[i], "--cache-dir") && i + 1 < argc) cache = argv[++i];
     else inputs.push_back(argv[i]);
   }
@@ -115,9 +116,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    // Without the config file (run from elsewhere), the built-in defaults.
-    const filter::FilterParams params =
-        fs::exists(config) ? filter::load_filter_params(config) : filter::FilterParams{};
+    // Without the default config file (run from elsewhere), the built-in defaults; a --config
+    // that cannot be read is an error.
+    const filter::FilterParams params = config_given || fs::exists(config)
+                                            ? filter::load_filter_params(config)
+                                            : filter::FilterParams{};
     for (const auto& in : inputs) {
       const bool is_task = fs::path(in).extension() == ".yaml";
       const model::Model m = is_task ? filter::load_or_build_model(in, cache, nullptr) : model::load_model(in);

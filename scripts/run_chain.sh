@@ -53,7 +53,7 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
 
-rm -rf "$out/plans" "$out/run.lcmlog"
+rm -rf "$out/plans" "$out/run.lcmlog" "$out/offline_plan.yaml" "$out/belief.png"
 say "== chain over LCM ($url)"
 lcm-logger --lcm-url="$url" -q "$out/run.lcmlog" & logger=$!; pids+=($logger)
 "$bin/cfid-exporter" --model "$out/$name.cfm" --out-dir "$out/plans" --end-after 0.5 --lcm-url "$url" \
@@ -88,12 +88,12 @@ check=$("$bin/cfid" plan check "$out/plan.yaml" --model "$out/$name.cfm" 2>&1) |
 identify=("$bin/cfid" identify --model "$out/$name.cfm" --demo "$out/run.lcmlog"
           --plan "$out/offline_plan.yaml" --config config/estimator.yaml --decoder fixed-lag)
 "${identify[@]}" >/dev/null 2>"$out/identify.err" || true
-first_log=$(sed -n 's/^ *t_start: //p' "$out/offline_plan.yaml" 2>/dev/null | sed -n 1p)
+first_log=$(sed -n 's/^ *t_start: //p' "$out/offline_plan.yaml" 2>/dev/null | sed -n 1p || true)
 first_truth=$(sed -n 's/^ *"t_start": \([0-9.eE+-]*\).*/\1/p' "$out/demo.truth.json" | sed -n 1p)
 shift_s=$(awk -v a="$first_log" -v b="$first_truth" 'BEGIN { printf "%.6f", (a == "" || b == "") ? 0 : a - b }')
 "${identify[@]}" --plot "$out/belief.png" --labels "$out/demo.labels.csv" --label-shift "$shift_s" \
   >/dev/null 2>"$out/identify.err" ||
-  say "(the belief plot needs matplotlib: scripts/setup.sh installs it into .venv)"
+  say "(no belief plot: $(tail -1 "$out/identify.err"); scripts/setup.sh installs matplotlib)"
 
 identified=$(sed -n 's/^  - cf: "\(.*\)"$/\1/p; s/^  - cf: \(.*\)$/\1/p' "$out/plan.yaml" | paste -sd';' -)
 echo "demonstrated: $sequence"

@@ -91,7 +91,9 @@ ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& pa
   const FilterParams& p = space_.params();
   pose_mass_ = p.pose_move > 0 ? p.p_stay * p.pose_move : 0.0;
   stay_mass_ = p.pose_move > 0 ? p.p_stay * (1 - p.pose_move) : p.p_stay;
-  move_mass_ = 1 - stay_mass_;
+  // The movers' share as a sum of the parts it is split into (1 - stay_mass_ differs from it
+  // by rounding, which would send a few movers past the last interval).
+  move_mass_ = pose_mass_ + p.p_neighbour + p.p_through_none;
   log_stay_ = std::log(stay_mass_);  // 0: nobody moves; -inf: everybody does
   reset();
 }
@@ -119,6 +121,7 @@ int ParticleFilter::from_none() {
 }
 
 int ParticleFilter::move(int s) {
+  CFID_DEMAND(s > 0);  // "no contact" particles are all drawn by from_none()
   const FilterParams& p = space_.params();
   const int n_cf = space_.n_cf();
   auto uniform_state_of = [&](int c) {

@@ -115,12 +115,14 @@ class StateSpace {
   // force cone): on the 3D models the tables live in L3 and the likelihoods wait on them.
   void prefetch(int state) const {
     const size_t block_floats = static_cast<size_t>(dim_) * kFacetBlock;
+    // Offsets, not pointers, so that nothing points past the end of a table.
     const char* f = reinterpret_cast<const char*>(f_.data() + f_off_[state] * block_floats);
-    const char* f_end = reinterpret_cast<const char*>(f_.data() + f_off_[state + 1] * block_floats);
-    for (; f < f_end; f += 64) __builtin_prefetch(f);
-    const double* ff = ff_.data() + static_cast<size_t>(ff_off_[state]) * force_dim_ * kFacetBlock;
-    const double* ff_end = ff_.data() + static_cast<size_t>(ff_off_[state + 1]) * force_dim_ * kFacetBlock;
-    for (; ff < ff_end; ff += 8) __builtin_prefetch(ff);
+    const size_t f_bytes = (f_off_[state + 1] - f_off_[state]) * block_floats * sizeof(float);
+    for (size_t off = 0; off < f_bytes; off += 64) __builtin_prefetch(f + off);
+    const size_t force_block = static_cast<size_t>(force_dim_) * kFacetBlock;
+    const char* ff = reinterpret_cast<const char*>(ff_.data() + ff_off_[state] * force_block);
+    const size_t ff_bytes = (ff_off_[state + 1] - ff_off_[state]) * force_block * sizeof(double);
+    for (size_t off = 0; off < ff_bytes; off += 64) __builtin_prefetch(ff + off);
   }
 
   // Bytes held by the tables.

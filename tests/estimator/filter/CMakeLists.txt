@@ -18,7 +18,7 @@ endif()
 set(CFID_TEST_ENV "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
 set_tests_properties(filter_test_bundled_models PROPERTIES
   ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml")
-# block_corner_3d misses the bound (a known gap, issue 3): 0.051 at 20,000 particles and
+# block_corner_3d misses the bound (a known gap, issue 3): 0.041 at 20,000 particles and
 # 0.029 at 80,000 (4501 states); its test checks 0.06 at 20,000 so that a regression shows.
 foreach(spec "block_corner_3d;0.06" "peg_hole_3d;0.02")
   list(GET spec 0 task)

@@ -8,7 +8,7 @@
 // rare that no particle set holds them (a mass of e^-20 amplified by a small, persistent
 // likelihood advantage), so the two filters part in ambiguous stretches; the kernel test in
 // test_particle_filter.cc checks that the particle filter samples those landings exactly,
-// and benchmarks/pf_vs_exact.sh measures the gap (README, "Particle filter against exact").
+// and build/bin/cfid-bench-pf-vs-exact (benchmarks/bench_pf_vs_exact.cc) measures the gap (README, "Particle filter against exact").
 #include <catch2/catch.hpp>
 
 #include <algorithm>

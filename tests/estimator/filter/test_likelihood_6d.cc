@@ -67,7 +67,7 @@ TEST_CASE("6-D likelihoods equal the measurement model written out, hopeless sta
   const double scale[6] = {1 / p.sigma_force, 1 / p.sigma_force, 1 / p.sigma_force,
                            1 / p.sigma_torque, 1 / p.sigma_torque, 1 / p.sigma_torque};
   const double floor = std::log(p.outlier_probability);
-  int hopeless = 0, above_floor = 0;
+  int hopeless = 0, above_floor = 0, near_floor = 0;
   for (int trial = 0; trial < 300; ++trial) {
     // Half the wrenches near one pose's cone centre, half in random directions.
     cfid::Wrench z;
@@ -120,10 +120,15 @@ TEST_CASE("6-D likelihoods equal the measurement model written out, hopeless sta
         ++above_floor;
         // The tables hold floats: the facet values carry float rounding (|v| in the hundreds).
         CHECK(got == Approx(expected).epsilon(1e-4).margin(1e-4));
+        // Above the floor by how much, relatively: a shortcut that fired too early (say at
+        // floor - 7, where the true excess is 9e-4) returns an excess of 0 and fails here.
+        CHECK(got - floor == Approx(expected - floor).epsilon(1e-2).margin(1e-300));
+        if (main > floor - 20 && main < floor - 1) ++near_floor;
       }
     }
   }
   // Both regimes exercised.
   CHECK(hopeless > 100);
   CHECK(above_floor > 100);
+  CHECK(near_floor > 10);  // the band where an early shortcut would show
 }

@@ -102,7 +102,7 @@ TEST_CASE("the exact filter's prediction conserves probability and follows the g
 
 TEST_CASE("the particle filter samples the exact filter's transition kernel") {
   // A flat likelihood: neither filter's update changes anything, so after k steps the
-  // particles' histogram over states is k draws of ParticleFilter::transition and the exact
+  // particles' histogram over states is k draws of ParticleFilter's transition (predict/move) and the exact
   // belief is k applications of ExactFilter::predict. Every kind of move is exercised, on the
   // bundled rect_corner_2d model (194 states), whose nearest-pose landings make the result
   // non-uniform.
