@@ -115,18 +115,15 @@ void ParticleFilter::pose_step(int32_t& s) {
   if (count > 0) s = nb[rng_.below(static_cast<uint32_t>(count))];
 }
 
-int ParticleFilter::from_none() {
-  const int c = static_cast<int>(rng_.below(space_.n_cf()));
+int ParticleFilter::uniform_state_of(int c) {
   return space_.first_state(c) + static_cast<int>(rng_.below(space_.n_poses(c)));
 }
+
+int ParticleFilter::from_none() { return uniform_state_of(static_cast<int>(rng_.below(space_.n_cf()))); }
 
 int ParticleFilter::move(int s) {
   CFID_DEMAND(s > 0);  // "no contact" particles are all drawn by from_none()
   const FilterParams& p = space_.params();
-  const int n_cf = space_.n_cf();
-  auto uniform_state_of = [&](int c) {
-    return space_.first_state(c) + static_cast<int>(rng_.below(space_.n_poses(c)));
-  };
   // Given no outright stay, u is uniform on the rest of [0, 1): the pose steps of the stay
   // interval (mass pose_mass_), then [p_stay, 1).
   const double v = rng_.uniform() * move_mass_;
@@ -145,7 +142,7 @@ int ParticleFilter::move(int s) {
     return entry >= 0 ? entry : uniform_state_of(nb[k]);
   }
   // Through "no contact": the last p_relocate of the interval lands anywhere.
-  const int c = static_cast<int>(rng_.below(n_cf));
+  const int c = static_cast<int>(rng_.below(space_.n_cf()));
   if (u >= 1 - p.p_relocate) return uniform_state_of(c);
   const int landing = space_.through_none_state(s, c);
   return landing >= 0 ? landing : uniform_state_of(c);

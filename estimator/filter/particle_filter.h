@@ -108,6 +108,7 @@ class ParticleFilter {
   int particles() const { return n_; }
 
  private:
+  int uniform_state_of(int c);  // a uniform pose of CF c
   int from_none();        // the system model from "no contact"
   int move(int s);        // the system model given that s does not simply stay
   void predict();

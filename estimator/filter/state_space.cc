@@ -249,15 +249,15 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       for (int to = 0; to < n_cf_; ++to)
         through_none_[static_cast<size_t>(s) * n_cf_ + to] = nearest_state(s, to);
   }
-  if (params.neighbour_pose == NeighbourPose::kNearest) {
+  // Graph moves land as jumps do when both are nearest: entry_state reads through_none_.
+  nearest_entry_ = params.neighbour_pose == NeighbourPose::kNearest;
+  if (nearest_entry_ && through_none_.empty()) {
     entry_offset_.push_back(0);
     for (int s = 0; s < n_states; ++s) {
       if (s > 0) {
         const int c = cf_of_[s];
         for (int k = cn_offset_[c]; k < cn_offset_[c + 1]; ++k)
-          entry_.push_back(through_none_.empty()
-                               ? nearest_state(s, cf_nb_[k])
-                               : through_none_[static_cast<size_t>(s) * n_cf_ + cf_nb_[k]]);
+          entry_.push_back(nearest_state(s, cf_nb_[k]));
       }
       entry_offset_.push_back(static_cast<int>(entry_.size()));
     }

@@ -93,7 +93,10 @@ class StateSpace {
   // CF (cf_neighbours order): that CF's pose nearest its own pose with neighbour_pose:
   // nearest; -1 with uniform (draw a uniform pose of the new CF).
   int entry_state(int state, int k) const {
-    return entry_.empty() ? -1 : entry_[static_cast<size_t>(entry_offset_[state]) + k];
+    if (!nearest_entry_) return -1;
+    if (!through_none_.empty())
+      return through_none_[static_cast<size_t>(state) * n_cf_ + cf_nb_[cn_offset_[cf_of_[state]] + k]];
+    return entry_[static_cast<size_t>(entry_offset_[state]) + k];
   }
   // The state a particle in `state` (a CF state) lands on when it loses and regains contact
   // into CF `cf`: that CF's pose nearest its own with through_none_pose: nearest; -1 with
@@ -139,7 +142,9 @@ class StateSpace {
   std::vector<int> cf_of_, pose_of_, cf_first_;
   std::vector<int> pn_offset_, pose_nb_;  // pose neighbours as state indices
   std::vector<int> cn_offset_, cf_nb_;
+  bool nearest_entry_ = false;             // neighbour_pose: nearest
   std::vector<int> entry_offset_, entry_;  // per state, per graph neighbour: nearest pose state
+                                           // (only when through_none_ is not built)
   std::vector<int> through_none_;          // per state, per CF: nearest pose state (or empty)
   // Per state: facets and force-cone facets in blocks of kFacetBlock (cone_hrep.h; f_off_ and
   // ff_off_ count blocks), complement rows of both (dim_ / force_dim_ numbers each; e_off_ and

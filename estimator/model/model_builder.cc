@@ -1,5 +1,7 @@
 #include "estimator/model/model_builder.h"
 
+#include "common/parallel_for.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -146,35 +148,22 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   // CFs are independent here (qhull runs are reentrant): spread them over the cores.
   const int n_threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
   std::vector<size_t> max_facets_of(n_threads, 0), sum_facets_of(n_threads, 0);
-  std::vector<std::exception_ptr> errors(n_threads);
-  auto cone_worker = [&](int t) {
-    try {
-      for (size_t i = static_cast<size_t>(t); i < model.cfs.size(); i += static_cast<size_t>(n_threads)) {
-        ContactFormation& cf = model.cfs[i];
-        for (auto& p : cf.poses) {
-          p.cone = pose_wrench_cone(p.contacts, task);
-          if (p.cone.facets.size() == 0 && p.cone.complement.size() == 0) compute_facets(p.cone);
-          max_facets_of[t] = std::max<size_t>(max_facets_of[t], p.cone.facets.rows());
-          sum_facets_of[t] += p.cone.facets.rows();
-        }
-        ResultingCone rc = resulting_cone(cf, task);
-        cf.resulting_cone = std::move(rc.cone);
-        if (cf.resulting_cone.facets.size() == 0 && cf.resulting_cone.complement.size() == 0)
-          compute_facets(cf.resulting_cone);
-        cf.phi_res = rc.phi_res;
-        cf.omega_ratio = rc.omega_ratio;
-        link_pose_neighbours(task, params.pose_neighbours, cf);
-      }
-    } catch (...) {
-      errors[t] = std::current_exception();
+  parallel_for(model.n_cf(), n_threads, [&](int i, int t) {
+    ContactFormation& cf = model.cfs[static_cast<size_t>(i)];
+    for (auto& p : cf.poses) {
+      p.cone = pose_wrench_cone(p.contacts, task);
+      if (p.cone.facets.size() == 0 && p.cone.complement.size() == 0) compute_facets(p.cone);
+      max_facets_of[t] = std::max<size_t>(max_facets_of[t], p.cone.facets.rows());
+      sum_facets_of[t] += p.cone.facets.rows();
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n_threads; ++t) pool.emplace_back(cone_worker, t);
-  cone_worker(0);
-  for (auto& th : pool) th.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    ResultingCone rc = resulting_cone(cf, task);
+    cf.resulting_cone = std::move(rc.cone);
+    if (cf.resulting_cone.facets.size() == 0 && cf.resulting_cone.complement.size() == 0)
+      compute_facets(cf.resulting_cone);
+    cf.phi_res = rc.phi_res;
+    cf.omega_ratio = rc.omega_ratio;
+    link_pose_neighbours(task, params.pose_neighbours, cf);
+  });
   size_t max_facets = 0, sum_facets = 0;
   for (int t = 0; t < n_threads; ++t) {
     max_facets = std::max(max_facets, max_facets_of[t]);

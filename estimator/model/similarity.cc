@@ -1,5 +1,7 @@
 #include "estimator/model/similarity.h"
 
+#include "common/parallel_for.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -482,26 +484,9 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   report.hull_facets.assign(static_cast<size_t>(n), 0);
   report.hull_volume.assign(static_cast<size_t>(n), 0.0);
   const int threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
-  // Runs fn(i, t) for i in [0, count) on `threads` threads, t the thread's index (for
-  // per-thread scratch); each i writes only its own slots (qhull is the reentrant
-  // libqhull_r, one qhT per call). The first exception is rethrown here.
-  auto parallel_for = [threads](int count, const std::function<void(int, int)>& fn) {
-    std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
-    auto run = [&](int t) {
-      try {
-        for (int i = t; i < count; i += threads) fn(i, t);
-      } catch (...) {
-        errors[t] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(run, t);
-    run(0);
-    for (auto& th : pool) th.join();
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  };
-  parallel_for(n, [&](int i, int) {
+  // On `threads` threads (common/parallel_for.h): each i writes only its own slots (qhull is
+  // the reentrant libqhull_r, one qhT per call).
+  parallel_for(n, threads, [&](int i, int) {
     if (!used[i]) return;
     const Eigen::MatrixXd pts = hypervolume_points(cfs[i], task, params, report.length_scale);
     report.hull_points[i] = static_cast<int>(pts.cols());
@@ -522,7 +507,7 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   // Samples of every hull first (fixed seeds), so the pairs below can run on threads.
   std::vector<Eigen::MatrixXd> samples(static_cast<size_t>(n));
   if (sampled) {
-    parallel_for(n, [&](int i, int) {
+    parallel_for(n, threads, [&](int i, int) {
       if (used[i] && hulls[i].full_dimensional && hulls[i].volume > 0)
         samples[i] = sample_hull(hulls[i], params.intersection_samples,
                                  0x5eed0000ull + static_cast<unsigned long long>(i));
@@ -590,7 +575,7 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   };
   std::vector<int> fallbacks(static_cast<size_t>(threads), 0);
   std::vector<std::vector<double>> buffers(static_cast<size_t>(threads));
-  parallel_for(static_cast<int>(pairs.size()), [&](int k, int t) {
+  parallel_for(static_cast<int>(pairs.size()), threads, [&](int k, int t) {
     fallbacks[t] += evaluate_pair(pairs[k].first, pairs[k].second, buffers[t]) ? 1 : 0;
   });
   for (int f : fallbacks) report.fallback_pairs += f;

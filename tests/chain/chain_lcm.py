@@ -257,21 +257,29 @@ def cmd_garbage(a):
     print(json.dumps({"channel": a.channel, "sent": sent}))
 
 
+def publish_paced(a, channel, make):
+    """Publishes make() on `channel` a.count times at a.rate Hz; returns how many were sent."""
+    pub = UdpmPublisher(a.url)
+    sent = 0
+    for _ in paced(a.rate, count=a.count):
+        pub.publish(channel, make().encode())
+        sent += 1
+    return sent
+
+
 def cmd_path(a):
     """CF_PATH of a foreign model: final steps starting at t0 and a demonstration that ended
     long ago, so an exporter that accepted it would write a plan from it at once."""
     cfid = lcm_types()
-    pub = UdpmPublisher(a.url)
-    cfs = a.cf or [0, 1]
-    sent = 0
-    for i in paced(a.rate, count=a.count):
+
+    def make():
         m = cfid.cf_path_t()
         m.utime = int(time.time() * 1e6)
         m.model_hash = a.hash
         m.decoder = "fixed-lag"
         m.steps = []
         t = a.t0
-        for cf in cfs:
+        for cf in a.cf or [0, 1]:
             s = cfid.cf_path_step_t()
             s.cf = cf
             s.t_start = t
@@ -285,16 +293,16 @@ def cmd_path(a):
         m.t_last_contact = t
         m.t_now = t + 100.0
         m.in_contact = False
-        pub.publish("CF_PATH", m.encode())
-        sent += 1
+        return m
+
+    sent = publish_paced(a, "CF_PATH", make)
     print(json.dumps({"channel": "CF_PATH", "hash": a.hash, "sent": sent, "t0": a.t0}))
 
 
 def cmd_model(a):
     cfid = lcm_types()
-    pub = UdpmPublisher(a.url)
-    sent = 0
-    for i in paced(a.rate, count=a.count):
+
+    def make():
         m = cfid.cf_model_t()
         m.utime = int(time.time() * 1e6)
         m.model_hash = a.hash
@@ -304,8 +312,9 @@ def cmd_model(a):
         m.n_cf = len(m.cf_names)
         m.edge_from, m.edge_to = [0], [1]
         m.n_edges = 1
-        pub.publish("CF_MODEL", m.encode())
-        sent += 1
+        return m
+
+    sent = publish_paced(a, "CF_MODEL", make)
     print(json.dumps({"channel": "CF_MODEL", "hash": a.hash, "sent": sent}))
 
 
