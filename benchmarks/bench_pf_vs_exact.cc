@@ -4,7 +4,13 @@
 // median, the mean and how many walks exceed 0.02 (the bound).
 //
 //   build/bin/cfid-bench-pf-vs-exact MODEL.cfm|TASK.yaml [--walks N] [--particles N]
-//       [--config estimator.yaml] [--landing nearest|uniform] [--cache-dir DIR] [--quiet]
+//       [--config estimator.yaml] [--landing nearest|uniform] [--measurement paper|noise_aware]
+//       [--occam on|off] [--cache-dir DIR] [--quiet] [--trace WALK]
+//
+// --landing, --measurement and --occam override the config's through_none_pose, measurement
+// and occam. --trace WALK runs that walk only and prints every in-contact sample: time, TV,
+// the true CF, and each filter's most likely CF with its probability and the other's
+// probability of it (where the two part, and which way).
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -23,8 +29,9 @@ namespace fs = std::filesystem;
 using namespace cfid;
 
 int main(int argc, char** argv) {
-  std::string input, config = "config/estimator.yaml", cache = "build/cache", landing;
-  int walks = 20, particles = 20000;
+  std::string input, config = "config/estimator.yaml", cache = "build/cache", landing,
+                      measurement, occam;
+  int walks = 20, particles = 20000, trace = 0;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
@@ -33,18 +40,24 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--config") && has_value) config = argv[++i];
     else if (!std::strcmp(argv[i], "--landing") && has_value) landing = argv[++i];
     else if (!std::strcmp(argv[i], "--cache-dir") && has_value) cache = argv[++i];
+    else if (!std::strcmp(argv[i], "--measurement") && has_value) measurement = argv[++i];
+    else if (!std::strcmp(argv[i], "--occam") && has_value) occam = argv[++i];
+    else if (!std::strcmp(argv[i], "--trace") && has_value) trace = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
     else if (argv[i][0] == '-' || !input.empty()) {
       std::fprintf(stderr, "cfid-bench-pf-vs-exact: unexpected argument '%s'\n", argv[i]);
       return 2;
     } else input = argv[i];
   }
-  if (input.empty() || walks < 1 || particles < 1 ||
-      !(landing.empty() || landing == "nearest" || landing == "uniform")) {
+  if (input.empty() || walks < 1 || particles < 1 || trace < 0 ||
+      !(landing.empty() || landing == "nearest" || landing == "uniform") ||
+      !(measurement.empty() || measurement == "paper" || measurement == "noise_aware") ||
+      !(occam.empty() || occam == "on" || occam == "off")) {
     std::fprintf(stderr,
                  "usage: cfid-bench-pf-vs-exact MODEL.cfm|TASK.yaml [--walks N >= 1] "
                  "[--particles N >= 1] [--config FILE] [--landing nearest|uniform] "
-                 "[--cache-dir DIR] [--quiet]\n");
+                 "[--measurement paper|noise_aware] [--occam on|off] [--cache-dir DIR] "
+                 "[--quiet] [--trace WALK >= 1]\n");
     return 2;
   }
   try {
@@ -57,8 +70,13 @@ int main(int argc, char** argv) {
     if (!landing.empty())
       p.through_none_pose =
           landing == "nearest" ? filter::NeighbourPose::kNearest : filter::NeighbourPose::kUniform;
+    if (!measurement.empty())
+      p.measurement = measurement == "paper" ? filter::MeasurementModel::kPaper
+                                             : filter::MeasurementModel::kNoiseAware;
+    if (!occam.empty()) p.occam = occam == "on";
     std::vector<double> tvs;
-    for (int w = 1; w <= walks; ++w) {
+    const int first = trace > 0 ? trace : 1, last = trace > 0 ? trace : walks;
+    for (int w = first; w <= last; ++w) {
       simulate::SimParams sp;
       sp.seed = static_cast<uint64_t>(w);
       const auto demo = simulate::simulate(m, simulate::random_walk(m, sp, sp.seed), sp);
@@ -66,11 +84,22 @@ int main(int argc, char** argv) {
       filter::ExactFilter ex(m, p);
       double sum = 0;
       int n = 0;
-      for (const auto& s : demo.samples) {
+      for (size_t k = 0; k < demo.samples.size(); ++k) {
+        const auto& s = demo.samples[k];
         pf.step(s.w);
         if (!ex.step(s.w).in_contact) continue;
-        sum += 0.5 * (pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum();
+        const double tv = 0.5 * (pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum();
+        sum += tv;
         ++n;
+        if (trace > 0) {
+          Eigen::Index top_pf = 0, top_ex = 0;
+          pf.cf_belief().maxCoeff(&top_pf);
+          ex.cf_belief().maxCoeff(&top_ex);
+          std::printf("t %.3f  TV %.4f  true %3d  pf %3d %.3f (ex %.3f)  ex %3d %.3f (pf %.3f)\n",
+                      s.t, tv, demo.cf_index[k], int(top_pf), pf.cf_belief()[top_pf],
+                      ex.cf_belief()[top_pf], int(top_ex), ex.cf_belief()[top_ex],
+                      pf.cf_belief()[top_ex]);
+        }
       }
       tvs.push_back(sum / std::max(1, n));
       if (!quiet) std::printf("walk %3d: %5d samples in contact, mean TV %.4f\n", w, n, tvs.back());
@@ -83,11 +112,13 @@ int main(int argc, char** argv) {
       mean += t / tvs.size();
       over += t > 0.02 ? 1 : 0;
     }
-    std::printf("%s: %d CFs, %d particles, landing %s, %d walks: median TV %.4f, mean %.4f, "
-                "max %.4f, %d over 0.02\n",
+    std::printf("%s: %d CFs, %d particles, landing %s, measurement %s%s, %d walks: median TV %.4f, "
+                "mean %.4f, max %.4f, %d over 0.02\n",
                 fs::path(input).stem().c_str(), m.n_cf(), particles,
                 p.through_none_pose == filter::NeighbourPose::kNearest ? "nearest" : "uniform",
-                walks, sorted[sorted.size() / 2], mean, sorted.back(), over);
+                p.measurement == filter::MeasurementModel::kPaper ? "paper" : "noise_aware",
+                p.measurement == filter::MeasurementModel::kPaper ? "" : (p.occam ? " + occam" : ""),
+                static_cast<int>(tvs.size()), sorted[sorted.size() / 2], mean, sorted.back(), over);
   } catch (const Error& e) {
     std::fprintf(stderr, "cfid-bench-pf-vs-exact: %s\n", e.what());
     return dynamic_cast<const InputError*>(&e) ? 2 : 1;

@@ -18,6 +18,15 @@ endif()
 set(CFID_TEST_ENV "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
 set_tests_properties(filter_test_bundled_models PROPERTIES
   ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml")
+# The shipped nearest landings with the issue's two measurement models (eq. 12, and the
+# noise-aware one without the Occam density), where the exact posterior revives nothing.
+foreach(measurement paper noise_aware)
+  add_test(NAME filter_test_bundled_rect_corner_2d_nearest_${measurement}
+           COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(filter_test_bundled_rect_corner_2d_nearest_${measurement} PROPERTIES
+    TIMEOUT 300 LABELS unit
+    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml;CFID_TEST_LANDING=nearest;CFID_TEST_MEASUREMENT=${measurement}")
+endforeach()
 # block_corner_3d misses the bound (a known gap, issue 3): 0.041 at 20,000 particles and
 # 0.029 at 80,000 (4501 states); its test checks 0.06 at 20,000 so that a regression shows.
 foreach(spec "block_corner_3d;0.06" "peg_hole_3d;0.02")

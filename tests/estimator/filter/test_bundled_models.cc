@@ -4,11 +4,17 @@
 // moves continuously, as a demonstrator moves it), with the shipped config/estimator.yaml.
 //
 // CFID_TEST_LANDING picks filter.through_none_pose: "uniform" (the default here) or "nearest"
-// (the shipped value). With nearest landings the exact posterior can hinge on pose paths so
-// rare that no particle set holds them (a mass of e^-20 amplified by a small, persistent
-// likelihood advantage), so the two filters part in ambiguous stretches; the kernel test in
-// test_particle_filter.cc checks that the particle filter samples those landings exactly,
-// and build/bin/cfid-bench-pf-vs-exact (benchmarks/bench_pf_vs_exact.cc) measures the gap (README, "Particle filter against exact").
+// (the shipped value); CFID_TEST_MEASUREMENT "paper" (eq. 12) or "noise_aware" (without the
+// Occam density) replaces the shipped measurement model (noise_aware with occam).
+// With nearest landings and the Occam density the exact posterior can revive states whose
+// mass fell below 1e-10: the Occam edge of a narrow cone nested in the true CF's (60 nats/s
+// for the two-vertex CF inside the rect goal) lifts any remnant to certainty within half a
+// second, a remnant no particle set holds; without the Occam density the likelihoods of
+// nested cones tie and the two filters agree (CTest runs rect_corner_2d that way with both
+// measurement models). The kernel test in test_particle_filter.cc checks that the particle
+// filter samples the landings exactly, and build/bin/cfid-bench-pf-vs-exact
+// (benchmarks/bench_pf_vs_exact.cc, --trace) measures and shows the gap (README, "Particle
+// filter against exact").
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -75,6 +81,12 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     const char* landing = std::getenv("CFID_TEST_LANDING");
     p.through_none_pose = landing && std::string(landing) == "nearest" ? NeighbourPose::kNearest
                                                                        : NeighbourPose::kUniform;
+    if (const char* mm = std::getenv("CFID_TEST_MEASUREMENT")) {
+      const std::string model_name = mm;
+      REQUIRE((model_name == "paper" || model_name == "noise_aware"));
+      p.measurement = model_name == "paper" ? MeasurementModel::kPaper : MeasurementModel::kNoiseAware;
+      p.occam = false;
+    }
     REQUIRE(p.particles > 0);
     p.memory_budget = size_t(1) << 30;
     double tv_sum = 0;
@@ -95,9 +107,11 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     }
     const double tv = tv_sum / std::max(1, n);
     INFO(task << ": " << m.n_cf() << " CFs, mean TV " << tv);
-    std::printf("%s: %d CFs, %d particles, occam_weight %g, landing %s, mean TV %.4f over %d samples\n",
-                task.c_str(), m.n_cf(), p.particles, p.occam_weight, landing ? landing : "uniform",
-                tv, n);
+    std::printf("%s: %d CFs, %d particles, measurement %s, occam %s (weight %g), landing %s, "
+                "mean TV %.4f over %d samples\n",
+                task.c_str(), m.n_cf(), p.particles,
+                p.measurement == MeasurementModel::kPaper ? "paper" : "noise_aware",
+                p.occam ? "on" : "off", p.occam_weight, landing ? landing : "uniform", tv, n);
     CHECK(tv < (max_tv ? std::atof(max_tv) : 0.02));
   }
 #endif
