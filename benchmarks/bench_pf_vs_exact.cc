@@ -22,6 +22,7 @@
 #include "estimator/filter/exact_filter.h"
 #include "estimator/filter/model_cache.h"
 #include "estimator/filter/particle_filter.h"
+#include "estimator/filter/sampling_error.h"
 #include "estimator/model/model_file.h"
 #include "estimator/simulate/simulate.h"
 
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
       p.measurement = measurement == "paper" ? filter::MeasurementModel::kPaper
                                              : filter::MeasurementModel::kNoiseAware;
     if (!occam.empty()) p.occam = occam == "on";
-    std::vector<double> tvs;
+    std::vector<double> tvs, floors;
     const int first = trace > 0 ? trace : 1, last = trace > 0 ? trace : walks;
     for (int w = first; w <= last; ++w) {
       simulate::SimParams sp;
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
       const auto demo = simulate::simulate(m, simulate::random_walk(m, sp, sp.seed), sp);
       filter::ParticleFilter pf(m, p);
       filter::ExactFilter ex(m, p);
-      double sum = 0;
+      double sum = 0, floor_sum = 0;
       int n = 0;
       for (size_t k = 0; k < demo.samples.size(); ++k) {
         const auto& s = demo.samples[k];
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
         if (!ex.step(s.w).in_contact) continue;
         const double tv = 0.5 * (pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum();
         sum += tv;
+        floor_sum += filter::expected_sampling_tv(ex.cf_belief(), particles);
         ++n;
         if (trace > 0) {
           Eigen::Index top_pf = 0, top_ex = 0;
@@ -102,23 +104,27 @@ int main(int argc, char** argv) {
         }
       }
       tvs.push_back(sum / std::max(1, n));
-      if (!quiet) std::printf("walk %3d: %5d samples in contact, mean TV %.4f\n", w, n, tvs.back());
+      floors.push_back(floor_sum / std::max(1, n));
+      if (!quiet)
+        std::printf("walk %3d: %5d samples in contact, mean TV %.4f (Monte Carlo floor %.4f)\n", w,
+                    n, tvs.back(), floors.back());
     }
     std::vector<double> sorted = tvs;
     std::sort(sorted.begin(), sorted.end());
-    double mean = 0;
+    double mean = 0, floor_mean = 0;
     int over = 0;
-    for (double t : tvs) {
-      mean += t / tvs.size();
-      over += t > 0.02 ? 1 : 0;
+    for (size_t k = 0; k < tvs.size(); ++k) {
+      mean += tvs[k] / tvs.size();
+      floor_mean += floors[k] / floors.size();
+      over += tvs[k] > 0.02 ? 1 : 0;
     }
     std::printf("%s: %d CFs, %d particles, landing %s, measurement %s%s, %d walks: median TV %.4f, "
-                "mean %.4f, max %.4f, %d over 0.02\n",
+                "mean %.4f (Monte Carlo floor %.4f), max %.4f, %d over 0.02\n",
                 fs::path(input).stem().c_str(), m.n_cf(), particles,
                 p.through_none_pose == filter::NeighbourPose::kNearest ? "nearest" : "uniform",
                 p.measurement == filter::MeasurementModel::kPaper ? "paper" : "noise_aware",
                 p.measurement == filter::MeasurementModel::kPaper ? "" : (p.occam ? " + occam" : ""),
-                static_cast<int>(tvs.size()), sorted[sorted.size() / 2], mean, sorted.back(), over);
+                static_cast<int>(tvs.size()), sorted[sorted.size() / 2], mean, floor_mean, sorted.back(), over);
   } catch (const Error& e) {
     std::fprintf(stderr, "cfid-bench-pf-vs-exact: %s\n", e.what());
     return dynamic_cast<const InputError*>(&e) ? 2 : 1;

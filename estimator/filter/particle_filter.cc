@@ -90,11 +90,9 @@ ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& pa
   ws_.allocate(n_, space_.n_states(), space_.n_cf());
   const FilterParams& p = space_.params();
   pose_mass_ = p.pose_move > 0 ? p.p_stay * p.pose_move : 0.0;
-  stay_mass_ = p.pose_move > 0 ? p.p_stay * (1 - p.pose_move) : p.p_stay;
   // The movers' share as a sum of the parts it is split into (1 - stay_mass_ differs from it
   // by rounding, which would send a few movers past the last interval).
   move_mass_ = pose_mass_ + p.p_neighbour + p.p_through_none;
-  log_stay_ = std::log(stay_mass_);  // 0: nobody moves; -inf: everybody does
   reset();
 }
 
@@ -121,31 +119,57 @@ int ParticleFilter::uniform_state_of(int c) {
 
 int ParticleFilter::from_none() { return uniform_state_of(static_cast<int>(rng_.below(space_.n_cf()))); }
 
-int ParticleFilter::move(int s) {
+namespace {
+
+// Index floor(r * count) of a uniform r in [0, 1), and r's remainder, uniform in [0, 1) and
+// independent of the index: one uniform serves a chain of choices.
+int split(double& r, int count) {
+  const double x = r * count;
+  int k = static_cast<int>(x);
+  if (k >= count) k = count - 1;  // r a rounding step below 1
+  r = x - k;
+  return k;
+}
+
+}  // namespace
+
+int ParticleFilter::move(int s, double v) {
   CFID_DEMAND(s > 0);  // "no contact" particles are all drawn by from_none()
   const FilterParams& p = space_.params();
-  // Given no outright stay, u is uniform on the rest of [0, 1): the pose steps of the stay
-  // interval (mass pose_mass_), then [p_stay, 1).
-  const double v = rng_.uniform() * move_mass_;
-  if (v < pose_mass_) {
-    int32_t out = s;
-    pose_step(out);
-    return out;
+  // Given no outright stay, x is uniform on the movers' mass, split as the kernel is: the pose
+  // steps of the stay interval (pose_mass_), then p_neighbour, then p_through_none (its last
+  // p_relocate lands anywhere). Every choice below reads the rest of the same uniform.
+  double x = v * move_mass_;
+  if (x < pose_mass_) {
+    int count = 0;
+    const int* nb = space_.pose_neighbours(s, count);
+    if (count == 0) return s;
+    double r = x / pose_mass_;
+    return nb[split(r, count)];
   }
-  const double u = p.p_stay + (v - pose_mass_);
-  if (u < p.p_stay + p.p_neighbour) {
+  x -= pose_mass_;
+  if (x < p.p_neighbour) {
     int count = 0;
     const int* nb = space_.cf_neighbours(space_.cf_of(s), count);
     if (count == 0) return s;
-    const int k = static_cast<int>(rng_.below(static_cast<uint32_t>(count)));
+    double r = x / p.p_neighbour;
+    const int k = split(r, count);
     const int entry = space_.entry_state(s, k);
-    return entry >= 0 ? entry : uniform_state_of(nb[k]);
+    return entry >= 0 ? entry : space_.first_state(nb[k]) + split(r, space_.n_poses(nb[k]));
   }
-  // Through "no contact": the last p_relocate of the interval lands anywhere.
-  const int c = static_cast<int>(rng_.below(space_.n_cf()));
-  if (u >= 1 - p.p_relocate) return uniform_state_of(c);
+  x -= p.p_neighbour;
+  if (!(p.p_through_none > 0)) return s;  // x past the last interval by rounding
+  double r = std::min(x / p.p_through_none, 1.0);
+  const int c = split(r, space_.n_cf());
+  const double relocate = p.p_relocate / p.p_through_none;
+  if (r >= 1 - relocate) {
+    r = std::min((r - (1 - relocate)) / relocate, 1.0);
+    return space_.first_state(c) + split(r, space_.n_poses(c));
+  }
   const int landing = space_.through_none_state(s, c);
-  return landing >= 0 ? landing : uniform_state_of(c);
+  if (landing >= 0) return landing;
+  r /= 1 - relocate;
+  return space_.first_state(c) + split(r, space_.n_poses(c));
 }
 
 void ParticleFilter::predict() {
@@ -155,15 +179,32 @@ void ParticleFilter::predict() {
     all_none_ = false;
     return;
   }
-  if (!(log_stay_ < 0)) return;  // stay_mass_ 1: nobody moves
-  // The number of outright stays before the next mover is geometric: P(gap >= k) =
-  // stay_mass_^k = P(U <= stay_mass_^k) for U uniform in (0, 1], i.e. gap = floor(log U /
-  // log stay_mass_). Each particle still stays independently with probability stay_mass_.
-  for (int i = -1;;) {
-    const double gap = std::floor(std::log(1.0 - rng_.uniform()) / log_stay_);
-    if (!(gap < static_cast<double>(n_ - 1 - i))) break;
-    i += 1 + static_cast<int>(gap);
-    state[i] = move(state[i]);
+  if (!(move_mass_ > 0)) return;  // nobody moves
+  // Low-variance sampling of the moves (the transition's counterpart of systematic
+  // resampling). A comb with teeth 1 / move_mass_ apart at a uniform offset picks the movers:
+  // each particle moves with probability move_mass_, and their number is within one of
+  // N move_mass_. Movers of one state in a row (the particles are sorted by state after
+  // resampling) draw their moves from frac(W + j phi), j = 0, 1, ..., a low-discrepancy
+  // sequence from a fresh uniform start W per run, so that they fill the kernel's proportions
+  // (pose step, graph neighbour, CF through "no contact", pose) evenly rather than by
+  // independent draws. W is new for every run and every step, so each mover's uniform is
+  // independent of its state and of the past: each particle still moves exactly by the
+  // kernel (a sequence across runs or steps would correlate a particle's next move with the
+  // last, which the kernel test in test_particle_filter.cc catches).
+  constexpr double kGolden = 0.6180339887498949;  // the most evenly spreading step (1 / phi)
+  const double spacing = 1.0 / move_mass_;
+  int run_state = -1;
+  double v = 0;
+  for (double x = rng_.uniform() * spacing; x < n_; x += spacing) {
+    const int i = static_cast<int>(x);
+    if (state[i] != run_state) {
+      run_state = state[i];
+      v = rng_.uniform();
+    } else {
+      v += kGolden;
+      if (v >= 1) v -= 1;
+    }
+    state[i] = move(state[i], v);
   }
 }
 
@@ -216,23 +257,42 @@ void ParticleFilter::marginals(StepStatus& status, double scale) {
 }
 
 void ParticleFilter::resample() {
+  // A particle is its state and nothing else, so resampling needs only the weight per state.
+  // The comb runs over the states in ascending order (CF by CF, as the states are numbered),
+  // so every state and every CF gets a count within one particle of N times its weight
+  // (systematic resampling over the particles in their own order only bounds the total), and
+  // the particles come out sorted by state, which predict()'s stratified moves rely on.
+  const int32_t* touched = ws_.touched.data();
+  double* mass = ws_.state_mass.data();
+  for (int t = 0; t < n_touched_; ++t) mass[touched[t]] = 0;
+  const int32_t* state = ws_.state.data();
+  const double* w = ws_.w.data();
+  for (int i = 0; i < n_; ++i) mass[state[i]] += w[i];
   const bool stratified = space_.params().resampling == Resampling::kStratified;
   const double step = 1.0 / n_;
-  double u = stratified ? 0 : rng_.uniform() * step;
-  double cumulative = ws_.w[0];
-  int i = 0;
-  for (int j = 0; j < n_; ++j) {
-    const double target = stratified ? (j + rng_.uniform()) * step : u + j * step;
-    while (target > cumulative && i + 1 < n_) cumulative += ws_.w[++i];
-    ws_.state_next[j] = ws_.state[i];
+  const double u = stratified ? 0 : rng_.uniform() * step;
+  int32_t* next = ws_.state_next.data();
+  double cumulative = 0, target = stratified ? rng_.uniform() * step : u;  // tooth j
+  int j = 0, last = -1;
+  for (int t = 0; t < n_touched_ && j < n_; ++t) {
+    const int s = touched[t];
+    if (!(mass[s] > 0)) continue;
+    cumulative += mass[s];
+    last = s;
+    while (j < n_ && target < cumulative) {
+      next[j++] = s;
+      target = stratified ? (j + rng_.uniform()) * step : u + j * step;
+    }
   }
+  CFID_DEMAND(last >= 0);  // normalised weights: some state has mass
+  for (; j < n_; ++j) next[j] = last;  // teeth past a total rounded below 1
   ws_.state.swap(ws_.state_next);
   std::fill(ws_.w.begin(), ws_.w.end(), step);
   all_live_ = true;
   const double rough = space_.params().roughening;
   if (rough > 0) {
-    for (int j = 0; j < n_; ++j)
-      if (ws_.state[j] != 0 && rng_.uniform() < rough) pose_step(ws_.state[j]);
+    for (int k = 0; k < n_; ++k)
+      if (ws_.state[k] != 0 && rng_.uniform() < rough) pose_step(ws_.state[k]);
   }
 }
 
@@ -327,6 +387,7 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     }
   }
   counters_.states_evaluated += static_cast<uint64_t>(n_touched);
+  n_touched_ = n_touched;
   // In ascending state order (through the bit set), so that the facet tables stream through
   // memory in order (the tables of the 3D models are tens of MiB: this loop is bound by
   // memory, not arithmetic), with the next states' tables prefetched.

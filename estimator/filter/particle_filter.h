@@ -110,7 +110,8 @@ class ParticleFilter {
  private:
   int uniform_state_of(int c);  // a uniform pose of CF c
   int from_none();        // the system model from "no contact"
-  int move(int s);        // the system model given that s does not simply stay
+  // The system model given that s does not simply stay, from one uniform v in [0, 1).
+  int move(int s, double v);
   void predict();
   void pose_step(int32_t& s);
   void resample();
@@ -126,6 +127,7 @@ class ParticleFilter {
   Rng rng_;
   FilterCounters counters_;
   double last_ess_ = 0;
+  int n_touched_ = 0;  // this step's distinct states, ascending in ws_.touched (resample())
   // Every particle is in "no contact" (after reset() and below the force threshold); otherwise
   // none is, as every move from a CF state lands on a CF state.
   bool all_none_ = true;
@@ -133,10 +135,10 @@ class ParticleFilter {
   // occupied states (set where the weights are final: marginals(), resample()).
   bool all_live_ = true;
   // The system model split for predict(): a particle keeps its state outright with
-  // probability stay_mass_ = p_stay (1 - pose_move); the others ("movers") draw the rest of
-  // the kernel. The gaps between movers are geometric, so the RNG runs per mover, not per
-  // particle.
-  double stay_mass_ = 1, pose_mass_ = 0, move_mass_ = 0, log_stay_ = 0;
+  // probability 1 - move_mass_ (p_stay (1 - pose_move)); the others ("movers": pose steps of
+  // mass pose_mass_, graph and "no contact" moves) draw the rest of the kernel. The movers
+  // are picked by a comb, so the work runs per mover, not per particle.
+  double pose_mass_ = 0, move_mass_ = 0;
 };
 
 }  // namespace cfid::filter

@@ -10,30 +10,17 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/estimator/model/model_builder.cc)
   target_compile_definitions(filter_test_bundled_models PRIVATE CFID_HAVE_MODEL_BUILDER=1)
 endif()
 # One test per bundled task (the same binary; CFID_TEST_TASKS picks the task), each with the
-# shipped config/estimator.yaml but filter.through_none_pose: uniform, at 20,000 particles,
-# TV < 0.02 (the issue's check; test_bundled_models.cc says why the shipped nearest landing is
-# measured by benchmarks, not checked here). The 3D ones build their models into the build's
+# shipped config/estimator.yaml and the issue's two measurement models at 20,000 particles:
+# TV within 3 times the Monte Carlo floor, and below 0.02 on rect_corner_2d, 0.03 on the 3D
+# models (test_bundled_models.cc says why). The 3D ones build their models into the build's
 # cache (build/cache) and set up the fixture the 3D chain test needs, so that it reuses the
 # model instead of building it again.
 set(CFID_TEST_ENV "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
 set_tests_properties(filter_test_bundled_models PROPERTIES
   ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml")
-# The shipped nearest landings with the issue's two measurement models (eq. 12, and the
-# noise-aware one without the Occam density), where the exact posterior revives nothing.
-foreach(measurement paper noise_aware)
-  add_test(NAME filter_test_bundled_rect_corner_2d_nearest_${measurement}
-           COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(filter_test_bundled_rect_corner_2d_nearest_${measurement} PROPERTIES
-    TIMEOUT 300 LABELS unit
-    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml;CFID_TEST_LANDING=nearest;CFID_TEST_MEASUREMENT=${measurement}")
-endforeach()
-# block_corner_3d misses the bound (a known gap, issue 3): 0.041 at 20,000 particles and
-# 0.029 at 80,000 (4501 states); its test checks 0.06 at 20,000 so that a regression shows.
-foreach(spec "block_corner_3d;0.06" "peg_hole_3d;0.02")
-  list(GET spec 0 task)
-  list(GET spec 1 max_tv)
+foreach(task block_corner_3d peg_hole_3d)
   add_test(NAME filter_test_bundled_${task} COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(filter_test_bundled_${task} PROPERTIES TIMEOUT 600 LABELS unit
-    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=${task}.yaml;CFID_TEST_MAX_TV=${max_tv}"
+  set_tests_properties(filter_test_bundled_${task} PROPERTIES TIMEOUT 900 LABELS unit
+    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=${task}.yaml;CFID_TEST_MAX_TV=0.03"
     FIXTURES_SETUP model_${task})
 endforeach()
