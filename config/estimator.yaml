@@ -38,7 +38,10 @@ filter:
                             # push drifts, it is not redrawn every millisecond)
   occam_samples: 2000       # Monte Carlo directions per state for the cones' solid angles
   resampling: systematic    # systematic | stratified
-  resample_threshold: 0.5   # resample when ESS / N falls below this
+  resample_threshold: 0.9   # resample when ESS / N falls below this: often, because it costs
+                            # no CF shares (resampling runs over the states in order) and it
+                            # clears particles of no weight, whose states cost likelihoods
+                            # (3D: 2x fewer states per step than at 0.5, README)
   roughening: 0.0           # after resampling, P(a particle takes one extra pose step)
   memory_budget: 256MiB     # model + tables + workspace; the estimator refuses to start above
                             # it (rect_corner_2d plans 3 MiB, block_corner_3d 105 MiB)

@@ -79,7 +79,7 @@ struct FilterParams {
 
   // Resampling.
   Resampling resampling = Resampling::kSystematic;
-  double resample_threshold = 0.5;  // resample when ESS / N falls below
+  double resample_threshold = 0.9;  // resample when ESS / N falls below
   double roughening = 0.0;          // after resampling, P(a particle takes one extra pose step)
 
   size_t memory_budget = 256u << 20;  // bytes: the process plans model + tables + workspace
