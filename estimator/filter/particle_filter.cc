@@ -113,12 +113,6 @@ void ParticleFilter::pose_step(int32_t& s) {
   if (count > 0) s = nb[rng_.below(static_cast<uint32_t>(count))];
 }
 
-int ParticleFilter::uniform_state_of(int c) {
-  return space_.first_state(c) + static_cast<int>(rng_.below(space_.n_poses(c)));
-}
-
-int ParticleFilter::from_none() { return uniform_state_of(static_cast<int>(rng_.below(space_.n_cf()))); }
-
 namespace {
 
 // Index floor(r * count) of a uniform r in [0, 1), and r's remainder, uniform in [0, 1) and
@@ -175,7 +169,15 @@ int ParticleFilter::move(int s, double v) {
 void ParticleFilter::predict() {
   int32_t* state = ws_.state.data();
   if (all_none_) {
-    for (int i = 0; i < n_; ++i) state[i] = from_none();
+    // From "no contact" every particle lands on a uniform CF and pose: drawn systematically
+    // (the i-th particle at (i + u) / N of the CFs, its remainder picking the pose), so every
+    // CF and pose gets its share to within one particle, sorted by state.
+    const double u = rng_.uniform();
+    for (int i = 0; i < n_; ++i) {
+      double r = (i + u) / n_;
+      const int c = split(r, space_.n_cf());
+      state[i] = space_.first_state(c) + split(r, space_.n_poses(c));
+    }
     all_none_ = false;
     return;
   }

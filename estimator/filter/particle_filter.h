@@ -108,8 +108,6 @@ class ParticleFilter {
   int particles() const { return n_; }
 
  private:
-  int uniform_state_of(int c);  // a uniform pose of CF c
-  int from_none();        // the system model from "no contact"
   // The system model given that s does not simply stay, from one uniform v in [0, 1).
   int move(int s, double v);
   void predict();

@@ -1,7 +1,8 @@
-// What no Monte Carlo filter beats: the total variation between a distribution and the
-// empirical distribution of n independent draws from it. A particle filter's particles are at
-// best such draws (resampling and moves only add to the error), so this is the yardstick for
-// the particle filter against the exact filter (tests/estimator/filter/test_bundled_models.cc,
+// The Monte Carlo floor: the mean total variation between a distribution and the empirical
+// distribution of n independent draws from it. A sound particle filter of n particles lands
+// near it (systematic sampling can go a little below, resampling noise and weight spread
+// add), one with a wrong kernel or likelihood does not, so this is the yardstick for the
+// particle filter against the exact filter (tests/estimator/filter/test_bundled_models.cc,
 // benchmarks/bench_pf_vs_exact.cc): spread over k CFs of similar belief it is about
 // 0.4 sqrt(k / n), 0.018 for k = 40 at n = 20,000.
 #pragma once

@@ -11,8 +11,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/estimator/model/model_builder.cc)
 endif()
 # One test per bundled task (the same binary; CFID_TEST_TASKS picks the task), each with the
 # shipped config/estimator.yaml and the issue's two measurement models at 20,000 particles:
-# TV within 3 times the Monte Carlo floor, and below 0.02 on rect_corner_2d, 0.03 on the 3D
-# models (test_bundled_models.cc says why). The 3D ones build their models into the build's
+# TV within 3 times the Monte Carlo floor, and below 0.02. The 3D ones build their models into the build's
 # cache (build/cache) and set up the fixture the 3D chain test needs, so that it reuses the
 # model instead of building it again.
 set(CFID_TEST_ENV "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
@@ -21,6 +20,6 @@ set_tests_properties(filter_test_bundled_models PROPERTIES
 foreach(task block_corner_3d peg_hole_3d)
   add_test(NAME filter_test_bundled_${task} COMMAND filter_test_bundled_models WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(filter_test_bundled_${task} PROPERTIES TIMEOUT 900 LABELS unit
-    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=${task}.yaml;CFID_TEST_MAX_TV=0.03"
+    ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=${task}.yaml"
     FIXTURES_SETUP model_${task})
 endforeach()

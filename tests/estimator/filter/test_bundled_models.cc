@@ -6,15 +6,14 @@
 // them, CFID_TEST_LANDING=uniform replaces the shipped nearest landings.
 //
 // Two checks per model and walk set, on the mean CF-marginal TV over in-contact samples:
-// - within CFID_TEST_MAX_FLOOR_RATIO (3) times the Monte Carlo floor (plus 0.003), the TV that 20,000
-//   independent draws from the exact marginal would have (estimator/filter/sampling_error.h).
-//   No particle filter beats that floor; a filter that samples another kernel or weighs by
-//   another likelihood stays apart from the exact one however many particles it has, while
-//   the floor shrinks as 1 / sqrt(N).
-// - below CFID_TEST_MAX_TV, the 0.02 (rect_corner_2d: its posteriors sit on a few
-//   CFs). On the 3D models the posterior spreads over 10-40 CFs of a few percent each and the
-//   floor alone is 0.008-0.014: the particle filter lands at 0.015-0.025 there, 1.6-2.3 times
-//   the floor, so CTest sets their bound to 0.03 (README, "Particle filter against exact").
+// - within CFID_TEST_MAX_FLOOR_RATIO (3) times the Monte Carlo floor (plus 0.003): the TV
+//   that 20,000 independent draws from the exact marginal would have
+//   (estimator/filter/sampling_error.h). A sound particle filter lands near it (0.8-1.6 times
+//   here; systematic sampling can go below it); one that samples another kernel or weighs by
+//   another likelihood stays apart however many particles it has, while the floor shrinks as
+//   1 / sqrt(N) (moves to neighbours twice too often: 14 times the floor on rect_corner_2d).
+// - below CFID_TEST_MAX_TV, the 0.02. On the 3D models the posterior spreads over
+//   10-40 CFs of a few percent each, so the floor alone is 0.008-0.012 there.
 //
 // The shipped Occam density is measured, not checked here: with it the exact posterior can
 // revive states whose mass fell below 1e-10 (the Occam edge of a narrow cone nested in the
