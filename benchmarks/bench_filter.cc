@@ -5,7 +5,8 @@
 // a step evaluates.
 //
 //   build/bin/cfid-bench-filter [MODEL.cfm|TASK.yaml ...] [--steps N] [--cache-dir DIR]
-//                               [--config config/estimator.yaml]
+//                               [--config config/estimator.yaml] [--particles N]
+// (--particles: only that count, e.g. to profile one configuration)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -62,9 +63,9 @@ std::vector<Wrench> demo_of(const model::Model& m, int n, uint64_t seed) {
 }
 
 void bench(const std::string& name, const model::Model& m, int steps,
-           const filter::FilterParams& config) {
+           const filter::FilterParams& config, const std::vector<int>& counts) {
   const auto demo = demo_of(m, steps + 200, 7);
-  for (int particles : {1000, 10000, 100000}) {
+  for (int particles : counts) {
     filter::FilterParams p = config;
     p.particles = particles;
     p.memory_budget = size_t(1) << 31;
@@ -100,8 +101,17 @@ int main(int argc, char** argv) {
   int steps = 3000;
   std::string cache = "build/cache", config = "config/estimator.yaml";
   bool config_given = false;
+  std::vector<int> counts = {1000, 10000, 100000};
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--particles") && i + 1 < argc) {
+      const int n = std::atoi(argv[++i]);
+      if (n < 1) {
+        std::fprintf(stderr, "cfid-bench-filter: --particles %s: must be a positive count\n", argv[i]);
+        return 2;
+      }
+      counts = {n};
+    }
     else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) config = argv[++i], config_given = true;
     else if (!std::strcmp(argv[i], "--cache-dir") && i + 1 < argc) cache = argv[++i];
     else inputs.push_back(argv[i]);
@@ -124,7 +134,7 @@ int main(int argc, char** argv) {
     for (const auto& in : inputs) {
       const bool is_task = fs::path(in).extension() == ".yaml";
       const model::Model m = is_task ? filter::load_or_build_model(in, cache, nullptr) : model::load_model(in);
-      bench(fs::path(in).stem().string(), m, std::max(100, steps), params);
+      bench(fs::path(in).stem().string(), m, std::max(100, steps), params, counts);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "cfid-bench-filter: %s\n", e.what());
