@@ -268,6 +268,24 @@ inline __attribute__((always_inline)) double block_max_n(const T* b, int n_block
   return m;
 }
 
+template <int N>
+inline __attribute__((always_inline)) double block_maxima_n(const float* b, int n_blocks, int n,
+                                                            const double* w, double* out) {
+  const int dim = N > 0 ? N : n;
+  double m = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n_blocks; ++k, b += dim * kFacetBlock) {
+    double acc[kFacetBlock];
+    for (int l = 0; l < kFacetBlock; ++l) acc[l] = static_cast<double>(b[l]) * w[0];
+    for (int j = 1; j < dim; ++j)
+      for (int l = 0; l < kFacetBlock; ++l) acc[l] += static_cast<double>(b[j * kFacetBlock + l]) * w[j];
+    double bm = acc[0];
+    for (int l = 1; l < kFacetBlock; ++l) bm = acc[l] > bm ? acc[l] : bm;
+    out[k] = bm;
+    m = bm > m ? bm : m;
+  }
+  return m;
+}
+
 // x86-64: an AVX2 clone and a baseline one, picked at load time (no -march needed); elsewhere
 // (ARM: NEON is baseline) the plain build.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
@@ -279,8 +297,17 @@ inline __attribute__((always_inline)) double block_max_n(const T* b, int n_block
 CFID_FACET_CLONES double block_max_3(const float* b, int nb, const double* w) {
   return block_max_n<3>(b, nb, 3, w);
 }
+CFID_FACET_CLONES double block_max_2(const float* b, int nb, const double* w) {
+  return block_max_n<2>(b, nb, 2, w);
+}
 CFID_FACET_CLONES double block_max_6(const float* b, int nb, const double* w) {
   return block_max_n<6>(b, nb, 6, w);
+}
+CFID_FACET_CLONES double block_maxima_3(const float* b, int nb, const double* w, double* out) {
+  return block_maxima_n<3>(b, nb, 3, w, out);
+}
+CFID_FACET_CLONES double block_maxima_6(const float* b, int nb, const double* w, double* out) {
+  return block_maxima_n<6>(b, nb, 6, w, out);
 }
 // Force cones (the friction-cone gate): double tables, 2 or 3 dimensions.
 CFID_FACET_CLONES double block_max_d2(const double* b, int nb, const double* w) {
@@ -295,9 +322,19 @@ CFID_FACET_CLONES double block_max_d3(const double* b, int nb, const double* w) 
 double facet_block_max(const float* blocks, int n_blocks, int n, const double* w) {
   if (n_blocks <= 0) return -std::numeric_limits<double>::infinity();
   switch (n) {
+    case 2: return block_max_2(blocks, n_blocks, w);
     case 3: return block_max_3(blocks, n_blocks, w);
     case 6: return block_max_6(blocks, n_blocks, w);
     default: return block_max_n<0>(blocks, n_blocks, n, w);
+  }
+}
+
+double facet_block_maxima(const float* blocks, int n_blocks, int n, const double* w, double* out) {
+  if (n_blocks <= 0) return -std::numeric_limits<double>::infinity();
+  switch (n) {
+    case 3: return block_maxima_3(blocks, n_blocks, w, out);
+    case 6: return block_maxima_6(blocks, n_blocks, w, out);
+    default: return block_maxima_n<0>(blocks, n_blocks, n, w, out);
   }
 }
 

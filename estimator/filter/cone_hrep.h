@@ -50,6 +50,9 @@ int append_facet_blocks(const double* rows, int k, int n, std::vector<double>& o
 // agree to the last bit. Compiled for AVX2 and for baseline x86-64, picked at load time.
 double facet_block_max(const float* blocks, int n_blocks, int n, const double* w);
 double facet_block_max(const double* blocks, int n_blocks, int n, const double* w);
+// The same per block: out[b] = the largest facet value of block b (each summed as above);
+// returns their maximum, facet_block_max to the last bit.
+double facet_block_maxima(const float* blocks, int n_blocks, int n, const double* w, double* out);
 
 // The exact Euclidean distance from w to { G a : a >= 0 } by non-negative least squares
 // (Lawson-Hanson). Slow; used as a reference in tests and tools, not on the filter's hot path.

@@ -27,8 +27,10 @@ std::string MemoryReport::describe() const {
          mib(state_tables) + ", workspace " + mib(workspace) + ") of a budget of " + mib(budget);
 }
 
-void FilterWorkspace::allocate(int particles, int n_states, int n_cf) {
+void FilterWorkspace::allocate(int particles, const StateSpace& space) {
+  const int n_states = space.n_states(), n_cf = space.n_cf();
   const size_t n = static_cast<size_t>(particles);
+  memo.allocate(space);
   state.assign(n, 0);
   state_next.assign(n, 0);
   w.assign(n, 1.0 / particles);
@@ -44,16 +46,17 @@ void FilterWorkspace::allocate(int particles, int n_states, int n_cf) {
   stamp = 0;
 }
 
-size_t FilterWorkspace::bytes_for(int particles, int n_states, int n_cf) {
-  const size_t n = static_cast<size_t>(particles), s = static_cast<size_t>(n_states);
-  return sizeof(FilterWorkspace) + n * (2 * sizeof(int32_t) + sizeof(double)) +
+size_t FilterWorkspace::bytes_for(int particles, const StateSpace& space) {
+  const int n_cf = space.n_cf();
+  const size_t n = static_cast<size_t>(particles), s = static_cast<size_t>(space.n_states());
+  return sizeof(FilterWorkspace) + LikelihoodMemo::bytes_for(space) + n * (2 * sizeof(int32_t) + sizeof(double)) +
          s * (3 * sizeof(double) + sizeof(uint32_t) + sizeof(int32_t)) +
          static_cast<size_t>(kPartialSums) * (n_cf + 1) * sizeof(double) +
          (s + 63) / 64 * sizeof(uint64_t) + static_cast<size_t>(n_cf) * sizeof(double);
 }
 
 size_t FilterWorkspace::bytes() const {
-  return sizeof(FilterWorkspace) + state.capacity() * sizeof(int32_t) +
+  return sizeof(FilterWorkspace) + memo.bytes() + state.capacity() * sizeof(int32_t) +
          state_next.capacity() * sizeof(int32_t) + w.capacity() * sizeof(double) +
          ll_cache.capacity() * sizeof(double) + ll_stamp.capacity() * sizeof(uint32_t) +
          lik_cache.capacity() * sizeof(double) + touched.capacity() * sizeof(int32_t) +
@@ -65,7 +68,7 @@ size_t FilterWorkspace::bytes() const {
 static MemoryReport report_for(const StateSpace& space, const FilterParams& params) {
   MemoryReport r;
   r.state_tables = space.bytes();
-  r.workspace = FilterWorkspace::bytes_for(params.particles, space.n_states(), space.n_cf());
+  r.workspace = FilterWorkspace::bytes_for(params.particles, space);
   r.total = r.state_tables + r.workspace;
   r.budget = params.memory_budget;
   return r;
@@ -87,7 +90,7 @@ ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& pa
                       std::to_string(memory_.total - memory_.budget) +
                       " bytes (raise filter.memory_budget or lower filter.particles)");
   }
-  ws_.allocate(n_, space_.n_states(), space_.n_cf());
+  ws_.allocate(n_, space_);
   const FilterParams& p = space_.params();
   pose_mass_ = p.pose_move > 0 ? p.p_stay * p.pose_move : 0.0;
   stay_mass_ = p.pose_move > 0 ? p.p_stay * (1 - p.pose_move) : p.p_stay;
@@ -104,6 +107,7 @@ void ParticleFilter::reset() {
   std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
   ws_.cf_belief.setZero();
   ws_.p_none = 1;
+  ws_.memo.invalidate();  // not needed for the values (the memo changes none), for the work
   all_none_ = true;
   all_live_ = true;
   counters_ = FilterCounters{};
@@ -337,12 +341,13 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     bits[word] = 0;
   }
   constexpr int kPrefetchAhead = 2;
-  for (int t = 0; t < kPrefetchAhead && t < n_touched; ++t) space_.prefetch(touched[t]);
+  LikelihoodMemo& memo = ws_.memo;
+  for (int t = 0; t < kPrefetchAhead && t < n_touched; ++t) space_.prefetch(touched[t], memo);
   double best = kNegInf;
   for (int t = 0; t < n_touched; ++t) {
-    if (t + kPrefetchAhead < n_touched) space_.prefetch(touched[t + kPrefetchAhead]);
+    if (t + kPrefetchAhead < n_touched) space_.prefetch(touched[t + kPrefetchAhead], memo);
     const int s = touched[t];
-    ll[s] = space_.log_likelihood(s, m);
+    ll[s] = space_.log_likelihood(s, m, memo);
     best = ll[s] > best ? ll[s] : best;
   }
   if (!all_live_) {  // some weight is 0: the best over the live particles only

@@ -9,7 +9,8 @@
 // Each step: invalid input (NaN / inf) is counted and skipped; below force_threshold the
 // belief is "no contact"; otherwise predict (system model; only the particles that do not
 // simply stay draw random numbers, found by geometric gaps), update (log-likelihoods evaluated
-// once per distinct state and cached; weights multiplied by exp(ll - best ll), one exp per
+// once per distinct state and cached, through a per-state memo that reads a few cache lines
+// of a state's facet tables instead of all of them (state_space.h LikelihoodMemo); weights multiplied by exp(ll - best ll), one exp per
 // state, then normalised, so nothing under- or overflows), and resample
 // (systematic or stratified) when ESS / N < resample_threshold, then roughening.
 // If every particle's likelihood vanishes (the paper's hard zero), the particles restart
@@ -77,15 +78,16 @@ struct FilterWorkspace {
   std::vector<double> state_mass;          // per state: for restarts (likelihood mass)
   std::vector<double> cf_partial;          // kPartialSums x (n_cf + 1): marginal partial sums
   Eigen::VectorXd cf_belief;               // per CF: marginal posterior
+  LikelihoodMemo memo;                     // per state: what the last full reads found
   double p_none = 1;
   uint32_t stamp = 0;
   // Independent accumulators in the per-particle sums: a chain of dependent adds (or adds to
   // one memory slot) costs its latency per particle.
   static constexpr int kPartialSums = 4;
 
-  void allocate(int particles, int n_states, int n_cf);
+  void allocate(int particles, const StateSpace& space);
   size_t bytes() const;
-  static size_t bytes_for(int particles, int n_states, int n_cf);
+  static size_t bytes_for(int particles, const StateSpace& space);
 };
 
 class ParticleFilter {

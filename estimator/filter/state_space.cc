@@ -57,7 +57,7 @@ void scale_cone(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, const Eigen:
 constexpr double kPi = 3.14159265358979323846;
 
 // log_likelihood's shortcut: the blocks whose maximum bounds the state's from below.
-constexpr int kBoundBlocks = 2;
+constexpr int kBoundBlocks = StateSpace::kBoundBlocks;
 
 // The rows reordered so that the first `count` are spread over the sphere (farthest-point
 // order: each next row the one least aligned with those taken). Their maximum against any w
@@ -322,7 +322,9 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     v->shrink_to_fit();
   f_.shrink_to_fit();
   e_.shrink_to_fit();
-  for (auto* v : {&ff_, &fe_, &log_extent_}) v->shrink_to_fit();
+  ff_.shrink_to_fit();
+  fe_.shrink_to_fit();
+  log_extent_.shrink_to_fit();
   rank_.shrink_to_fit();
 }
 
@@ -376,16 +378,92 @@ void StateSpace::prepare(const Wrench& z, Measurement& m) const {
   }
 }
 
-double StateSpace::log_likelihood(int s, const Measurement& m) const {
+namespace {
+
+// The largest facet value of a state's blocks (a facet table or a force-cone table) through
+// the memo (LikelihoodMemo): exact, or with `clip` exact after max(., 0). With a memo that
+// knows the state, reads the block with the largest bound first, then the blocks whose bound
+// reaches the running maximum; otherwise the first `first` blocks, then (unless give_up(their
+// maximum), a lower bound of the maximum: returns false) all blocks, recording them.
+template <typename GiveUp>
+bool memo_block_max(const float* blocks, int n_blocks, int n, const double* w, double w_norm,
+                    int first, bool clip, float* block_max, double* ref, double& ref_norm,
+                    uint8_t& valid, int32_t& top, GiveUp give_up, double& worst) {
+  const size_t block_floats = static_cast<size_t>(n) * kFacetBlock;
+  if (valid) {
+    double d2 = 0;
+    for (int j = 0; j < n; ++j) d2 += (w[j] - ref[j]) * (w[j] - ref[j]);
+    const double dist = std::sqrt(d2);
+    if (dist <= LikelihoodMemo::kRadius * std::max(ref_norm, 1.0)) {
+      // Every facet value moved by at most |w - ref| |F_k| from its value at ref; the slack
+      // covers |F_k| > 1 by float rounding, the float block maxima and the sums' rounding.
+      const double reach = dist * (1 + 1e-6) + 1e-6 * (w_norm + ref_norm);
+      worst = facet_block_max(blocks + top * block_floats, 1, n, w);
+      if (give_up(worst)) return false;
+      for (int b = 0; b < n_blocks; ++b) {
+        const double enough = clip && worst < 0 ? 0.0 : worst;
+        if (b == top || !(block_max[b] + reach > enough)) continue;
+        const double x = facet_block_max(blocks + b * block_floats, 1, n, w);
+        worst = x > worst ? x : worst;
+      }
+      return true;
+    }
+  }
+  if (first > 0) {
+    worst = facet_block_max(blocks, first, n, w);
+    if (give_up(worst)) return false;
+  }
+  // The maxima per block into the memo (the doubles first, on the stack in chunks).
+  constexpr int kChunk = 32;
+  double chunk[kChunk];
+  worst = -std::numeric_limits<double>::infinity();
+  top = 0;
+  for (int b0 = 0; b0 < n_blocks; b0 += kChunk) {
+    const int nb = std::min(kChunk, n_blocks - b0);
+    facet_block_maxima(blocks + b0 * block_floats, nb, n, w, chunk);
+    for (int b = 0; b < nb; ++b) {
+      block_max[b0 + b] = static_cast<float>(chunk[b]);
+      if (chunk[b] > worst) {
+        worst = chunk[b];
+        top = b0 + b;
+      }
+    }
+  }
+  for (int j = 0; j < n; ++j) ref[j] = w[j];
+  ref_norm = w_norm;
+  valid = 1;
+  return true;
+}
+
+}  // namespace
+
+double StateSpace::log_likelihood(int s, const Measurement& m) const { return evaluate(s, m, nullptr); }
+
+double StateSpace::log_likelihood(int s, const Measurement& m, LikelihoodMemo& memo) const {
+  return evaluate(s, m, &memo);
+}
+
+double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) const {
   if (s == 0) return kNegInf;
+  const auto never = [](double) { return false; };
   // Friction-cone violation: the largest facet value of the force direction (the sine of the
   // angle outside one facet) and its distance from the force cone's span.
-  const double* ff = ff_.data() + static_cast<size_t>(ff_off_[s]) * force_dim_ * kFacetBlock;
-  const double* fe = fe_.data() + static_cast<size_t>(fe_off_[s]) * force_dim_;
+  const float* ff = ff_.data() + static_cast<size_t>(ff_off_[s]) * force_dim_ * kFacetBlock;
+  const float* fe = fe_.data() + static_cast<size_t>(fe_off_[s]) * force_dim_;
+  const int force_blocks = ff_off_[s + 1] - ff_off_[s];
   double gate_off2 = 0, unused_worst = 0;
-  facet_parts(static_cast<const double*>(nullptr), 0, fe, fe_off_[s + 1] - fe_off_[s], force_dim_,
+  facet_parts(static_cast<const float*>(nullptr), 0, fe, fe_off_[s + 1] - fe_off_[s], force_dim_,
               m.f_unit, gate_off2, unused_worst);
-  const double gate_worst = facet_block_max(ff, ff_off_[s + 1] - ff_off_[s], force_dim_, m.f_unit);
+  double gate_worst;  // only max(gate_worst, 0) is used: clipped
+  if (memo && force_blocks > 1) {
+    double unit = 1;  // |f_unit|
+    memo_block_max(ff, force_blocks, force_dim_, m.f_unit, 1.0, 0, true,
+                   memo->force_max.data() + ff_off_[s],
+                   memo->f_ref.data() + static_cast<size_t>(s) * force_dim_, unit,
+                   memo->force_valid[s], memo->force_top[s], never, gate_worst);
+  } else {
+    gate_worst = facet_block_max(ff, force_blocks, force_dim_, m.f_unit);
+  }
   const double gate_out = gate_worst > 0 ? gate_worst : 0;
   const double gate = std::sqrt(gate_off2 + gate_out * gate_out);  // facet_distance
   const float* f = f_.data() + static_cast<size_t>(f_off_[s]) * dim_ * kFacetBlock;
@@ -398,7 +476,9 @@ double StateSpace::log_likelihood(int s, const Measurement& m) const {
     const double worst = facet_block_max(f, facet_blocks, dim_, m.v);  // largest facet value
     const double outside = worst > 0 ? worst : 0;
     const double d2 = off + outside * outside;  // facet_distance squared
-    if (gate > gate_sine_ + 1e-9) return kNegInf;
+    // The slack covers the float tables' rounding of the force cone (a force on the friction
+    // cone's boundary stays admitted).
+    if (gate > gate_sine_ + 1e-6) return kNegInf;
     return -std::sqrt(d2);
   }
   const double g = gate / params_.gate_width;
@@ -438,20 +518,66 @@ double StateSpace::log_likelihood(int s, const Measurement& m) const {
   // the floor has log-likelihood exactly `floor` (floor + log1p(e^-60) rounds to floor for
   // |floor| > 1e-9), so the other blocks, most of the memory read, are not needed: the
   // result is the same to the last bit. Most of the states a step weighs at 10k particles are
-  // such stragglers (landed by jumps through "no contact" in far CFs).
+  // such stragglers (landed by jumps through "no contact" in far CFs). Through the memo, the
+  // block read first is the one with the largest bound: the same test on another lower bound.
+  constexpr double kHopeless = 60;  // nats below the floor; margin over rounding included
+  const auto hopeless = [&](double worst_lower) {
+    return std::abs(floor) > 1e-9 && main_of(worst_lower) < floor - kHopeless;
+  };
   const int first = facet_blocks < kBoundBlocks ? facet_blocks : kBoundBlocks;
-  double worst = facet_block_max(f, first, dim_, m.v);
-  if (facet_blocks > first) {
-    constexpr double kHopeless = 60;  // nats below the floor; margin over rounding included
-    if (std::abs(floor) > 1e-9 && main_of(worst) < floor - kHopeless) return floor;
-    const double rest = facet_block_max(f + static_cast<size_t>(first) * dim_ * kFacetBlock,
-                                        facet_blocks - first, dim_, m.v);
-    worst = rest > worst ? rest : worst;
+  double worst;
+  if (memo && facet_blocks > kBoundBlocks) {
+    // Only max(worst, 0) matters unless soft_membership.
+    if (!memo_block_max(f, facet_blocks, dim_, m.v, m.v_norm, first, !params_.soft_membership,
+                        memo->facet_max.data() + f_off_[s],
+                        memo->v_ref.data() + static_cast<size_t>(s) * dim_, memo->v_ref_norm[s],
+                        memo->facet_valid[s], memo->facet_top[s], hopeless, worst))
+      return floor;
+  } else {
+    worst = facet_block_max(f, first, dim_, m.v);
+    if (facet_blocks > first) {
+      if (hopeless(worst)) return floor;
+      const double rest = facet_block_max(f + static_cast<size_t>(first) * dim_ * kFacetBlock,
+                                          facet_blocks - first, dim_, m.v);
+      worst = rest > worst ? rest : worst;
+    }
   }
   const double main = main_of(worst);
   const double hi = main > floor ? main : floor;
   const double lo = main > floor ? floor : main;
   return hi + std::log1p(std::exp(lo - hi));
+}
+
+void LikelihoodMemo::allocate(const StateSpace& space) {
+  const size_t n = static_cast<size_t>(space.n_states());
+  facet_max.assign(static_cast<size_t>(space.facet_blocks_total()), 0.0f);
+  force_max.assign(static_cast<size_t>(space.force_blocks_total()), 0.0f);
+  v_ref.assign(n * space.wrench_dim(), 0.0);
+  f_ref.assign(n * (space.wrench_dim() == 3 ? 2 : 3), 0.0);
+  v_ref_norm.assign(n, 0.0);
+  facet_valid.assign(n, 0);
+  force_valid.assign(n, 0);
+  facet_top.assign(n, 0);
+  force_top.assign(n, 0);
+}
+
+void LikelihoodMemo::invalidate() {
+  std::fill(facet_valid.begin(), facet_valid.end(), 0);
+  std::fill(force_valid.begin(), force_valid.end(), 0);
+}
+
+size_t LikelihoodMemo::bytes() const {
+  return (facet_max.capacity() + force_max.capacity()) * sizeof(float) +
+         (v_ref.capacity() + f_ref.capacity() + v_ref_norm.capacity()) * sizeof(double) +
+         (facet_valid.capacity() + force_valid.capacity()) * sizeof(uint8_t) +
+         (facet_top.capacity() + force_top.capacity()) * sizeof(int32_t);
+}
+
+size_t LikelihoodMemo::bytes_for(const StateSpace& space) {
+  const size_t n = static_cast<size_t>(space.n_states());
+  return (static_cast<size_t>(space.facet_blocks_total()) + space.force_blocks_total()) * sizeof(float) +
+         n * (space.wrench_dim() + (space.wrench_dim() == 3 ? 2 : 3) + 1) * sizeof(double) +
+         2 * n * (sizeof(uint8_t) + sizeof(int32_t));
 }
 
 size_t StateSpace::bytes() const {
@@ -460,8 +586,8 @@ size_t StateSpace::bytes() const {
                         &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_, &entry_offset_,
                         &entry_, &through_none_})
     b += v->capacity() * sizeof(int);
-  b += (f_.capacity() + e_.capacity()) * sizeof(float);
-  for (const auto* v : {&ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);
+  b += (f_.capacity() + e_.capacity() + ff_.capacity() + fe_.capacity()) * sizeof(float);
+  b += log_extent_.capacity() * sizeof(double);
   return b;
 }
 

@@ -67,8 +67,40 @@ struct Measurement {
   int extent_j = -1;                   //        its cell (-1: no grid, the first extent)
 };
 
+class StateSpace;
+
+// What a sequence of likelihood evaluations remembers of each state's facet tables, so that
+// the next evaluation reads a few cache lines instead of the whole table (the particle
+// filter's workspace holds one; log_likelihood writes it, nothing else does).
+//
+// At a full read of a state's table (facets, or force-cone facets) the memo keeps each block's
+// largest facet value at that measurement v_ref. Facet rows are unit vectors, so at v a
+// block's largest value is at most its value at v_ref plus |v - v_ref|: a later evaluation
+// reads the block with the largest bound first and then only the blocks whose bound can still
+// reach the maximum (or 0, where only max(maximum, 0) matters). The maximum, and so the
+// likelihood, is the one a full read gives, to the last bit; the bound's slack (1e-6
+// relative) covers the float tables and the memo's float maxima. A memo farther than
+// kRadius |v_ref| from v is read afresh.
+struct LikelihoodMemo {
+  static constexpr double kRadius = 0.1;
+  std::vector<float> facet_max, force_max;  // per block, at the StateSpace's block offsets
+  std::vector<double> v_ref, f_ref;         // per state: the reference v (dim) and force direction
+  std::vector<double> v_ref_norm;           // per state: |v_ref|
+  std::vector<uint8_t> facet_valid, force_valid;  // per state
+  std::vector<int32_t> facet_top, force_top;      // per state: the block with the largest maximum
+
+  void allocate(const StateSpace& space);
+  void invalidate();  // forget every state (the next evaluations read in full)
+  size_t bytes() const;
+  static size_t bytes_for(const StateSpace& space);
+};
+
 class StateSpace {
  public:
+  // log_likelihood's shortcut reads this many blocks of a state's facets first (their facets
+  // spread over the sphere); states with more blocks use the memo.
+  static constexpr int kBoundBlocks = 2;
+
   // Throws cfid::InputError when the params do not fit the model (a CF without poses or
   // cones, cone matrices of the wrong size, a neighbour index out of range).
   StateSpace(const model::Model& model, const FilterParams& params);
@@ -113,6 +145,10 @@ class StateSpace {
   void prepare(const Wrench& z, Measurement& m) const;
   // log p(z | state) for an in-contact measurement; -inf for "no contact".
   double log_likelihood(int state, const Measurement& m) const;
+  // The same value, to the last bit, reading and updating `memo` (allocated for this space).
+  double log_likelihood(int state, const Measurement& m, LikelihoodMemo& memo) const;
+  int facet_blocks_total() const { return f_off_.back(); }
+  int force_blocks_total() const { return ff_off_.back(); }
 
   // Hints the cache to fetch the tables log_likelihood(state, .) reads (the facet blocks, the
   // force cone): on the 3D models the tables live in L3 and the likelihoods wait on them.
@@ -124,14 +160,46 @@ class StateSpace {
     for (size_t off = 0; off < f_bytes; off += 64) __builtin_prefetch(f + off);
     const size_t force_block = static_cast<size_t>(force_dim_) * kFacetBlock;
     const char* ff = reinterpret_cast<const char*>(ff_.data() + ff_off_[state] * force_block);
-    const size_t ff_bytes = (ff_off_[state + 1] - ff_off_[state]) * force_block * sizeof(double);
+    const size_t ff_bytes = (ff_off_[state + 1] - ff_off_[state]) * force_block * sizeof(float);
     for (size_t off = 0; off < ff_bytes; off += 64) __builtin_prefetch(ff + off);
+  }
+
+  // With a memo: a state the memo knows reads its memo and (most likely) its largest blocks;
+  // others read their tables in full.
+  void prefetch(int state, const LikelihoodMemo& memo) const {
+    const bool facets_known =
+        memo.facet_valid[state] && f_off_[state + 1] - f_off_[state] > kBoundBlocks;
+    const bool force_known = memo.force_valid[state] && ff_off_[state + 1] - ff_off_[state] > 1;
+    if (!facets_known || !force_known) {
+      prefetch(state);
+    }
+    if (facets_known) {
+      const char* b = reinterpret_cast<const char*>(memo.facet_max.data() + f_off_[state]);
+      const size_t bytes = (f_off_[state + 1] - f_off_[state]) * sizeof(float);
+      for (size_t off = 0; off < bytes; off += 64) __builtin_prefetch(b + off);
+      __builtin_prefetch(memo.v_ref.data() + static_cast<size_t>(state) * dim_);
+      const size_t block_floats = static_cast<size_t>(dim_) * kFacetBlock;
+      const char* top = reinterpret_cast<const char*>(
+          f_.data() + (f_off_[state] + memo.facet_top[state]) * block_floats);
+      for (size_t off = 0; off < block_floats * sizeof(float); off += 64) __builtin_prefetch(top + off);
+    }
+    if (force_known) {
+      const char* b = reinterpret_cast<const char*>(memo.force_max.data() + ff_off_[state]);
+      const size_t bytes = (ff_off_[state + 1] - ff_off_[state]) * sizeof(float);
+      for (size_t off = 0; off < bytes; off += 64) __builtin_prefetch(b + off);
+      const size_t block_floats = static_cast<size_t>(force_dim_) * kFacetBlock;
+      const char* top = reinterpret_cast<const char*>(
+          ff_.data() + (ff_off_[state] + memo.force_top[state]) * block_floats);
+      for (size_t off = 0; off < block_floats * sizeof(float); off += 64) __builtin_prefetch(top + off);
+    }
   }
 
   // Bytes held by the tables.
   size_t bytes() const;
 
  private:
+  double evaluate(int state, const Measurement& m, LikelihoodMemo* memo) const;
+
   FilterParams params_;
   int n_cf_ = 0;
   int dim_ = 3;        // wrench dimension: 3 (fx, fy, tz) or 6
@@ -150,8 +218,8 @@ class StateSpace {
   // ff_off_ count blocks), complement rows of both (dim_ / force_dim_ numbers each; e_off_ and
   // fe_off_ count rows).
   std::vector<int> f_off_, e_off_, ff_off_, fe_off_;
-  std::vector<float> f_, e_;   // float: the hot loop's memory traffic
-  std::vector<double> ff_, fe_;
+  std::vector<float> f_, e_;    // float: the hot loop's memory traffic
+  std::vector<float> ff_, fe_;  // float too: the gate's slack (paper model) covers their rounding
   // Occam factor per state: log(Omega_s(blur) * area of the unit sphere in its span) on a
   // grid of kBlurGrid angular blurs blur_lo_ + j blur_step_, and the rank.
   static constexpr int kBlurGrid = 6;
