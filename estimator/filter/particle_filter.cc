@@ -34,7 +34,9 @@ void FilterWorkspace::allocate(int particles, const StateSpace& space) {
   state.assign(n, 0);
   state_next.assign(n, 0);
   w.assign(n, 1.0 / particles);
-  ll_cache.assign(n_states, 0.0);
+  main_cache.assign(n_states, 0.0);
+  state_w.assign(n_states, 0.0);
+  state_w2.assign(n_states, 0.0);
   ll_stamp.assign(n_states, 0);
   lik_cache.assign(n_states, 0.0);
   touched.assign(n_states, 0);
@@ -50,7 +52,7 @@ size_t FilterWorkspace::bytes_for(int particles, const StateSpace& space) {
   const int n_cf = space.n_cf();
   const size_t n = static_cast<size_t>(particles), s = static_cast<size_t>(space.n_states());
   return sizeof(FilterWorkspace) + LikelihoodMemo::bytes_for(space) + n * (2 * sizeof(int32_t) + sizeof(double)) +
-         s * (3 * sizeof(double) + sizeof(uint32_t) + sizeof(int32_t)) +
+         s * (5 * sizeof(double) + sizeof(uint32_t) + sizeof(int32_t)) +
          static_cast<size_t>(kPartialSums) * (n_cf + 1) * sizeof(double) +
          (s + 63) / 64 * sizeof(uint64_t) + static_cast<size_t>(n_cf) * sizeof(double);
 }
@@ -58,7 +60,8 @@ size_t FilterWorkspace::bytes_for(int particles, const StateSpace& space) {
 size_t FilterWorkspace::bytes() const {
   return sizeof(FilterWorkspace) + memo.bytes() + state.capacity() * sizeof(int32_t) +
          state_next.capacity() * sizeof(int32_t) + w.capacity() * sizeof(double) +
-         ll_cache.capacity() * sizeof(double) + ll_stamp.capacity() * sizeof(uint32_t) +
+         main_cache.capacity() * sizeof(double) + ll_stamp.capacity() * sizeof(uint32_t) +
+         state_w.capacity() * sizeof(double) + state_w2.capacity() * sizeof(double) +
          lik_cache.capacity() * sizeof(double) + touched.capacity() * sizeof(int32_t) +
          state_mass.capacity() * sizeof(double) + cf_partial.capacity() * sizeof(double) +
          touched_bits.capacity() * sizeof(uint64_t) +
@@ -109,7 +112,6 @@ void ParticleFilter::reset() {
   ws_.p_none = 1;
   ws_.memo.invalidate();  // not needed for the values (the memo changes none), for the work
   all_none_ = true;
-  all_live_ = true;
   counters_ = FilterCounters{};
 }
 
@@ -171,33 +173,27 @@ void ParticleFilter::predict() {
   }
 }
 
-void ParticleFilter::marginals(StepStatus& status, double scale) {
+void ParticleFilter::marginals(StepStatus& status) {
   constexpr int kP = FilterWorkspace::kPartialSums;
   const int slots = space_.n_cf() + 1;  // slot 0: "no contact", slot c + 1: CF c
   double* partial = ws_.cf_partial.data();
   std::fill(ws_.cf_partial.begin(), ws_.cf_partial.end(), 0.0);
   double sum_sq[kP] = {};
-  bool live = true;
-  double* w = ws_.w.data();
+  const double* w = ws_.w.data();
   const int32_t* state = ws_.state.data();
   int i = 0;
   for (; i + kP <= n_; i += kP) {
     for (int l = 0; l < kP; ++l) {
-      const double wi = w[i + l] * scale;
-      w[i + l] = wi;
+      const double wi = w[i + l];
       partial[l * slots + space_.cf_of(state[i + l]) + 1] += wi;
       sum_sq[l] += wi * wi;
-      live = live && wi > 0;
     }
   }
   for (; i < n_; ++i) {
-    const double wi = w[i] * scale;
-    w[i] = wi;
+    const double wi = w[i];
     partial[space_.cf_of(state[i]) + 1] += wi;
     sum_sq[0] += wi * wi;
-    live = live && wi > 0;
   }
-  all_live_ = live;
   double none = 0;
   for (int l = 0; l < kP; ++l) none += partial[l * slots];
   for (int c = 0; c < space_.n_cf(); ++c) {
@@ -232,7 +228,6 @@ void ParticleFilter::resample() {
   }
   ws_.state.swap(ws_.state_next);
   std::fill(ws_.w.begin(), ws_.w.end(), step);
-  all_live_ = true;
   const double rough = space_.params().roughening;
   if (rough > 0) {
     for (int j = 0; j < n_; ++j)
@@ -243,18 +238,23 @@ void ParticleFilter::resample() {
 void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& status) {
   const int n_states = space_.n_states();
   double best = kNegInf;
+  // main_cache holds this step's main terms of the states evaluated already: turned into
+  // log-likelihoods in place (the same values log_likelihood gives), the others evaluated.
+  double* ll = ws_.main_cache.data();
   for (int s = 1; s < n_states; ++s) {
     if (ws_.ll_stamp[s] != ws_.stamp) {
-      ws_.ll_cache[s] = space_.log_likelihood(s, m);
+      ll[s] = space_.log_likelihood(s, m);
       ws_.ll_stamp[s] = ws_.stamp;
+    } else {
+      ll[s] = StateSpace::with_floor(ll[s], m);
     }
-    best = std::max(best, ws_.ll_cache[s]);
+    best = std::max(best, ll[s]);
   }
   if (best == kNegInf) {
     // Nothing explains this sample: keep the predicted particles, skip the update.
     status.no_state_admits = true;
     ++counters_.no_state_admits;
-      std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
+    std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
     return;
   }
   status.restarted = true;
@@ -262,7 +262,7 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
   double total = 0;
   ws_.state_mass[0] = 0;
   for (int s = 1; s < n_states; ++s) {
-    total += std::exp(ws_.ll_cache[s] - best);
+    total += std::exp(ll[s] - best);
     ws_.state_mass[s] = total;  // cumulative
   }
   const double step = total / n_;
@@ -313,22 +313,48 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     ws_.stamp = 1;
   }
   predict();
-  // The likelihood once per distinct state; `best` over live particles scales the weights
-  // (linear weights times exp(ll - best): one exp per state, not per particle).
+  // One pass over the particles: the distinct occupied states, and per state the sum of its
+  // particles' weights and of their squares. A particle's new weight is w_i lik(s_i) / sum, so
+  // the sum, the CF marginals and the ESS follow from these per-state sums and the
+  // likelihoods; the particles are visited once more only to write their weights. Runs of
+  // particles in one state (resampling leaves copies side by side) add up in registers.
   const int32_t* state = ws_.state.data();
   double* w = ws_.w.data();
-  double* ll = ws_.ll_cache.data();
+  double* main = ws_.main_cache.data();
+  double* state_w = ws_.state_w.data();
+  double* state_w2 = ws_.state_w2.data();
   uint32_t* ll_stamp = ws_.ll_stamp.data();
   int32_t* touched = ws_.touched.data();
   const uint32_t stamp = ws_.stamp;
   const int n = n_;
   int n_touched = 0;
-  for (int i = 0; i < n; ++i) {
-    const int s = state[i];
-    if (ll_stamp[s] != stamp) {
-      ll_stamp[s] = stamp;
-      touched[n_touched++] = s;
+  {
+    int run = state[0];
+    double run_w = 0, run_w2 = 0;
+    const auto flush = [&](int s) {
+      if (ll_stamp[s] != stamp) {
+        ll_stamp[s] = stamp;
+        touched[n_touched++] = s;
+        state_w[s] = run_w;
+        state_w2[s] = run_w2;
+      } else {
+        state_w[s] += run_w;
+        state_w2[s] += run_w2;
+      }
+    };
+    for (int i = 0; i < n; ++i) {
+      const int s = state[i];
+      const double wi = w[i];
+      if (s != run) {
+        flush(run);
+        run = s;
+        run_w = 0;
+        run_w2 = 0;
+      }
+      run_w += wi;
+      run_w2 += wi * wi;
     }
+    flush(run);
   }
   counters_.states_evaluated += static_cast<uint64_t>(n_touched);
   // In ascending state order (through the bit set), so that the facet tables stream through
@@ -340,46 +366,59 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     for (uint64_t b = bits[word]; b != 0; b &= b - 1) touched[t++] = word * 64 + __builtin_ctzll(b);
     bits[word] = 0;
   }
+  // The likelihood once per distinct state, as its term above the outlier floor: log p =
+  // log(e^main + e^floor) (state_space.h log_likelihood_main).
   constexpr int kPrefetchAhead = 2;
   LikelihoodMemo& memo = ws_.memo;
   for (int t = 0; t < kPrefetchAhead && t < n_touched; ++t) space_.prefetch(touched[t], memo);
-  double best = kNegInf;
+  const double floor = m.log_floor;
+  double top = kNegInf;  // the largest max(main, floor) over live states: the weights' scale
   for (int t = 0; t < n_touched; ++t) {
     if (t + kPrefetchAhead < n_touched) space_.prefetch(touched[t + kPrefetchAhead], memo);
     const int s = touched[t];
-    ll[s] = space_.log_likelihood(s, m, memo);
-    best = ll[s] > best ? ll[s] : best;
+    main[s] = s == 0 ? kNegInf : space_.log_likelihood_main(s, m, memo);
+    const double hi = s == 0 ? kNegInf : (main[s] > floor ? main[s] : floor);
+    if (state_w[s] > 0 && hi > top) top = hi;  // a state of live particles only
   }
-  if (!all_live_) {  // some weight is 0: the best over the live particles only
-    best = kNegInf;
-    for (int i = 0; i < n; ++i)
-      if (w[i] > 0 && ll[state[i]] > best) best = ll[state[i]];
+  // Weights times exp(main - top) + exp(floor - top) (the likelihood over e^top: one exp per
+  // state; top is within log 2 of the best log-likelihood, so nothing under- or overflows).
+  double* lik = ws_.lik_cache.data();
+  double sum = 0, sum_sq = 0;
+  double* cf_sum = ws_.cf_partial.data();  // n_cf + 1 slots: "no contact", then the CFs
+  const int slots = space_.n_cf() + 1;
+  std::fill(cf_sum, cf_sum + slots, 0.0);
+  if (top > kNegInf) {
+    const double floor_lik = std::exp(floor - top);  // 0 for the paper model
+    for (int t = 0; t < n_touched; ++t) {
+      const int s = touched[t];
+      const double l = s == 0 ? 0.0 : std::exp(main[s] - top) + floor_lik;
+      lik[s] = l;
+      const double mass = state_w[s] * l;
+      sum += mass;
+      sum_sq += state_w2[s] * l * l;
+      cf_sum[space_.cf_of(s) + 1] += mass;
+    }
   }
-  double sum = 0;
-  if (best > kNegInf) {
-    double* lik = ws_.lik_cache.data();
-    for (int t = 0; t < n_touched; ++t) lik[touched[t]] = std::exp(ll[touched[t]] - best);
-    constexpr int kP = FilterWorkspace::kPartialSums;
-    double part[kP] = {};
-    int i = 0;
-    for (; i + kP <= n; i += kP) {
-      for (int l = 0; l < kP; ++l) {
-        const double wi = w[i + l] * lik[state[i + l]];
-        w[i + l] = wi;
-        part[l] += wi;
+  if (!(sum > 0) || !std::isfinite(sum)) {
+    restart_from_likelihood(m, status);
+    marginals(status);
+  } else {
+    const double scale = 1.0 / sum;
+    for (int t = 0; t < n_touched; ++t) lik[touched[t]] *= scale;
+    for (int i = 0; i < n; ++i) w[i] *= lik[state[i]];
+    ws_.p_none = cf_sum[0] * scale;
+    status.most_likely = -1;
+    status.p_most_likely = ws_.p_none;
+    for (int c = 0; c < space_.n_cf(); ++c) {
+      ws_.cf_belief[c] = cf_sum[c + 1] * scale;
+      if (ws_.cf_belief[c] > status.p_most_likely) {
+        status.p_most_likely = ws_.cf_belief[c];
+        status.most_likely = c;
       }
     }
-    for (; i < n; ++i) {
-      const double wi = w[i] * lik[state[i]];
-      w[i] = wi;
-      part[0] += wi;
-    }
-    for (int l = 0; l < kP; ++l) sum += part[l];
+    const double sq = sum_sq * scale * scale;
+    status.ess = sq > 0 ? 1.0 / sq : 0;
   }
-  double scale = 1.0;
-  if (!(sum > 0) || !std::isfinite(sum)) restart_from_likelihood(m, status);
-  else scale = 1.0 / sum;
-  marginals(status, scale);  // and the normalisation
   last_ess_ = status.ess;
   if (status.ess < space_.params().resample_threshold * n_) {
     resample();

@@ -9,10 +9,12 @@
 // Each step: invalid input (NaN / inf) is counted and skipped; below force_threshold the
 // belief is "no contact"; otherwise predict (system model; only the particles that do not
 // simply stay draw random numbers, found by geometric gaps), update (log-likelihoods evaluated
-// once per distinct state and cached, through a per-state memo that reads a few cache lines
-// of a state's facet tables instead of all of them (state_space.h LikelihoodMemo); weights multiplied by exp(ll - best ll), one exp per
-// state, then normalised, so nothing under- or overflows), and resample
-// (systematic or stratified) when ESS / N < resample_threshold, then roughening.
+// once per distinct state, through a per-state memo that reads a few cache lines of a state's
+// facet tables instead of all of them (state_space.h LikelihoodMemo); weights multiplied by
+// the likelihood over a scale within log 2 of the best, one exp per state, then normalised,
+// so nothing under- or overflows; the sum, CF marginals and ESS from per-state sums of the
+// weights), and resample (systematic or stratified) when ESS / N < resample_threshold, then
+// roughening.
 // If every particle's likelihood vanishes (the paper's hard zero), the particles restart
 // from the likelihood itself; if no state admits the measurement, the update is skipped.
 #pragma once
@@ -70,9 +72,12 @@ size_t required_bytes(const model::Model& model, const FilterParams& params);
 struct FilterWorkspace {
   std::vector<int32_t> state, state_next;  // per particle
   std::vector<double> w;                   // per particle: normalised weight
-  std::vector<double> ll_cache;            // per state: log-likelihood of this step
-  std::vector<uint32_t> ll_stamp;          // per state: step stamp of ll_cache
-  std::vector<double> lik_cache;           // per state: exp(ll - this step's best ll)
+  std::vector<double> main_cache;          // per state: this step's likelihood term above the
+                                           // floor (StateSpace::log_likelihood_main)
+  std::vector<uint32_t> ll_stamp;          // per state: step stamp of main_cache, state_w(2)
+  std::vector<double> state_w, state_w2;   // per state: its particles' weights summed, squared
+  std::vector<double> lik_cache;           // per state: the likelihood over its sum, the factor
+                                           // of its particles' weights
   std::vector<int32_t> touched;            // the distinct states occupied this step
   std::vector<uint64_t> touched_bits;      // the same as a bit set: visits them in order
   std::vector<double> state_mass;          // per state: for restarts (likelihood mass)
@@ -117,8 +122,8 @@ class ParticleFilter {
   void pose_step(int32_t& s);
   void resample();
   void restart_from_likelihood(const Measurement& m, StepStatus& status);
-  // CF marginals and ESS; scales the weights by `scale` on the way (the normalisation).
-  void marginals(StepStatus& status, double scale = 1.0);
+  // CF marginals and ESS of the current weights (the steps that set them uniform).
+  void marginals(StepStatus& status);
 
   const model::Model& model_;
   StateSpace space_;
@@ -131,9 +136,6 @@ class ParticleFilter {
   // Every particle is in "no contact" (after reset() and below the force threshold); otherwise
   // none is, as every move from a CF state lands on a CF state.
   bool all_none_ = true;
-  // Every weight is positive, so the best likelihood over live particles is the best over
-  // occupied states (set where the weights are final: marginals(), resample()).
-  bool all_live_ = true;
   // The system model split for predict(): a particle keeps its state outright with
   // probability stay_mass_ = p_stay (1 - pose_move); the others ("movers") draw the rest of
   // the kernel. The gaps between movers are geometric, so the RNG runs per mover, not per

@@ -358,7 +358,9 @@ void StateSpace::prepare(const Wrench& z, Measurement& m) const {
   const double k = params_.relative_error * m.v_norm;
   m.sigma2 = 1 + k * k;
   m.sqrt_sigma2 = std::sqrt(m.sigma2);
-  m.log_floor = std::log(params_.outlier_probability);
+  m.log_floor = params_.measurement == MeasurementModel::kPaper
+                    ? kNegInf
+                    : std::log(params_.outlier_probability);
   m.occam_per_missing = 0;
   m.log_rho = 0;
   m.extent_x = 0;
@@ -437,10 +439,12 @@ bool memo_block_max(const float* blocks, int n_blocks, int n, const double* w, d
 
 }  // namespace
 
-double StateSpace::log_likelihood(int s, const Measurement& m) const { return evaluate(s, m, nullptr); }
+double StateSpace::log_likelihood(int s, const Measurement& m) const {
+  return with_floor(evaluate(s, m, nullptr), m);
+}
 
 double StateSpace::log_likelihood(int s, const Measurement& m, LikelihoodMemo& memo) const {
-  return evaluate(s, m, &memo);
+  return with_floor(evaluate(s, m, &memo), m);
 }
 
 double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) const {
@@ -479,7 +483,7 @@ double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) c
     // The slack covers the float tables' rounding of the force cone (a force on the friction
     // cone's boundary stays admitted).
     if (gate > gate_sine_ + 1e-6) return kNegInf;
-    return -std::sqrt(d2);
+    return -std::sqrt(d2);  // no floor (m.log_floor -inf)
   }
   const double g = gate / params_.gate_width;
   // The log-likelihood before the outlier floor, given the largest facet value (non-increasing
@@ -532,20 +536,17 @@ double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) c
                         memo->facet_max.data() + f_off_[s],
                         memo->v_ref.data() + static_cast<size_t>(s) * dim_, memo->v_ref_norm[s],
                         memo->facet_valid[s], memo->facet_top[s], hopeless, worst))
-      return floor;
+      return kNegInf;  // the floor alone
   } else {
     worst = facet_block_max(f, first, dim_, m.v);
     if (facet_blocks > first) {
-      if (hopeless(worst)) return floor;
+      if (hopeless(worst)) return kNegInf;  // the floor alone
       const double rest = facet_block_max(f + static_cast<size_t>(first) * dim_ * kFacetBlock,
                                           facet_blocks - first, dim_, m.v);
       worst = rest > worst ? rest : worst;
     }
   }
-  const double main = main_of(worst);
-  const double hi = main > floor ? main : floor;
-  const double lo = main > floor ? floor : main;
-  return hi + std::log1p(std::exp(lo - hi));
+  return main_of(worst);
 }
 
 void LikelihoodMemo::allocate(const StateSpace& space) {

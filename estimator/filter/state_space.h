@@ -40,8 +40,10 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "common/demo_csv.h"
@@ -60,7 +62,7 @@ struct Measurement {
   // The noise-aware likelihood's terms that depend on the measurement only (prepare() computes
   // them once, not once per state).
   double sigma2 = 1, sqrt_sigma2 = 1;  // 1 + (relative_error |z_s|)^2, and its root
-  double log_floor = 0;                // the outlier floor, with its Occam term
+  double log_floor = 0;                // the outlier floor, with its Occam term (-inf: paper)
   double occam_per_missing = 0;        // Occam: per dimension missing from a cone's span
   double log_rho = 0;                  // Occam: log max(|z_s|, 1), per dimension of the span
   double extent_x = 0;                 // Occam: the blur's position on the extent grid
@@ -147,6 +149,19 @@ class StateSpace {
   double log_likelihood(int state, const Measurement& m) const;
   // The same value, to the last bit, reading and updating `memo` (allocated for this space).
   double log_likelihood(int state, const Measurement& m, LikelihoodMemo& memo) const;
+  // The likelihood's term above the outlier floor: log_likelihood = with_floor(main, m), main
+  // -inf where only the floor remains (no contact, outside the paper model's gate, or the
+  // state 60 nats under the floor). The filter adds the floor to the likelihoods themselves:
+  // exp(main - c) + exp(floor - c), one exp per state.
+  double log_likelihood_main(int state, const Measurement& m, LikelihoodMemo& memo) const {
+    return evaluate(state, m, &memo);
+  }
+  static double with_floor(double main, const Measurement& m) {
+    const double floor = m.log_floor;
+    const double hi = main > floor ? main : floor;
+    const double lo = main > floor ? floor : main;
+    return hi == -std::numeric_limits<double>::infinity() ? hi : hi + std::log1p(std::exp(lo - hi));
+  }
   int facet_blocks_total() const { return f_off_.back(); }
   int force_blocks_total() const { return ff_off_.back(); }
 
@@ -198,7 +213,7 @@ class StateSpace {
   size_t bytes() const;
 
  private:
-  double evaluate(int state, const Measurement& m, LikelihoodMemo* memo) const;
+  double evaluate(int state, const Measurement& m, LikelihoodMemo* memo) const;  // main
 
   FilterParams params_;
   int n_cf_ = 0;
