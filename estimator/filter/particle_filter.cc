@@ -36,7 +36,6 @@ void FilterWorkspace::allocate(int particles, const StateSpace& space) {
   w.assign(n, 1.0 / particles);
   main_cache.assign(n_states, 0.0);
   state_w.assign(n_states, 0.0);
-  state_w2.assign(n_states, 0.0);
   ll_stamp.assign(n_states, 0);
   lik_cache.assign(n_states, 0.0);
   touched.assign(n_states, 0);
@@ -52,7 +51,7 @@ size_t FilterWorkspace::bytes_for(int particles, const StateSpace& space) {
   const int n_cf = space.n_cf();
   const size_t n = static_cast<size_t>(particles), s = static_cast<size_t>(space.n_states());
   return sizeof(FilterWorkspace) + LikelihoodMemo::bytes_for(space) + n * (2 * sizeof(int32_t) + sizeof(double)) +
-         s * (5 * sizeof(double) + sizeof(uint32_t) + sizeof(int32_t)) +
+         s * (4 * sizeof(double) + sizeof(uint32_t) + sizeof(int32_t)) +
          static_cast<size_t>(kPartialSums) * (n_cf + 1) * sizeof(double) +
          (s + 63) / 64 * sizeof(uint64_t) + static_cast<size_t>(n_cf) * sizeof(double);
 }
@@ -61,7 +60,7 @@ size_t FilterWorkspace::bytes() const {
   return sizeof(FilterWorkspace) + memo.bytes() + state.capacity() * sizeof(int32_t) +
          state_next.capacity() * sizeof(int32_t) + w.capacity() * sizeof(double) +
          main_cache.capacity() * sizeof(double) + ll_stamp.capacity() * sizeof(uint32_t) +
-         state_w.capacity() * sizeof(double) + state_w2.capacity() * sizeof(double) +
+         state_w.capacity() * sizeof(double) +
          lik_cache.capacity() * sizeof(double) + touched.capacity() * sizeof(int32_t) +
          state_mass.capacity() * sizeof(double) + cf_partial.capacity() * sizeof(double) +
          touched_bits.capacity() * sizeof(uint64_t) +
@@ -314,47 +313,28 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   }
   predict();
   // One pass over the particles: the distinct occupied states, and per state the sum of its
-  // particles' weights and of their squares. A particle's new weight is w_i lik(s_i) / sum, so
-  // the sum, the CF marginals and the ESS follow from these per-state sums and the
-  // likelihoods; the particles are visited once more only to write their weights. Runs of
-  // particles in one state (resampling leaves copies side by side) add up in registers.
+  // particles' weights. A particle's new weight is w_i lik(s_i) / sum, so the sum and the CF
+  // marginals follow from these per-state sums and the likelihoods; the particles are visited
+  // once more to write their weights (and the ESS).
   const int32_t* state = ws_.state.data();
   double* w = ws_.w.data();
   double* main = ws_.main_cache.data();
   double* state_w = ws_.state_w.data();
-  double* state_w2 = ws_.state_w2.data();
   uint32_t* ll_stamp = ws_.ll_stamp.data();
   int32_t* touched = ws_.touched.data();
   const uint32_t stamp = ws_.stamp;
   const int n = n_;
   int n_touched = 0;
   {
-    int run = state[0];
-    double run_w = 0, run_w2 = 0;
-    const auto flush = [&](int s) {
+    for (int i = 0; i < n; ++i) {
+      const int s = state[i];
       if (ll_stamp[s] != stamp) {
         ll_stamp[s] = stamp;
         touched[n_touched++] = s;
-        state_w[s] = run_w;
-        state_w2[s] = run_w2;
-      } else {
-        state_w[s] += run_w;
-        state_w2[s] += run_w2;
+        state_w[s] = 0;
       }
-    };
-    for (int i = 0; i < n; ++i) {
-      const int s = state[i];
-      const double wi = w[i];
-      if (s != run) {
-        flush(run);
-        run = s;
-        run_w = 0;
-        run_w2 = 0;
-      }
-      run_w += wi;
-      run_w2 += wi * wi;
+      state_w[s] += w[i];
     }
-    flush(run);
   }
   counters_.states_evaluated += static_cast<uint64_t>(n_touched);
   // In ascending state order (through the bit set), so that the facet tables stream through
@@ -395,7 +375,6 @@ StepStatus ParticleFilter::step(const Wrench& z) {
       lik[s] = l;
       const double mass = state_w[s] * l;
       sum += mass;
-      sum_sq += state_w2[s] * l * l;
       cf_sum[space_.cf_of(s) + 1] += mass;
     }
   }
@@ -405,7 +384,22 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   } else {
     const double scale = 1.0 / sum;
     for (int t = 0; t < n_touched; ++t) lik[touched[t]] *= scale;
-    for (int i = 0; i < n; ++i) w[i] *= lik[state[i]];
+    constexpr int kP = FilterWorkspace::kPartialSums;
+    double sq_part[kP] = {};
+    int i = 0;
+    for (; i + kP <= n; i += kP) {
+      for (int l = 0; l < kP; ++l) {
+        const double wi = w[i + l] * lik[state[i + l]];
+        w[i + l] = wi;
+        sq_part[l] += wi * wi;
+      }
+    }
+    for (; i < n; ++i) {
+      const double wi = w[i] * lik[state[i]];
+      w[i] = wi;
+      sq_part[0] += wi * wi;
+    }
+    for (int l = 0; l < kP; ++l) sum_sq += sq_part[l];
     ws_.p_none = cf_sum[0] * scale;
     status.most_likely = -1;
     status.p_most_likely = ws_.p_none;
@@ -416,8 +410,7 @@ StepStatus ParticleFilter::step(const Wrench& z) {
         status.most_likely = c;
       }
     }
-    const double sq = sum_sq * scale * scale;
-    status.ess = sq > 0 ? 1.0 / sq : 0;
+    status.ess = sum_sq > 0 ? 1.0 / sum_sq : 0;
   }
   last_ess_ = status.ess;
   if (status.ess < space_.params().resample_threshold * n_) {

@@ -12,7 +12,7 @@
 // once per distinct state, through a per-state memo that reads a few cache lines of a state's
 // facet tables instead of all of them (state_space.h LikelihoodMemo); weights multiplied by
 // the likelihood over a scale within log 2 of the best, one exp per state, then normalised,
-// so nothing under- or overflows; the sum, CF marginals and ESS from per-state sums of the
+// so nothing under- or overflows; the sum and CF marginals from per-state sums of the
 // weights), and resample (systematic or stratified) when ESS / N < resample_threshold, then
 // roughening.
 // If every particle's likelihood vanishes (the paper's hard zero), the particles restart
@@ -74,8 +74,8 @@ struct FilterWorkspace {
   std::vector<double> w;                   // per particle: normalised weight
   std::vector<double> main_cache;          // per state: this step's likelihood term above the
                                            // floor (StateSpace::log_likelihood_main)
-  std::vector<uint32_t> ll_stamp;          // per state: step stamp of main_cache, state_w(2)
-  std::vector<double> state_w, state_w2;   // per state: its particles' weights summed, squared
+  std::vector<uint32_t> ll_stamp;          // per state: step stamp of main_cache, state_w
+  std::vector<double> state_w;             // per state: its particles' weights summed
   std::vector<double> lik_cache;           // per state: the likelihood over its sum, the factor
                                            // of its particles' weights
   std::vector<int32_t> touched;            // the distinct states occupied this step
