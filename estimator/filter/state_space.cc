@@ -402,11 +402,23 @@ bool memo_block_max(const float* blocks, int n_blocks, int n, const double* w, d
       const double reach = dist * (1 + 1e-6) + 1e-6 * (w_norm + ref_norm);
       worst = facet_block_max(blocks + top * block_floats, 1, n, w);
       if (give_up(worst)) return false;
-      for (int b = 0; b < n_blocks; ++b) {
-        const double enough = clip && worst < 0 ? 0.0 : worst;
-        if (b == top || !(block_max[b] + reach > enough)) continue;
-        const double x = facet_block_max(blocks + b * block_floats, 1, n, w);
-        worst = x > worst ? x : worst;
+      // The candidates against the top block's value, 64 blocks at a time without branches
+      // (the blocks that qualify follow no pattern a branch predictor could learn); each
+      // candidate checked again against the running maximum.
+      for (int b0 = 0; b0 < n_blocks; b0 += 64) {
+        const int nb = std::min(64, n_blocks - b0);
+        const double cut = (clip && worst < 0 ? 0.0 : worst) - reach;
+        uint64_t candidates = 0;
+        for (int b = 0; b < nb; ++b)
+          candidates |= static_cast<uint64_t>(static_cast<double>(block_max[b0 + b]) > cut) << b;
+        if (top >= b0 && top < b0 + nb) candidates &= ~(uint64_t(1) << (top - b0));
+        for (; candidates != 0; candidates &= candidates - 1) {
+          const int b = b0 + __builtin_ctzll(candidates);
+          const double enough = clip && worst < 0 ? 0.0 : worst;
+          if (!(block_max[b] + reach > enough)) continue;
+          const double x = facet_block_max(blocks + b * block_floats, 1, n, w);
+          worst = x > worst ? x : worst;
+        }
       }
       return true;
     }
