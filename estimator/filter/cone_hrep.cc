@@ -309,7 +309,7 @@ CFID_FACET_CLONES double block_maxima_3(const float* b, int nb, const double* w,
 CFID_FACET_CLONES double block_maxima_6(const float* b, int nb, const double* w, double* out) {
   return block_maxima_n<6>(b, nb, 6, w, out);
 }
-// Force cones (the friction-cone gate): double tables, 2 or 3 dimensions.
+// Double tables, 2 or 3 dimensions (the filter keeps float tables: block_max_2 / _3).
 CFID_FACET_CLONES double block_max_d2(const double* b, int nb, const double* w) {
   return block_max_n<2>(b, nb, 2, w);
 }
