@@ -387,6 +387,8 @@ namespace {
 // knows the state, reads the block with the largest bound first, then the blocks whose bound
 // reaches the running maximum; otherwise the first `first` blocks, then (unless give_up(their
 // maximum), a lower bound of the maximum: returns false) all blocks, recording them.
+// With clip, a `worst` <= 0 may be a bound of the maximum rather than it (max(., 0) is 0
+// either way).
 template <typename GiveUp>
 bool memo_block_max(const float* blocks, int n_blocks, int n, const double* w, double w_norm,
                     int first, bool clip, float* block_max, double* ref, double& ref_norm,
@@ -400,6 +402,12 @@ bool memo_block_max(const float* blocks, int n_blocks, int n, const double* w, d
       // Every facet value moved by at most |w - ref| |F_k| from its value at ref; the slack
       // covers |F_k| > 1 by float rounding, the float block maxima and the sums' rounding.
       const double reach = dist * (1 + 1e-6) + 1e-6 * (w_norm + ref_norm);
+      if (clip && block_max[top] + reach <= 0) {
+        // Every facet value is <= 0 (top holds the largest block maximum): inside the cone,
+        // where only max(worst, 0) = 0 matters. No block read.
+        worst = block_max[top] + reach;
+        return true;
+      }
       worst = facet_block_max(blocks + top * block_floats, 1, n, w);
       if (give_up(worst)) return false;
       // The candidates against the top block's value, 64 blocks at a time without branches
