@@ -107,7 +107,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--particles") && i + 1 < argc) {
       const int n = std::atoi(argv[++i]);
       if (n < 1) {
-        std::fprintf(stderr, "cfid-bench-filter: --particles %s: must be a positive count\n", argv[i]);
+        std::fprintf(stderr, "cfid-bench-filter: --particles %s: must be a positive count\n",
+                     argv[i]);
         return 2;
       }
       counts = {n};

@@ -277,7 +277,8 @@ inline __attribute__((always_inline)) double block_maxima_n(const float* b, int 
     double acc[kFacetBlock];
     for (int l = 0; l < kFacetBlock; ++l) acc[l] = static_cast<double>(b[l]) * w[0];
     for (int j = 1; j < dim; ++j)
-      for (int l = 0; l < kFacetBlock; ++l) acc[l] += static_cast<double>(b[j * kFacetBlock + l]) * w[j];
+      for (int l = 0; l < kFacetBlock; ++l)
+        acc[l] += static_cast<double>(b[j * kFacetBlock + l]) * w[j];
     double bm = acc[0];
     for (int l = 1; l < kFacetBlock; ++l) bm = acc[l] > bm ? acc[l] : bm;
     out[k] = bm;

@@ -50,7 +50,8 @@ void FilterWorkspace::allocate(int particles, const StateSpace& space) {
 size_t FilterWorkspace::bytes_for(int particles, const StateSpace& space) {
   const int n_cf = space.n_cf();
   const size_t n = static_cast<size_t>(particles), s = static_cast<size_t>(space.n_states());
-  return sizeof(FilterWorkspace) + LikelihoodMemo::bytes_for(space) + n * (2 * sizeof(int32_t) + sizeof(double)) +
+  return sizeof(FilterWorkspace) + LikelihoodMemo::bytes_for(space) +
+         n * (2 * sizeof(int32_t) + sizeof(double)) +
          s * (4 * sizeof(double) + sizeof(uint32_t) + sizeof(int32_t)) +
          static_cast<size_t>(kPartialSums) * (n_cf + 1) * sizeof(double) +
          (s + 63) / 64 * sizeof(uint64_t) + static_cast<size_t>(n_cf) * sizeof(double);

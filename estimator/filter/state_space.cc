@@ -596,7 +596,8 @@ size_t LikelihoodMemo::bytes() const {
 
 size_t LikelihoodMemo::bytes_for(const StateSpace& space) {
   const size_t n = static_cast<size_t>(space.n_states());
-  return (static_cast<size_t>(space.facet_blocks_total()) + space.force_blocks_total()) * sizeof(float) +
+  const size_t blocks = static_cast<size_t>(space.facet_blocks_total()) + space.force_blocks_total();
+  return blocks * sizeof(float) +
          n * (space.wrench_dim() + (space.wrench_dim() == 3 ? 2 : 3) + 1) * sizeof(double) +
          2 * n * (sizeof(uint8_t) + sizeof(int32_t));
 }

@@ -199,7 +199,8 @@ class StateSpace {
       const size_t block_floats = static_cast<size_t>(dim_) * kFacetBlock;
       const char* top = reinterpret_cast<const char*>(
           f_.data() + (f_off_[state] + memo.facet_top[state]) * block_floats);
-      for (size_t off = 0; off < block_floats * sizeof(float); off += 64) __builtin_prefetch(top + off);
+      for (size_t off = 0; off < block_floats * sizeof(float); off += 64)
+        __builtin_prefetch(top + off);
     }
     if (force_known) {
       const char* b = reinterpret_cast<const char*>(memo.force_max.data() + ff_off_[state]);
@@ -208,7 +209,8 @@ class StateSpace {
       const size_t block_floats = static_cast<size_t>(force_dim_) * kFacetBlock;
       const char* top = reinterpret_cast<const char*>(
           ff_.data() + (ff_off_[state] + memo.force_top[state]) * block_floats);
-      for (size_t off = 0; off < block_floats * sizeof(float); off += 64) __builtin_prefetch(top + off);
+      for (size_t off = 0; off < block_floats * sizeof(float); off += 64)
+        __builtin_prefetch(top + off);
     }
   }
 

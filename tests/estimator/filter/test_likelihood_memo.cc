@@ -4,12 +4,14 @@
 // full read to the last bit (each model variant whose maximum the memo treats differently:
 // only max(., 0) with hard membership, the exact maximum with soft membership). And the
 // particle filter's update through per-state weight sums against the update written out per
-// particle.
+// particle; the per-block maxima the memo records against row-by-row maxima.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "estimator/filter/cone_hrep.h"
 #include "estimator/filter/particle_filter.h"
 #include "estimator/filter/rng.h"
 #include "estimator/filter/state_space.h"
@@ -189,5 +191,35 @@ TEST_CASE("the filter's update equals the update written out per particle") {
     CHECK(max_rel < 1e-12);
     CHECK((pf.cf_belief() - belief).cwiseAbs().maxCoeff() < 1e-12);
     CHECK(status.ess == Approx(1 / sq).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("facet_block_maxima: each block's maximum, their maximum facet_block_max's") {
+  Rng rng(31);
+  for (int n : {3, 6}) {
+    for (int k : {1, 8, 9, 40, 77}) {
+      std::vector<double> rows(static_cast<size_t>(k) * n);
+      for (double& x : rows) x = 2 * rng.uniform() - 1;
+      std::vector<float> blocks;
+      const int nb = append_facet_blocks(rows.data(), k, n, blocks);
+      double w[6];
+      for (double& x : w) x = 400 * rng.uniform() - 200;
+      std::vector<double> out(nb);
+      const double all = facet_block_maxima(blocks.data(), nb, n, w, out.data());
+      CHECK(all == facet_block_max(blocks.data(), nb, n, w));
+      for (int b = 0; b < nb; ++b) {
+        // Block b alone, and its rows one by one (the float rows, each sum in index order).
+        const float* block = blocks.data() + static_cast<size_t>(b) * n * kFacetBlock;
+        CHECK(out[b] == facet_block_max(block, 1, n, w));
+        double expected = -1e300;
+        for (int i = b * kFacetBlock; i < std::min(k, (b + 1) * kFacetBlock); ++i) {
+          double d = 0;
+          for (int j = 0; j < n; ++j)
+            d += static_cast<double>(static_cast<float>(rows[i * n + j])) * w[j];
+          expected = std::max(expected, d);
+        }
+        CHECK(out[b] == expected);
+      }
+    }
   }
 }
