@@ -268,8 +268,8 @@ inline __attribute__((always_inline)) double block_max_n(const T* b, int n_block
   return m;
 }
 
-template <int N>
-inline __attribute__((always_inline)) double block_maxima_n(const float* b, int n_blocks, int n,
+template <int N, typename T>
+inline __attribute__((always_inline)) double block_maxima_n(const T* b, int n_blocks, int n,
                                                             const double* w, double* out) {
   const int dim = N > 0 ? N : n;
   double m = -std::numeric_limits<double>::infinity();
@@ -310,12 +310,18 @@ CFID_FACET_CLONES double block_maxima_3(const float* b, int nb, const double* w,
 CFID_FACET_CLONES double block_maxima_6(const float* b, int nb, const double* w, double* out) {
   return block_maxima_n<6>(b, nb, 6, w, out);
 }
-// Double tables, 2 or 3 dimensions (the filter keeps float tables: block_max_2 / _3).
+// Force cones (the friction-cone gate): double tables, 2 or 3 dimensions.
 CFID_FACET_CLONES double block_max_d2(const double* b, int nb, const double* w) {
   return block_max_n<2>(b, nb, 2, w);
 }
 CFID_FACET_CLONES double block_max_d3(const double* b, int nb, const double* w) {
   return block_max_n<3>(b, nb, 3, w);
+}
+CFID_FACET_CLONES double block_maxima_d2(const double* b, int nb, const double* w, double* out) {
+  return block_maxima_n<2>(b, nb, 2, w, out);
+}
+CFID_FACET_CLONES double block_maxima_d3(const double* b, int nb, const double* w, double* out) {
+  return block_maxima_n<3>(b, nb, 3, w, out);
 }
 
 }  // namespace
@@ -335,6 +341,15 @@ double facet_block_maxima(const float* blocks, int n_blocks, int n, const double
   switch (n) {
     case 3: return block_maxima_3(blocks, n_blocks, w, out);
     case 6: return block_maxima_6(blocks, n_blocks, w, out);
+    default: return block_maxima_n<0>(blocks, n_blocks, n, w, out);
+  }
+}
+
+double facet_block_maxima(const double* blocks, int n_blocks, int n, const double* w, double* out) {
+  if (n_blocks <= 0) return -std::numeric_limits<double>::infinity();
+  switch (n) {
+    case 2: return block_maxima_d2(blocks, n_blocks, w, out);
+    case 3: return block_maxima_d3(blocks, n_blocks, w, out);
     default: return block_maxima_n<0>(blocks, n_blocks, n, w, out);
   }
 }

@@ -53,6 +53,7 @@ double facet_block_max(const double* blocks, int n_blocks, int n, const double* 
 // The same per block: out[b] = the largest facet value of block b (each summed as above);
 // returns their maximum, facet_block_max to the last bit.
 double facet_block_maxima(const float* blocks, int n_blocks, int n, const double* w, double* out);
+double facet_block_maxima(const double* blocks, int n_blocks, int n, const double* w, double* out);
 
 // The exact Euclidean distance from w to { G a : a >= 0 } by non-negative least squares
 // (Lawson-Hanson). Slow; used as a reference in tests and tools, not on the filter's hot path.

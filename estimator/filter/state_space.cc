@@ -322,9 +322,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     v->shrink_to_fit();
   f_.shrink_to_fit();
   e_.shrink_to_fit();
-  ff_.shrink_to_fit();
-  fe_.shrink_to_fit();
-  log_extent_.shrink_to_fit();
+  for (auto* v : {&ff_, &fe_, &log_extent_}) v->shrink_to_fit();
   rank_.shrink_to_fit();
 }
 
@@ -383,14 +381,15 @@ void StateSpace::prepare(const Wrench& z, Measurement& m) const {
 namespace {
 
 // The largest facet value of a state's blocks (a facet table or a force-cone table) through
-// the memo (LikelihoodMemo): exact, or with `clip` exact after max(., 0). With a memo that
+// the memo (LikelihoodMemo): exact, or with `clip` exact after max(., 0). T: float (facets)
+// or double (force cones). With a memo that
 // knows the state, reads the block with the largest bound first, then the blocks whose bound
 // reaches the running maximum; otherwise the first `first` blocks, then (unless give_up(their
 // maximum), a lower bound of the maximum: returns false) all blocks, recording them.
 // With clip, a `worst` <= 0 may be a bound of the maximum rather than it (max(., 0) is 0
 // either way).
-template <typename GiveUp>
-bool memo_block_max(const float* blocks, int n_blocks, int n, const double* w, double w_norm,
+template <typename T, typename GiveUp>
+bool memo_block_max(const T* blocks, int n_blocks, int n, const double* w, double w_norm,
                     int first, bool clip, float* block_max, double* ref, double& ref_norm,
                     uint8_t& valid, int32_t& top, GiveUp give_up, double& worst) {
   const size_t block_floats = static_cast<size_t>(n) * kFacetBlock;
@@ -472,11 +471,11 @@ double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) c
   const auto never = [](double) { return false; };
   // Friction-cone violation: the largest facet value of the force direction (the sine of the
   // angle outside one facet) and its distance from the force cone's span.
-  const float* ff = ff_.data() + static_cast<size_t>(ff_off_[s]) * force_dim_ * kFacetBlock;
-  const float* fe = fe_.data() + static_cast<size_t>(fe_off_[s]) * force_dim_;
+  const double* ff = ff_.data() + static_cast<size_t>(ff_off_[s]) * force_dim_ * kFacetBlock;
+  const double* fe = fe_.data() + static_cast<size_t>(fe_off_[s]) * force_dim_;
   const int force_blocks = ff_off_[s + 1] - ff_off_[s];
   double gate_off2 = 0, unused_worst = 0;
-  facet_parts(static_cast<const float*>(nullptr), 0, fe, fe_off_[s + 1] - fe_off_[s], force_dim_,
+  facet_parts(static_cast<const double*>(nullptr), 0, fe, fe_off_[s + 1] - fe_off_[s], force_dim_,
               m.f_unit, gate_off2, unused_worst);
   double gate_worst;  // only max(gate_worst, 0) is used: clipped
   if (memo && force_blocks > 1) {
@@ -500,9 +499,7 @@ double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) c
     const double worst = facet_block_max(f, facet_blocks, dim_, m.v);  // largest facet value
     const double outside = worst > 0 ? worst : 0;
     const double d2 = off + outside * outside;  // facet_distance squared
-    // The slack covers the float tables' rounding of the force cone (a force on the friction
-    // cone's boundary stays admitted).
-    if (gate > gate_sine_ + 1e-6) return kNegInf;
+    if (gate > gate_sine_ + 1e-9) return kNegInf;
     return -std::sqrt(d2);  // no floor (m.log_floor -inf)
   }
   const double g = gate / params_.gate_width;
@@ -608,8 +605,8 @@ size_t StateSpace::bytes() const {
                         &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_, &entry_offset_,
                         &entry_, &through_none_})
     b += v->capacity() * sizeof(int);
-  b += (f_.capacity() + e_.capacity() + ff_.capacity() + fe_.capacity()) * sizeof(float);
-  b += log_extent_.capacity() * sizeof(double);
+  b += (f_.capacity() + e_.capacity()) * sizeof(float);
+  for (const auto* v : {&ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);
   return b;
 }
 

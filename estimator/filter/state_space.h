@@ -33,8 +33,7 @@
 //                 fraction Omega_s by Monte Carlo at start); Z_0 is the uniform density over
 //                 the whole sphere of radius |z_s|. Without `occam`, Z = 1.
 // Distances use the cones' facet form (cone_hrep.h facet_distance), stored in SIMD blocks
-// (cone_hrep.h kFacetBlock), in float (facets and force cones: the paper model's gate has a
-// 1e-6 slack for their rounding). noise_aware reads a state's first blocks (facets spread over
+// (cone_hrep.h kFacetBlock; facets in float, force cones in double). noise_aware reads a state's first blocks (facets spread over
 // the sphere) and stops when their bound puts the state 60 nats under the outlier floor, where
 // its value is the floor to the last bit: the same values as reading every facet, less memory.
 // Through a LikelihoodMemo (the particle filter's), a state evaluated before reads its memo
@@ -178,7 +177,7 @@ class StateSpace {
     for (size_t off = 0; off < f_bytes; off += 64) __builtin_prefetch(f + off);
     const size_t force_block = static_cast<size_t>(force_dim_) * kFacetBlock;
     const char* ff = reinterpret_cast<const char*>(ff_.data() + ff_off_[state] * force_block);
-    const size_t ff_bytes = (ff_off_[state + 1] - ff_off_[state]) * force_block * sizeof(float);
+    const size_t ff_bytes = (ff_off_[state + 1] - ff_off_[state]) * force_block * sizeof(double);
     for (size_t off = 0; off < ff_bytes; off += 64) __builtin_prefetch(ff + off);
   }
 
@@ -209,7 +208,7 @@ class StateSpace {
       const size_t block_floats = static_cast<size_t>(force_dim_) * kFacetBlock;
       const char* top = reinterpret_cast<const char*>(
           ff_.data() + (ff_off_[state] + memo.force_top[state]) * block_floats);
-      for (size_t off = 0; off < block_floats * sizeof(float); off += 64)
+      for (size_t off = 0; off < block_floats * sizeof(double); off += 64)
         __builtin_prefetch(top + off);
     }
   }
@@ -239,7 +238,7 @@ class StateSpace {
   // fe_off_ count rows).
   std::vector<int> f_off_, e_off_, ff_off_, fe_off_;
   std::vector<float> f_, e_;    // float: the hot loop's memory traffic
-  std::vector<float> ff_, fe_;  // float too: the gate's slack (paper model) covers their rounding
+  std::vector<double> ff_, fe_;
   // Occam factor per state: log(Omega_s(blur) * area of the unit sphere in its span) on a
   // grid of kBlurGrid angular blurs blur_lo_ + j blur_step_, and the rank.
   static constexpr int kBlurGrid = 6;
