@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "common/demand.h"
 #include "common/errors.h"
 #include "estimator/filter/cone_hrep.h"
 #include "estimator/filter/rng.h"
@@ -300,6 +301,8 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       {
         const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows =
             spread_first(fs, kBoundBlocks * kFacetBlock);
+        // The likelihood memo's bound needs unit facet rows (scale_cone normalises them).
+        for (int i = 0; i < rows.rows(); ++i) CFID_DEMAND(std::abs(rows.row(i).norm() - 1) < 1e-9);
         append_facet_blocks(rows.data(), static_cast<int>(rows.rows()), dim_, f_);
       }
       append_rows(e_, es);
@@ -307,6 +310,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       {
         const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows =
             force.facets;
+        for (int i = 0; i < rows.rows(); ++i) CFID_DEMAND(std::abs(rows.row(i).norm() - 1) < 1e-9);
         append_facet_blocks(rows.data(), static_cast<int>(rows.rows()), force_dim_, ff_);
       }
       append_rows(fe_, force.complement);
