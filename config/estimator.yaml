@@ -44,7 +44,7 @@ filter:
                             # (3D: 2x fewer states per step than at 0.5, README)
   roughening: 0.0           # after resampling, P(a particle takes one extra pose step)
   memory_budget: 256MiB     # model + tables + workspace; the estimator refuses to start above
-                            # it (rect_corner_2d plans 3 MiB, block_corner_3d 105 MiB)
+                            # it (rect_corner_2d plans 3 MiB, block_corner_3d 98 MiB)
 decoder:
   method: viterbi           # paper | viterbi | fixed-lag
   min_step_s: 0.03          # steps shorter than this are merged into their neighbours

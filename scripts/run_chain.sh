@@ -9,7 +9,7 @@ bin=${CFID_BIN:-$root/build/bin}   # CFID_BIN: the binaries of another build (th
 task=config/tasks/rect_corner_2d.yaml
 sequence=""
 out=out
-seed=7
+seed=1
 quiet=0
 while [ $# -gt 0 ]; do
   case "$1" in

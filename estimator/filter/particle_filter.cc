@@ -264,19 +264,29 @@ void ParticleFilter::resample() {
   // so every state and every CF gets a count within one particle of N times its weight
   // (systematic resampling over the particles in their own order only bounds the total), and
   // the particles come out sorted by state, which predict()'s stratified moves rely on.
+  // The weight per state: after an update, its particles' old weight sum times its scaled
+  // likelihood (step() has both); after a restart, which placed the particles anew, summed
+  // over all states (a rare path).
   const int32_t* touched = ws_.touched.data();
   double* mass = ws_.state_mass.data();
-  for (int t = 0; t < n_touched_; ++t) mass[touched[t]] = 0;
-  const int32_t* state = ws_.state.data();
-  const double* w = ws_.w.data();
-  for (int i = 0; i < n_; ++i) mass[state[i]] += w[i];
+  int n_states = n_touched_;
+  if (state_sums_valid_) {
+    const double* state_w = ws_.state_w.data();
+    const double* lik = ws_.lik_cache.data();
+    for (int t = 0; t < n_touched_; ++t) mass[touched[t]] = state_w[touched[t]] * lik[touched[t]];
+  } else {
+    n_states = space_.n_states();
+    std::fill(ws_.state_mass.begin(), ws_.state_mass.end(), 0.0);
+    for (int i = 0; i < n_; ++i) mass[ws_.state[i]] += ws_.w[i];
+    for (int s = 0; s < n_states; ++s) ws_.touched[s] = s;
+  }
   const bool stratified = space_.params().resampling == Resampling::kStratified;
   const double step = 1.0 / n_;
   const double u = stratified ? 0 : rng_.uniform() * step;
   int32_t* next = ws_.state_next.data();
   double cumulative = 0, target = stratified ? rng_.uniform() * step : u;  // tooth j
   int j = 0, last = -1;
-  for (int t = 0; t < n_touched_ && j < n_; ++t) {
+  for (int t = 0; t < n_states && j < n_; ++t) {
     const int s = touched[t];
     if (!(mass[s] > 0)) continue;
     cumulative += mass[s];
@@ -442,7 +452,8 @@ StepStatus ParticleFilter::step(const Wrench& z) {
       cf_sum[space_.cf_of(s) + 1] += mass;
     }
   }
-  if (!(sum > 0) || !std::isfinite(sum)) {
+  state_sums_valid_ = sum > 0 && std::isfinite(sum);
+  if (!state_sums_valid_) {
     restart_from_likelihood(m, status);
     marginals(status);
   } else {

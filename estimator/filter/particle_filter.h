@@ -133,6 +133,8 @@ class ParticleFilter {
   FilterCounters counters_;
   double last_ess_ = 0;
   int n_touched_ = 0;  // this step's distinct states, ascending in ws_.touched (resample())
+  // ws_.state_w and ws_.lik_cache give this step's weight per state (false after a restart).
+  bool state_sums_valid_ = false;
   // Every particle is in "no contact" (after reset() and below the force threshold); otherwise
   // none is, as every move from a CF state lands on a CF state.
   bool all_none_ = true;

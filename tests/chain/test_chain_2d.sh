@@ -6,7 +6,7 @@
 # - `cfid export` of the recorded log (the exporter offline, fed by the log instead of live
 #   LCM) gives the same sequence of CFs as the live exporter;
 # and against the simulated truth: the identified sequence is within edit distance 1 of the
-# demonstrated one (the quick start's seed is identified exactly; over seeds 1-7, 5 are, and
+# demonstrated one (the quick start's seed, 1, is identified exactly; over seeds 1-7, 4 are, and
 # the misses drop the goal: README "Figures").
 set -euo pipefail
 src=${CFID_SOURCE_DIR:?}
