@@ -10,44 +10,22 @@
 #include "estimator/filter/cone_hrep.h"
 #include "estimator/filter/rng.h"
 #include "estimator/filter/state_space.h"
+#include "tests/estimator/filter/random_cones.h"
 
 using namespace cfid::filter;
 
 namespace {
 
-// One CF with `poses` poses; each pose's cone: generators around a centre direction c, and
-// `k` facets, random unit rows turned to face away from c (so c lies inside every facet).
+// Five generators scattered about c.
 cfid::model::Model model_6d(int poses, int k, Rng& rng) {
-  cfid::model::Model m;
-  m.task.dim = 3;
-  cfid::model::ContactFormation cf;
-  cf.name = "c0";
-  for (int p = 0; p < poses; ++p) {
-    Eigen::VectorXd c(6);
-    for (int i = 0; i < 6; ++i) c[i] = 2 * rng.uniform() - 1;
-    c[2] = 1 + rng.uniform();  // pushing up
-    c.tail(3) *= 0.02;         // torques of a 2 cm lever
-    cfid::model::PoseSample pose;
-    pose.cone.generators.resize(6, 5);
+  return cfid::test::random_cone_model_6d(poses, k, rng, [](const Eigen::VectorXd& c, Rng& r) {
+    Eigen::MatrixXd g(6, 5);
     for (int j = 0; j < 5; ++j) {
-      Eigen::VectorXd g = c;
-      for (int i = 0; i < 3; ++i) g[i] += 0.3 * (2 * rng.uniform() - 1);
-      pose.cone.generators.col(j) = g;
+      g.col(j) = c;
+      for (int i = 0; i < 3; ++i) g(i, j) += 0.3 * (2 * r.uniform() - 1);
     }
-    pose.cone.facets.resize(k, 6);
-    for (int r = 0; r < k; ++r) {
-      Eigen::VectorXd f(6);
-      for (int i = 0; i < 6; ++i) f[i] = 2 * rng.uniform() - 1;
-      f.normalize();
-      if (f.dot(c) > 0) f = -f;
-      pose.cone.facets.row(r) = f.transpose();
-    }
-    pose.cone.complement.resize(0, 6);
-    cf.poses.push_back(pose);
-  }
-  cf.resulting_cone = cf.poses[0].cone;
-  m.cfs.push_back(cf);
-  return m;
+    return g;
+  });
 }
 
 }  // namespace

@@ -15,48 +15,25 @@
 #include "estimator/filter/particle_filter.h"
 #include "estimator/filter/rng.h"
 #include "estimator/filter/state_space.h"
+#include "tests/estimator/filter/random_cones.h"
 
 using namespace cfid::filter;
 
 namespace {
 
-// One CF with `poses` poses; each pose's cone: `gens` generators around a centre direction c
-// (their force parts give the force cone: with many generators, many facets), and `k` facets,
-// random unit rows turned to face away from c.
+// `gens` generators on a circle about c's force part: a round friction cone, one force facet
+// per generator (with many generators, many force blocks).
 cfid::model::Model model_6d(int poses, int k, int gens, Rng& rng) {
-  cfid::model::Model m;
-  m.task.dim = 3;
-  cfid::model::ContactFormation cf;
-  cf.name = "c0";
-  for (int p = 0; p < poses; ++p) {
-    Eigen::VectorXd c(6);
-    for (int i = 0; i < 6; ++i) c[i] = 2 * rng.uniform() - 1;
-    c[2] = 1 + rng.uniform();  // pushing up
-    c.tail(3) *= 0.02;         // torques of a 2 cm lever
-    cfid::model::PoseSample pose;
-    pose.cone.generators.resize(6, gens);
+  return cfid::test::random_cone_model_6d(poses, k, rng, [gens](const Eigen::VectorXd& c, Rng&) {
+    Eigen::MatrixXd g(6, gens);
     for (int j = 0; j < gens; ++j) {
-      // Around a circle about c's force part: a round friction cone, one facet per generator.
       const double a = 2 * 3.14159265358979 * j / gens;
-      Eigen::VectorXd g = c;
-      g[0] += 0.5 * std::cos(a);
-      g[1] += 0.5 * std::sin(a);
-      pose.cone.generators.col(j) = g;
+      g.col(j) = c;
+      g(0, j) += 0.5 * std::cos(a);
+      g(1, j) += 0.5 * std::sin(a);
     }
-    pose.cone.facets.resize(k, 6);
-    for (int r = 0; r < k; ++r) {
-      Eigen::VectorXd f(6);
-      for (int i = 0; i < 6; ++i) f[i] = 2 * rng.uniform() - 1;
-      f.normalize();
-      if (f.dot(c) > 0) f = -f;
-      pose.cone.facets.row(r) = f.transpose();
-    }
-    pose.cone.complement.resize(0, 6);
-    cf.poses.push_back(pose);
-  }
-  cf.resulting_cone = cf.poses[0].cone;
-  m.cfs.push_back(cf);
-  return m;
+    return g;
+  });
 }
 
 }  // namespace
