@@ -134,7 +134,7 @@ int split(double& r, int count) {
 }  // namespace
 
 int ParticleFilter::move(int s, double v) {
-  CFID_DEMAND(s > 0);  // "no contact" particles are all drawn by from_none()
+  CFID_DEMAND(s > 0);  // "no contact" particles all land at the contact onset in predict()
   const FilterParams& p = space_.params();
   // Given no outright stay, x is uniform on the movers' mass, split as the kernel is: the pose
   // steps of the stay interval (pose_mass_), then p_neighbour, then p_through_none (its last
@@ -200,7 +200,8 @@ void ParticleFilter::predict() {
   // kernel (a sequence across runs or steps would correlate a particle's next move with the
   // last, which the kernel test in test_particle_filter.cc catches).
   constexpr double kGolden = 0.6180339887498949;  // the most evenly spreading step (1 / phi)
-  const double spacing = 1.0 / move_mass_;
+  // At least 1: a move_mass_ a rounding step above 1 must not move a particle twice.
+  const double spacing = std::max(1.0, 1.0 / move_mass_);
   int run_state = -1;
   double v = 0;
   for (double x = rng_.uniform() * spacing; x < n_; x += spacing) {
