@@ -14,8 +14,9 @@ filter:
   p_relocate: 1.0e-7        # the part of p_through_none that lands on any CF and pose: the
                             # filter's own loss of track; tiny, so that it cannot buy a CF a
                             # better fit by teleporting its pose
-  pose_move: 0.01           # step to a neighbouring pose sample of the same CF (human speed:
-                            # about one pose sample per 0.1 s)
+  pose_move: 0.003          # step to a neighbouring pose sample of the same CF (human pace:
+                            # about one pose sample per 0.3 s; a hand holds a pose for a few
+                            # tenths of a second)
   neighbour_pose: nearest   # a CF change lands on the new CF's pose nearest the old pose
                             # (nearest | uniform)
   # Measurement model: paper (eq. 12: exp(-d), zero outside the friction cone) or

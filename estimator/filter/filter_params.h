@@ -42,7 +42,7 @@ struct FilterParams {
   // through_none_pose says.
   double p_relocate = 1e-7;
   // Pose walk inside a CF: per step, move to a uniformly chosen PoseSample::neighbours entry.
-  double pose_move = 0.01;
+  double pose_move = 0.003;
   NeighbourPose neighbour_pose = NeighbourPose::kNearest;
   // Where a particle lands when it loses and regains contact unseen (p_through_none -
   // p_relocate): kNearest, the new CF's pose nearest its own (B cannot move far in one
