@@ -33,9 +33,10 @@
 //                 fraction Omega_s by Monte Carlo at start); Z_0 is the uniform density over
 //                 the whole sphere of radius |z_s|. Without `occam`, Z = 1.
 // Distances use the cones' facet form (cone_hrep.h facet_distance), stored in SIMD blocks
-// (cone_hrep.h kFacetBlock; facets in float, force cones in double). noise_aware reads a state's first blocks (facets spread over
-// the sphere) and stops when their bound puts the state 60 nats under the outlier floor, where
-// its value is the floor to the last bit: the same values as reading every facet, less memory.
+// (cone_hrep.h kFacetBlock; facets in float, force cones in double). noise_aware reads a
+// state's first blocks (facets spread over the sphere) and stops when their bound puts the
+// state 60 nats under the outlier floor, where its value is the floor to the last bit: the
+// same values as reading every facet, less memory.
 // Through a LikelihoodMemo (the particle filter's), a state evaluated before reads its memo
 // and only the blocks that can hold the maximum: again the same values to the last bit.
 #pragma once
