@@ -83,14 +83,7 @@ void ExactFilter::marginals(StepStatus& status) {
   p_none_ = belief_[0];
   sum_sq += p_none_ * p_none_;
   status.ess = sum_sq > 0 ? 1.0 / sum_sq : 0;
-  status.most_likely = -1;
-  status.p_most_likely = p_none_;
-  for (int c = 0; c < space_.n_cf(); ++c) {
-    if (cf_belief_[c] > status.p_most_likely) {
-      status.p_most_likely = cf_belief_[c];
-      status.most_likely = c;
-    }
-  }
+  status.set_most_likely(cf_belief_, p_none_);
 }
 
 StepStatus ExactFilter::step(const Wrench& z) {

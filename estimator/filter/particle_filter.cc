@@ -249,14 +249,7 @@ void ParticleFilter::marginals(StepStatus& status) {
   for (int l = 0; l < kP; ++l) sq += sum_sq[l];
   ws_.p_none = none;
   status.ess = sq > 0 ? 1.0 / sq : 0;
-  status.most_likely = -1;
-  status.p_most_likely = none;
-  for (int c = 0; c < space_.n_cf(); ++c) {
-    if (ws_.cf_belief[c] > status.p_most_likely) {
-      status.p_most_likely = ws_.cf_belief[c];
-      status.most_likely = c;
-    }
-  }
+  status.set_most_likely(ws_.cf_belief, none);
 }
 
 void ParticleFilter::resample() {
@@ -357,14 +350,7 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     status.invalid_input = true;
     ++counters_.invalid;
     status.in_contact = ws_.p_none < 1;
-    status.most_likely = -1;
-    status.p_most_likely = ws_.p_none;
-    for (int c = 0; c < space_.n_cf(); ++c) {
-      if (ws_.cf_belief[c] > status.p_most_likely) {
-        status.p_most_likely = ws_.cf_belief[c];
-        status.most_likely = c;
-      }
-    }
+    status.set_most_likely(ws_.cf_belief, ws_.p_none);
     status.ess = last_ess_;
     return status;
   }
@@ -477,15 +463,8 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     }
     for (int l = 0; l < kP; ++l) sum_sq += sq_part[l];
     ws_.p_none = cf_sum[0] * scale;
-    status.most_likely = -1;
-    status.p_most_likely = ws_.p_none;
-    for (int c = 0; c < space_.n_cf(); ++c) {
-      ws_.cf_belief[c] = cf_sum[c + 1] * scale;
-      if (ws_.cf_belief[c] > status.p_most_likely) {
-        status.p_most_likely = ws_.cf_belief[c];
-        status.most_likely = c;
-      }
-    }
+    for (int c = 0; c < space_.n_cf(); ++c) ws_.cf_belief[c] = cf_sum[c + 1] * scale;
+    status.set_most_likely(ws_.cf_belief, ws_.p_none);
     status.ess = sum_sq > 0 ? 1.0 / sum_sq : 0;
   }
   last_ess_ = status.ess;

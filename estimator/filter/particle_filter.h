@@ -7,14 +7,15 @@
 // would exceed params.memory_budget, saying by how much.
 //
 // Each step: invalid input (NaN / inf) is counted and skipped; below force_threshold the
-// belief is "no contact"; otherwise predict (system model; only the particles that do not
-// simply stay draw random numbers, found by geometric gaps), update (log-likelihoods evaluated
+// belief is "no contact"; otherwise predict (system model, sampled low-variance: a comb picks
+// the particles that do not simply stay, and movers of one state share a stratified
+// sequence), update (log-likelihoods evaluated
 // once per distinct state, through a per-state memo that reads a few cache lines of a state's
 // facet tables instead of all of them (state_space.h LikelihoodMemo); weights multiplied by
 // the likelihood over a scale within log 2 of the best, one exp per state, then normalised,
 // so nothing under- or overflows; the sum and CF marginals from per-state sums of the
-// weights), and resample (systematic or stratified) when ESS / N < resample_threshold, then
-// roughening.
+// weights), and resample (systematic or stratified, over the states in order) when ESS / N
+// < resample_threshold, then roughening.
 // If every particle's likelihood vanishes (the paper's hard zero), the particles restart
 // from the likelihood itself; if no state admits the measurement, the update is skipped.
 #pragma once
@@ -44,6 +45,18 @@ struct StepStatus {
   bool resampled = false;
   bool restarted = false;        // every weight vanished: restarted from the likelihood
   bool no_state_admits = false;  // no state has a positive likelihood: update skipped
+
+  // most_likely and p_most_likely from a CF marginal and P(no contact).
+  void set_most_likely(const Eigen::VectorXd& cf_belief, double p_none) {
+    most_likely = -1;
+    p_most_likely = p_none;
+    for (Eigen::Index c = 0; c < cf_belief.size(); ++c) {
+      if (cf_belief[c] > p_most_likely) {
+        p_most_likely = cf_belief[c];
+        most_likely = static_cast<int>(c);
+      }
+    }
+  }
 };
 
 struct FilterCounters {
@@ -80,7 +93,7 @@ struct FilterWorkspace {
                                            // of its particles' weights
   std::vector<int32_t> touched;            // the distinct states occupied this step
   std::vector<uint64_t> touched_bits;      // the same as a bit set: visits them in order
-  std::vector<double> state_mass;          // per state: for restarts (likelihood mass)
+  std::vector<double> state_mass;          // per state: resampling's weights, restarts' masses
   std::vector<double> cf_partial;          // kPartialSums x (n_cf + 1): marginal partial sums
   Eigen::VectorXd cf_belief;               // per CF: marginal posterior
   LikelihoodMemo memo;                     // per state: what the last full reads found
