@@ -19,10 +19,8 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "estimator/filter/exact_filter.h"
 #include "estimator/filter/model_cache.h"
-#include "estimator/filter/particle_filter.h"
-#include "estimator/filter/sampling_error.h"
+#include "estimator/filter/pf_vs_exact.h"
 #include "estimator/model/model_file.h"
 #include "estimator/simulate/simulate.h"
 
@@ -81,33 +79,26 @@ int main(int argc, char** argv) {
       simulate::SimParams sp;
       sp.seed = static_cast<uint64_t>(w);
       const auto demo = simulate::simulate(m, simulate::random_walk(m, sp, sp.seed), sp);
-      filter::ParticleFilter pf(m, p);
-      filter::ExactFilter ex(m, p);
-      double sum = 0, floor_sum = 0;
-      int n = 0;
-      for (size_t k = 0; k < demo.samples.size(); ++k) {
-        const auto& s = demo.samples[k];
-        pf.step(s.w);
-        if (!ex.step(s.w).in_contact) continue;
-        const double tv = 0.5 * (pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum();
-        sum += tv;
-        floor_sum += filter::expected_sampling_tv(ex.cf_belief(), particles);
-        ++n;
-        if (trace > 0) {
+      std::vector<Wrench> wrenches;
+      for (const auto& s : demo.samples) wrenches.push_back(s.w);
+      filter::PfVsExactObserver print_sample;
+      if (trace > 0)
+        print_sample = [&](size_t k, double tv, const filter::ParticleFilter& pf,
+                           const filter::ExactFilter& ex) {
           Eigen::Index top_pf = 0, top_ex = 0;
           pf.cf_belief().maxCoeff(&top_pf);
           ex.cf_belief().maxCoeff(&top_ex);
           std::printf("t %.3f  TV %.4f  true %3d  pf %3d %.3f (ex %.3f)  ex %3d %.3f (pf %.3f)\n",
-                      s.t, tv, demo.cf_index[k], int(top_pf), pf.cf_belief()[top_pf],
-                      ex.cf_belief()[top_pf], int(top_ex), ex.cf_belief()[top_ex],
-                      pf.cf_belief()[top_ex]);
-        }
-      }
-      tvs.push_back(sum / std::max(1, n));
-      floors.push_back(floor_sum / std::max(1, n));
+                      demo.samples[k].t, tv, demo.cf_index[k], int(top_pf),
+                      pf.cf_belief()[top_pf], ex.cf_belief()[top_pf], int(top_ex),
+                      ex.cf_belief()[top_ex], pf.cf_belief()[top_ex]);
+        };
+      const filter::PfVsExact r = filter::compare_with_exact(m, p, wrenches, print_sample);
+      tvs.push_back(r.mean_tv);
+      floors.push_back(r.mean_floor);
       if (!quiet)
         std::printf("walk %3d: %5d samples in contact, mean TV %.4f (Monte Carlo floor %.4f)\n", w,
-                    n, tvs.back(), floors.back());
+                    r.in_contact, tvs.back(), floors.back());
     }
     std::vector<double> sorted = tvs;
     std::sort(sorted.begin(), sorted.end());

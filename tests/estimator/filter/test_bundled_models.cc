@@ -32,10 +32,8 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "estimator/filter/exact_filter.h"
 #include "estimator/filter/model_cache.h"
-#include "estimator/filter/particle_filter.h"
-#include "estimator/filter/sampling_error.h"
+#include "estimator/filter/pf_vs_exact.h"
 #include "estimator/simulate/simulate.h"
 #include "tests/test_paths.h"
 
@@ -110,15 +108,12 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
         sp.seed = walk_seed;
         const auto demo =
             cfid::simulate::simulate(m, cfid::simulate::random_walk(m, sp, walk_seed), sp);
-        ParticleFilter pf(m, p);
-        ExactFilter ex(m, p);
-        for (const auto& s : demo.samples) {
-          pf.step(s.w);
-          if (!ex.step(s.w).in_contact) continue;
-          tv_sum += 0.5 * (pf.cf_belief() - ex.cf_belief()).cwiseAbs().sum();
-          floor_sum += expected_sampling_tv(ex.cf_belief(), p.particles);
-          ++n;
-        }
+        std::vector<cfid::Wrench> wrenches;
+        for (const auto& s : demo.samples) wrenches.push_back(s.w);
+        const PfVsExact r = compare_with_exact(m, p, wrenches);
+        tv_sum += r.mean_tv * r.in_contact;
+        floor_sum += r.mean_floor * r.in_contact;
+        n += r.in_contact;
       }
       REQUIRE(n > 0);
       const double tv = tv_sum / n, floor = floor_sum / n;
