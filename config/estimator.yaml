@@ -31,6 +31,10 @@ filter:
   torque_scale: noise       # noise: torque / sigma_torque; length: torque / (sigma_force * L)
   characteristic_length: 0.05  # m, L for torque_scale: length
   relative_error: 0.05      # model error as a fraction of the wrench magnitude
+  grip_sigma_position: 0.0  # m, 1 sigma per axis: how well B's frame in the hand is known;
+                            # a torque error of dp x f (README, "Grip uncertainty")
+  grip_sigma_rotation: 0.0  # rad, 1 sigma per axis (an error that grows with the wrench)
+  grip_force: 10.0          # N, the typical contact force at which grip_sigma_position counts
   gate_width: 0.1           # soft gate: sine of the angle outside the friction cone at 1 sigma
   outlier_probability: 1.0e-6  # likelihood floor: no state is ever ruled out by one sample
   occam: true               # noise_aware: likelihood as a density over each cone (narrow cones win ties)

@@ -79,6 +79,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
        "through_none_pose",
        "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
+       "grip_sigma_position", "grip_sigma_rotation", "grip_force",
        "gate_width", "outlier_probability", "occam", "occam_weight", "soft_membership", "occam_samples", "resampling", "resample_threshold", "roughening",
        "memory_budget"});
   using cfid::yaml::read;
@@ -111,6 +112,9 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       p.torque_scale);
   read(node, "characteristic_length", p.characteristic_length, file, kContext);
   read(node, "relative_error", p.relative_error, file, kContext);
+  read(node, "grip_sigma_position", p.grip_sigma_position, file, kContext);
+  read(node, "grip_sigma_rotation", p.grip_sigma_rotation, file, kContext);
+  read(node, "grip_force", p.grip_force, file, kContext);
   read(node, "gate_width", p.gate_width, file, kContext);
   read(node, "outlier_probability", p.outlier_probability, file, kContext);
   read(node, "occam", p.occam, file, kContext);
@@ -170,6 +174,16 @@ void validate(const FilterParams& p, const std::string& where) {
        "filter.characteristic_length: must be > 0, got " + num(p.characteristic_length));
   need(std::isfinite(p.relative_error) && p.relative_error >= 0,
        "filter.relative_error: must be >= 0, got " + num(p.relative_error));
+  // Beyond 0.1 m or 0.5 rad the grip is not "uncertain" but unknown: the small-angle error
+  // model above no longer holds.
+  need(std::isfinite(p.grip_sigma_position) && p.grip_sigma_position >= 0 &&
+           p.grip_sigma_position <= 0.1,
+       "filter.grip_sigma_position: must be in [0, 0.1] m, got " + num(p.grip_sigma_position));
+  need(std::isfinite(p.grip_sigma_rotation) && p.grip_sigma_rotation >= 0 &&
+           p.grip_sigma_rotation <= 0.5,
+       "filter.grip_sigma_rotation: must be in [0, 0.5] rad, got " + num(p.grip_sigma_rotation));
+  need(std::isfinite(p.grip_force) && p.grip_force > 0 && p.grip_force <= 1e4,
+       "filter.grip_force: must be in (0, 10000] N, got " + num(p.grip_force));
   need(std::isfinite(p.gate_width) && p.gate_width > 0,
        "filter.gate_width: must be > 0, got " + num(p.gate_width));
   need(std::isfinite(p.outlier_probability) && p.outlier_probability > 0 &&

@@ -61,6 +61,16 @@ struct FilterParams {
   TorqueScale torque_scale = TorqueScale::kNoise;
   double characteristic_length = 0.05;  // m, for torque_scale: length
   double relative_error = 0.05;         // model error as a fraction of |wrench| (normalisation)
+  // Uncertainty of the grip transform (B's frame as the driver assumes it against B's true
+  // frame), 1 sigma per axis. A grip off by dp and dtheta turns B's wrench (f, tau) into
+  // (f + dtheta x f, tau + dtheta x tau + dp x f). dp x f is a torque error only, and a large
+  // one (2 mm at 10 N is 10 torque sigmas of a good sensor): it widens the torque scale to
+  // sqrt(sigma_t^2 + (grip_sigma_position grip_force)^2), at the typical contact force. The
+  // rotation's error grows with the whole wrench, as relative_error's does: sigma_eff^2 =
+  // 1 + (relative_error^2 + grip_sigma_rotation^2) |z_s|^2. 0: the grip is known.
+  double grip_sigma_position = 0.0;     // m
+  double grip_sigma_rotation = 0.0;     // rad
+  double grip_force = 10.0;             // N, typical contact force (grip_sigma_position)
   double gate_width = 0.1;              // soft friction-cone gate: sine of the angle at 1 sigma
   double outlier_probability = 1e-6;    // floor of the likelihood: no state ever gets zero
   // Normalise each state's likelihood as a density over its own wrench cone (an Occam factor:

@@ -164,19 +164,24 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
 
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(dim_);
   if (params.measurement == MeasurementModel::kNoiseAware) {
-    const double sigma_t = params.torque_scale == TorqueScale::kNoise
-                               ? params.sigma_torque
-                               : params.sigma_force * params.characteristic_length;
+    // The grip's position error dp adds dp x f to every torque: at the typical force, a torque
+    // noise of grip_sigma_position * grip_force on top of the sensor's (filter_params.h).
+    const double sigma_t = std::hypot(params.torque_scale == TorqueScale::kNoise
+                                          ? params.sigma_torque
+                                          : params.sigma_force * params.characteristic_length,
+                                      params.grip_sigma_position * params.grip_force);
     for (int i = 0; i < dim_; ++i) scale[i] = 1.0 / (i < force_dim_ ? params.sigma_force : sigma_t);
   }
   for (int i = 0; i < dim_; ++i) scale_[i] = scale[i];
   gate_sine_ = std::sin(params.friction_cone_margin);
 
   log_sphere_full_ = log_sphere_area(dim_);
-  // Angular blur of a measurement: sigma_eff / |z_s| = sqrt(1 + (relative_error |z_s|)^2) /
-  // |z_s|, from relative_error (large wrenches) up to its value at the force threshold.
+  // Angular blur of a measurement: sigma_eff / |z_s| = sqrt(1 + (e |z_s|)^2) / |z_s| with
+  // e = sqrt(relative_error^2 + grip_sigma_rotation^2), from e (large wrenches) up to its
+  // value at the force threshold.
   {
-    const double e = params.measurement == MeasurementModel::kNoiseAware ? params.relative_error : 0;
+    const bool aware = params.measurement == MeasurementModel::kNoiseAware;
+    const double e = aware ? std::hypot(params.relative_error, params.grip_sigma_rotation) : 0;
     const double rho_min = force_threshold_ * scale[0];
     double hi = rho_min > 0 ? std::sqrt(1 + e * e * rho_min * rho_min) / rho_min : 1.0;
     hi = std::min(std::max(hi, e), 1.0);
@@ -357,8 +362,11 @@ void StateSpace::prepare(const Wrench& z, Measurement& m) const {
   }
   m.v_norm = std::sqrt(v2);
   // The per-measurement terms of log_likelihood (the same expressions it used per state).
-  const double k = params_.relative_error * m.v_norm;
-  m.sigma2 = 1 + k * k;
+  // k: the error that grows with the wrench, from the model and from the grip's rotation
+  // (filter_params.h), per axis in the scaled coordinates.
+  const double k = std::hypot(params_.relative_error, params_.grip_sigma_rotation) * m.v_norm;
+  const double k2 = k * k;
+  m.sigma2 = 1 + k2;
   m.sqrt_sigma2 = std::sqrt(m.sigma2);
   m.log_floor = params_.measurement == MeasurementModel::kPaper
                     ? kNegInf
@@ -370,9 +378,9 @@ void StateSpace::prepare(const Wrench& z, Measurement& m) const {
   if (params_.occam) {
     constexpr double kLogSqrt2Pi = 0.91893853320467274178;
     m.log_rho = std::log(m.v_norm > 1 ? m.v_norm : 1.0);
-    m.occam_per_missing = kLogSqrt2Pi + 0.5 * std::log1p(k * k);
+    m.occam_per_missing = kLogSqrt2Pi + 0.5 * std::log1p(k2);
     if (blur_step_ > 0) {
-      const double blur = m.v_norm > 0 ? std::sqrt(1 + k * k) / m.v_norm : 1.0;
+      const double blur = m.v_norm > 0 ? std::sqrt(1 + k2) / m.v_norm : 1.0;
       double x = (blur - blur_lo_) / blur_step_;
       x = x < 0 ? 0 : (x > kBlurGrid - 1 ? kBlurGrid - 1 : x);
       m.extent_x = x;

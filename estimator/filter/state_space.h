@@ -22,14 +22,16 @@
 //   paper:        -d(z, cone_s) when z's force lies in the friction (force) cone of s, else -inf
 //                 (eq. 12), d the Euclidean wrench distance.
 //   noise_aware:  d_s is the distance with forces divided by sigma_force and torques by
-//                 sigma_torque (or sigma_force * characteristic_length); normalised by the
-//                 wrench magnitude, r^2 = d_s^2 / (1 + (relative_error |z_s|)^2); the friction
+//                 sigma_t = sigma_torque (or sigma_force * characteristic_length), widened by
+//                 the grip's position uncertainty at grip_force (filter_params.h); normalised
+//                 by the wrench magnitude, r^2 = d_s^2 / sigma_eff^2 with sigma_eff^2 = 1 +
+//                 (relative_error^2 + grip_sigma_rotation^2) |z_s|^2; the friction
 //                 cone as a soft gate g = (sine of the angle outside it) / gate_width;
 //                 log p = log(exp(-(r^2 + g^2) / 2) / Z_s + outlier_probability / Z_0).
 //                 With `occam`, Z_s normalises the likelihood into a density over the state's
 //                 cone (scaled coordinates): Gaussian across the cone's span, sqrt(2 pi)
-//                 sigma_eff per missing dimension (sigma_eff^2 = 1 + (relative_error |z_s|)^2),
-//                 uniform over the cone's slice at radius |z_s| inside its span (solid-angle
+//                 sigma_eff per missing dimension, uniform over the cone's slice at radius
+//                 |z_s| inside its span (solid-angle
 //                 fraction Omega_s by Monte Carlo at start); Z_0 is the uniform density over
 //                 the whole sphere of radius |z_s|. Without `occam`, Z = 1.
 // Distances use the cones' facet form (cone_hrep.h facet_distance), stored in SIMD blocks
@@ -64,7 +66,7 @@ struct Measurement {
   double v_norm = 0;
   // The noise-aware likelihood's terms that depend on the measurement only (prepare() computes
   // them once, not once per state).
-  double sigma2 = 1, sqrt_sigma2 = 1;  // 1 + (relative_error |z_s|)^2, and its root
+  double sigma2 = 1, sqrt_sigma2 = 1;  // sigma_eff^2 (model and grip error), and its root
   double log_floor = 0;                // the outlier floor, with its Occam term (-inf: paper)
   double occam_per_missing = 0;        // Occam: per dimension missing from a cone's span
   double log_rho = 0;                  // Occam: log max(|z_s|, 1), per dimension of the span

@@ -322,6 +322,10 @@ void validate(const SimParams& p) {
   check_value(p.approach_share, "approach_share", 0, 1, false);
   check_value(p.load_share_min, "load_share_min", 0, 1, true);
   check_value(p.generator_skew, "generator_skew", 0.1, 10, true);
+  for (int j = 0; j < 3; ++j) {
+    check_value(p.grip_offset[j], "grip_offset", -1, 1, false);
+    check_value(p.grip_rpy[j], "grip_rpy", -M_PI, M_PI, false);
+  }
   check_value(p.force_noise, "force_noise", 0, 1e3, false);
   check_value(p.torque_noise, "torque_noise", 0, 1e3, false);
   check_value(p.force_bias_max, "force_bias_max", 0, 1e3, false);
@@ -344,7 +348,7 @@ SimParams load_sim_params(const std::string& path) {
   yaml::check_keys(root, path, "",
                    {"seed", "sample_rate_hz", "force", "dwell_s", "ramp_s", "transition_s",
                     "start_gap_s", "end_gap_s", "gap_s", "pose_hold_s", "pose_blend_s", "approach_share",
-                    "load_share_min", "generator_skew", "force_noise", "torque_noise", "force_bias_max",
+                    "load_share_min", "generator_skew", "grip_offset", "grip_rpy", "force_noise", "torque_noise", "force_bias_max",
                     "torque_bias_max", "walk_length", "walk_gap_probability"});
   auto range = [&](const char* key, Range& r) {
     if (!root[key]) return;
@@ -374,6 +378,13 @@ SimParams load_sim_params(const std::string& path) {
   yaml::read(root, "approach_share", p.approach_share, path, "");
   yaml::read(root, "load_share_min", p.load_share_min, path, "");
   yaml::read(root, "generator_skew", p.generator_skew, path, "");
+  auto triple = [&](const char* key, std::array<double, 3>& a) {
+    if (!root[key]) return;
+    const auto v = yaml::get_doubles(root, key, path, "", 3);
+    for (int j = 0; j < 3; ++j) a[j] = v[j];
+  };
+  triple("grip_offset", p.grip_offset);
+  triple("grip_rpy", p.grip_rpy);
   yaml::read(root, "force_noise", p.force_noise, path, "");
   yaml::read(root, "torque_noise", p.torque_noise, path, "");
   yaml::read(root, "force_bias_max", p.force_bias_max, path, "");
@@ -540,6 +551,15 @@ SimulatedDemo simulate(const Model& model, const std::vector<std::string>& seque
   demo.cf_blend.assign(n, -1);
   demo.pose_index.assign(n, -1);
   demo.pose_blend.assign(n, -1);
+  // The grip error (SimParams::grip_offset, grip_rpy): R = Rz(yaw) Ry(pitch) Rx(roll).
+  const Eigen::Vector3d grip_p(params.grip_offset[0], params.grip_offset[1], params.grip_offset[2]);
+  const Eigen::Matrix3d grip_r =
+      (Eigen::AngleAxisd(params.grip_rpy[2], Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(params.grip_rpy[1], Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(params.grip_rpy[0], Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  const bool grip_error = grip_p.squaredNorm() > 0 || params.grip_rpy[0] != 0 ||
+                          params.grip_rpy[1] != 0 || params.grip_rpy[2] != 0;
   size_t pi = 0;
   for (long i = 0; i < n; ++i) {
     const double ti = static_cast<double>(i) / params.sample_rate_hz;
@@ -588,6 +608,12 @@ SimulatedDemo simulate(const Model& model, const std::vector<std::string>& seque
         demo.pose_blend[i] = pose_to;
         if (force >= threshold) demo.labels[i].cf = model.cfs[label_cf].name;
       }
+    }
+    if (grip_error) {
+      Wrench& c = demo.clean[i];
+      const Eigen::Vector3d f = grip_r * c.head<3>();
+      const Eigen::Vector3d tau = grip_r * c.tail<3>() + grip_p.cross(f);
+      c << f, tau;
     }
     Wrench noisy = demo.clean[i] + demo.bias;
     for (int j = 0; j < 3; ++j) {

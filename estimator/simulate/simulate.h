@@ -13,11 +13,14 @@
 //   switches in the middle of the blend. "none" in the sequence is a no-contact gap: the force
 //   ramps down to zero, stays there, and builds up again.
 // - Labels are "none" whenever the noise-free force is below the task's force_threshold.
+// - With grip_offset / grip_rpy the wrench is reported in a frame off B's true one, as a grip
+//   transform known only approximately would do.
 // - Sensor noise (Gaussian, per axis) and a constant residual bias are added on top; in dim 2
 //   the unused columns (fz, tx, ty) carry only noise and bias, as a real sensor's would.
 // Deterministic for a given model, sequence and params (own RNG, no std:: distributions).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -58,6 +61,13 @@ struct SimParams {
   // sit deep inside their cones), larger values push wrenches to the cone's edges, where the
   // cones of sub-contacts lie (hard cases).
   double generator_skew = 1.0;
+  // Grip error: B's true frame in the frame the sensor's wrench is expressed in (the grip
+  // transform the driver assumes), translation in m and roll-pitch-yaw in rad (R = Rz Ry Rx).
+  // The model's wrench, in B's true frame, is reported in the assumed one:
+  //   f' = R f,  tau' = R tau + p x f'.
+  // Zero (the default): the grip is known. The filter's grip_sigma_* model this error.
+  std::array<double, 3> grip_offset = {0, 0, 0};
+  std::array<double, 3> grip_rpy = {0, 0, 0};
   double force_noise = 0.05;        // N, sigma per axis
   double torque_noise = 0.002;      // N m, sigma per axis
   double force_bias_max = 0.1;      // N: residual bias drawn uniformly in [-max, max] per axis
@@ -81,7 +91,7 @@ struct Segment {
 
 struct SimulatedDemo {
   std::vector<WrenchSample> samples;   // noisy, biased: what a sensor gives (demo CSV)
-  std::vector<Wrench> clean;           // noise- and bias-free, per sample
+  std::vector<Wrench> clean;           // noise- and bias-free, per sample (after the grip error)
   std::vector<LabelSample> labels;     // per sample: CF name or "none"
   std::vector<int> cf_index;           // per sample: the CF whose wrench space the clean wrench
                                        // was drawn from, -1 when none (no force)

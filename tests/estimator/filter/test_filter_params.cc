@@ -42,6 +42,13 @@ TEST_CASE("filter params: keys are read") {
   CHECK(q.through_none_pose == NeighbourPose::kUniform);
   CHECK(q.neighbour_pose == NeighbourPose::kUniform);
   CHECK(FilterParams().through_none_pose == NeighbourPose::kNearest);
+  const FilterParams g =
+      parse("filter:\n  grip_sigma_position: 0.003\n  grip_sigma_rotation: 0.02\n"
+            "  grip_force: 6\n");
+  CHECK(g.grip_sigma_position == 0.003);
+  CHECK(g.grip_sigma_rotation == 0.02);
+  CHECK(g.grip_force == 6);
+  CHECK(FilterParams().grip_sigma_position == 0);  // the grip is known unless told
 }
 
 TEST_CASE("filter params: errors name file, line and key") {
@@ -67,6 +74,10 @@ TEST_CASE("filter params: validated as a whole, every problem listed") {
   // p_relocate is a part of p_through_none.
   CHECK_THAT(error_of("filter:\n  p_through_none: 0.001\n  p_stay: 0.995\n  p_relocate: 0.01\n"),
              Catch::Contains("filter.p_relocate") && Catch::Contains("p_through_none"));
+  CHECK_THAT(error_of("filter:\n  grip_sigma_position: 0.5\n  grip_sigma_rotation: -0.1\n"
+                      "  grip_force: 0\n"),
+             Catch::Contains("filter.grip_sigma_position") &&
+                 Catch::Contains("filter.grip_sigma_rotation") && Catch::Contains("filter.grip_force"));
   CHECK_THAT(error_of("filter:\n  through_none_pose: far\n"),
              Catch::Contains("est.yaml:2:22") && Catch::Contains("nearest, uniform"));
 }

@@ -139,3 +139,74 @@ TEST_CASE("jumps through no contact land on each CF's nearest pose") {
   CHECK(uniform.through_none_state(1, 0) == -1);
   CHECK(uniform.entry_state(1, 0) == space.entry_state(1, 0));  // graph moves unchanged
 }
+
+TEST_CASE("grip uncertainty: analytic equivalents") {
+  const auto m = rect_model();
+  // Rotation: dtheta x f and dtheta x tau add grip_sigma_rotation^2 |z_s|^2 per axis, as the
+  // relative error does: relative error 0.03 with a 0.04 rad grip is relative error 0.05.
+  FilterParams rot, rel;
+  rot.relative_error = 0.03;
+  rot.grip_sigma_rotation = 0.04;
+  rel.relative_error = 0.05;
+  // Position: dp x f is torque noise of grip_sigma_position * grip_force at the typical force:
+  // a 2 mm grip at 10 N is a sensor of torque noise hypot(0.002, 0.02) N m.
+  FilterParams pos, wide;
+  pos.grip_sigma_position = 0.002;
+  pos.grip_force = 10;
+  wide.sigma_torque = std::hypot(pos.sigma_torque, 0.02);
+  FilterParams known = rot;  // the same relative error, the grip known
+  known.grip_sigma_rotation = 0;
+  const StateSpace s_rot(m, rot), s_rel(m, rel), s_pos(m, pos), s_wide(m, wide), s_known(m, known);
+  Rng rng(3);
+  int known_differs = 0;
+  for (int k = 0; k < 300; ++k) {
+    cfid::Wrench z = cfid::Wrench::Zero();
+    z[0] = 30 * (rng.uniform() - 0.5);
+    z[1] = 30 * (rng.uniform() - 0.5);
+    z[5] = 0.6 * (rng.uniform() - 0.5);
+    Measurement a, b, c, d, e;
+    s_rot.prepare(z, a);
+    s_rel.prepare(z, b);
+    s_pos.prepare(z, c);
+    s_wide.prepare(z, d);
+    s_known.prepare(z, e);
+    for (int s = 1; s < s_rot.n_states(); s += 7) {
+      const double la = s_rot.log_likelihood(s, a);
+      REQUIRE(la == Approx(s_rel.log_likelihood(s, b)).epsilon(1e-9).margin(1e-9));
+      REQUIRE(s_pos.log_likelihood(s, c) == Approx(s_wide.log_likelihood(s, d)).epsilon(1e-12));
+      known_differs += s_known.log_likelihood(s, e) != la;  // the grip's term is not a no-op
+    }
+  }
+  CHECK(known_differs > 1000);
+}
+
+TEST_CASE("grip uncertainty keeps a grip-displaced wrench explained") {
+  // A wrench of B.v0/A.e2 (one vertex on one edge: a cone of rank 2 in (fx, fy, tz)),
+  // reported with the grip 2 cm off along x: its torque is off by 2 cm x fy, 50 torque sigmas
+  // at 5 N. A model that knows the grip is uncertain to 2 cm loses little on it; one that
+  // believes the grip loses much.
+  const auto m = rect_model();
+  const int c = cf_index(m, "B.v0/A.e2");
+  FilterParams known, uncertain;
+  uncertain.grip_sigma_position = 0.02;
+  const StateSpace s_known(m, known), s_unc(m, uncertain);
+  const int s = s_known.first_state(c) + s_known.n_poses(c) / 2;
+  const auto& g = m.cfs[c].poses[s_known.pose_of(s)].cone.generators;  // 3 x k: fx, fy, tz
+  Eigen::Vector3d w = g.rowwise().sum();
+  w *= 5.0 / w.head<2>().norm();
+  cfid::Wrench z = cfid::Wrench::Zero(), z_off;
+  z[0] = w[0], z[1] = w[1], z[5] = w[2];
+  // Grip 2 cm off along x: tau' = tau + p x f, p = (0.02, 0, 0).
+  z_off = z;
+  z_off[5] += 0.02 * z[1];
+  Measurement a, b, a_off, b_off;
+  s_known.prepare(z, a);
+  s_known.prepare(z_off, a_off);
+  s_unc.prepare(z, b);
+  s_unc.prepare(z_off, b_off);
+  const double loss_known = s_known.log_likelihood(s, a) - s_known.log_likelihood(s, a_off);
+  const double loss_unc = s_unc.log_likelihood(s, b) - s_unc.log_likelihood(s, b_off);
+  INFO("loss of the displaced wrench: grip known " << loss_known << " nats, uncertain " << loss_unc);
+  CHECK(loss_known > 10);
+  CHECK(loss_unc < 2);
+}

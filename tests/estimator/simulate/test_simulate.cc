@@ -4,6 +4,7 @@
 #include <set>
 
 #include "common/errors.h"
+#include "drivers/compensation/frames.h"
 #include "estimator/simulate/simulate.h"
 #include "tests/estimator/simulate/sim_test_models.h"
 
@@ -195,6 +196,35 @@ TEST_CASE("noise and bias have the configured size") {
   p.force_noise = p.torque_noise = p.force_bias_max = p.torque_bias_max = 0;
   const auto exact = sim::simulate(m, {"B.v0/A.e0"}, p);
   for (size_t i = 0; i < exact.samples.size(); ++i) REQUIRE(exact.samples[i].w == exact.clean[i]);
+}
+
+TEST_CASE("a grip error reports B's wrench in the assumed frame (the driver's wrench adjoint)") {
+  const auto m = cfid::test::box_model_3d();
+  SimParams p;
+  p.seed = 5;
+  p.force_noise = p.torque_noise = p.force_bias_max = p.torque_bias_max = 0;
+  const std::vector<std::string> seq = {"B.v0/A.f0", "B.f0/A.f0"};
+  const auto known = sim::simulate(m, seq, p);
+  p.grip_offset = {0.004, -0.003, 0.006};
+  p.grip_rpy = {0.02, -0.03, 0.05};
+  const auto off = sim::simulate(m, seq, p);
+  // The second method: the driver's frames (drivers/compensation/frames.h), with B's true
+  // frame as the child of the assumed one.
+  const auto assumed_T_true = drivers::RigidTransform::from_rpy(
+      Eigen::Vector3d(0.004, -0.003, 0.006), Eigen::Vector3d(0.02, -0.03, 0.05));
+  REQUIRE(off.samples.size() == known.samples.size());
+  int moved = 0;
+  for (size_t i = 0; i < known.samples.size(); ++i) {
+    const Wrench expected = drivers::wrench_to_parent(assumed_T_true, known.clean[i]);
+    REQUIRE((off.clean[i] - expected).norm() <= 1e-12 * (1 + expected.norm()));
+    REQUIRE(off.samples[i].w == off.clean[i]);
+    REQUIRE(off.labels[i].cf == known.labels[i].cf);  // the truth is B's, not the frame's
+    moved += (off.clean[i] - known.clean[i]).norm() > 1e-3 ? 1 : 0;
+  }
+  CHECK(moved > 1000);
+  // Out of range: refused, naming the key.
+  p.grip_rpy = {0, 0, 4.0};
+  CHECK_THROWS_WITH(sim::validate(p), Catch::Contains("grip_rpy"));
 }
 
 TEST_CASE("deterministic per seed") {
