@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "estimator/decode/decoder.h"
+#include "estimator/decode/grip_estimate.h"
 #include "estimator/decode/identify.h"
 #include "estimator/decode/metrics.h"
 #include "estimator/filter/particle_filter.h"
@@ -61,7 +62,7 @@ int run_eval(const Args& args) {
   return run_guarded("cfid eval", [&]() {
     ArgParser p("cfid eval",
                 "cfid eval (--model M.cfm | --task-per-demo) --demos DIR [--decoders paper,viterbi,fixed-lag] "
-                "[--config estimator.yaml] [--particles N] [--seed N]");
+                "[--config estimator.yaml] [--particles N] [--seed N] [--estimate-grip]");
     p.option("model", "model file (.cfm) for every demonstration");
     p.option("task", "task file for every demonstration (built and cached)");
     p.flag("task-per-demo", "each demo_XXX has its own demo_XXX.task.yaml (built and cached)");
@@ -72,6 +73,9 @@ int run_eval(const Args& args) {
     p.option("particles", "number of particles (overrides the config)");
     p.option("seed", "filter seed (overrides the config)");
     p.flag("verbose", "one line per demonstration and decoder");
+    p.flag("estimate-grip",
+           "estimate the grip offset from a first identification, then identify the corrected "
+           "demonstration (filter.grip_sigma_position: the prior)");
     if (!p.parse(args)) return kExitOk;
     if (!p.has("demos")) throw InputError("cfid eval: --demos is required");
     const bool per_demo = p.has("task-per-demo");
@@ -109,8 +113,25 @@ int run_eval(const Args& args) {
       const auto labels = read_labels_csv(d.labels);
       const decode::Truth truth =
           d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
-      filter::ParticleFilter filter(setup.model, setup.filter);
-      const decode::BeliefTrace trace = decode::run_filter(filter, samples);
+      filter::FilterParams fp = setup.filter;
+      std::vector<WrenchSample> input = samples;
+      if (p.has("estimate-grip") && fp.grip_sigma_position == 0 && &d == &demos.front())
+        std::fprintf(stderr, "cfid eval: note: filter.grip_sigma_position is 0, so the first "
+                             "identification believes the grip; give how far off it may be\n");
+      if (p.has("estimate-grip")) {
+        decode::GripPass g = decode::grip_pass(setup.model, fp, setup.decoder, samples);
+        if (p.has("verbose"))
+          std::printf("%-10s grip offset %+.4f %+.4f %+.4f m (%s, %d samples, rms %.2f -> %.2f)\n",
+                      d.name.c_str(), g.grip.offset.x(), g.grip.offset.y(), g.grip.offset.z(),
+                      g.grip.ok ? "estimated" : g.grip.too_far ? "beyond the prior, not corrected"
+                                                                : "too few samples, not corrected",
+                      g.grip.samples,
+                      g.grip.rms_before, g.grip.rms_after);
+        input = std::move(g.samples);
+        fp = g.params;
+      }
+      filter::ParticleFilter filter(setup.model, fp);
+      const decode::BeliefTrace trace = decode::run_filter(filter, input);
       for (size_t m = 0; m < methods.size(); ++m) {
         decode::DecoderParams dp = setup.decoder;
         dp.method = methods[m];

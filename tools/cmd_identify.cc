@@ -11,6 +11,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "estimator/decode/decoder.h"
+#include "estimator/decode/grip_estimate.h"
 #include "estimator/decode/identify.h"
 #include "estimator/decode/metrics.h"
 #include "estimator/decode/plan_file.h"
@@ -136,7 +137,7 @@ int run_identify(const Args& args) {
     ArgParser p("cfid identify",
                 "cfid identify (--model M.cfm | --task TASK.yaml) --demo D.csv|D.lcmlog --plan P.yaml "
                 "[--beliefs B.csv] [--plot P.png] [--labels L.csv] [--decoder paper|viterbi|fixed-lag] "
-                "[--config estimator.yaml] [--particles N] [--seed N]");
+                "[--config estimator.yaml] [--particles N] [--seed N] [--estimate-grip]");
     add_identify_options(p);
     p.option("demo", "demonstration: demo CSV or LCM log (channel --channel, cfid.wrench_t)");
     p.option("channel", "LCM log channel of the wrenches", "FT_WRENCH");
@@ -147,6 +148,9 @@ int run_identify(const Args& args) {
     p.option("label-shift", "seconds added to every label time (a log's times count from its first "
                             "event; labels may count from elsewhere)", "0");
     p.option("decoder", "sequence decoder: paper, viterbi or fixed-lag (default: the config's)");
+    p.flag("estimate-grip",
+           "estimate the grip offset from a first identification (filter.grip_sigma_position: "
+           "the prior), then identify the corrected demonstration; beliefs and plot show that run");
     if (!p.parse(args)) return kExitOk;
     if (!p.has("demo")) throw InputError("cfid identify: --demo is required");
     if (!p.has("plan")) throw InputError("cfid identify: --plan is required");
@@ -156,7 +160,7 @@ int run_identify(const Args& args) {
         identify_config(p), [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
     if (p.has("decoder")) setup.decoder.method = decode::parse_method(p.get("decoder"), "--decoder");
     decode::DemoReadReport read_report;
-    const auto samples = decode::read_demo(p.get("demo"), p.get("channel"), &read_report);
+    auto samples = decode::read_demo(p.get("demo"), p.get("channel"), &read_report);
     std::vector<LabelSample> labels;
     if (p.has("labels")) labels = read_labels_csv(p.get("labels"));
     const double label_shift = p.get_double("label-shift");
@@ -168,6 +172,32 @@ int run_identify(const Args& args) {
         throw InputError(p.get("labels") + ": CF '" + l.cf + "' is not in the model");
     const std::string python = p.has("plot") ? plotting_python() : std::string();
 
+    if (p.has("estimate-grip") && setup.filter.grip_sigma_position == 0)
+      std::fprintf(stderr, "cfid identify: note: filter.grip_sigma_position is 0, so the first "
+                           "identification believes the grip; give how far off it may be\n");
+    if (p.has("estimate-grip")) {
+      decode::GripPass g = decode::grip_pass(setup.model, setup.filter, setup.decoder, samples);
+      if (g.grip.ok) {
+        const Eigen::Vector3d mm = 1e3 * g.grip.offset, se = 1e3 * g.grip.sigma;
+        if (setup.model.wrench_dim() == 3)  // planar: x, y only (z moves no planar torque)
+          std::printf("grip offset: x %+.2f y %+.2f mm (standard error %.2f %.2f mm)", mm.x(),
+                      mm.y(), se.x(), se.y());
+        else
+          std::printf("grip offset: x %+.2f y %+.2f z %+.2f mm (standard error %.2f %.2f %.2f mm)",
+                      mm.x(), mm.y(), mm.z(), se.x(), se.y(), se.z());
+        std::printf(", from %d samples; residual off the contact spans %.2f -> %.2f (1: sensor "
+                    "noise alone)\n", g.grip.samples, g.grip.rms_before, g.grip.rms_after);
+      }
+      else if (g.grip.too_far)
+        std::printf("grip offset: %.1f mm is beyond 3 times the prior filter.grip_sigma_position "
+                    "(%.1f mm): a misidentified step, not the grip; not corrected\n",
+                    1e3 * g.grip.offset.norm(), 1e3 * setup.filter.grip_sigma_position);
+      else
+        std::printf("grip offset: not estimated (%d samples of single-contact steps, %d needed); "
+                    "not corrected\n", g.grip.samples, decode::kMinGripSamples);
+      samples = std::move(g.samples);
+      setup.filter = g.params;
+    }
     filter::ParticleFilter filter(setup.model, setup.filter);
     std::fprintf(stderr, "%s\n", filter.memory().describe().c_str());
     const decode::BeliefTrace trace = decode::run_filter(filter, samples);

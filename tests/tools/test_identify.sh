@@ -96,4 +96,19 @@ for n in 000 001; do cp "$DATA/demo_$n".* "$tmp/demos/"; done
   --decoders viterbi,paper >"$tmp/eval.txt" 2>/dev/null || fail "eval"
 grep -q '^2 demonstrations' "$tmp/eval.txt" || fail "eval did not count 2 demos"
 grep -q '^viterbi ' "$tmp/eval.txt" && grep -q '^paper ' "$tmp/eval.txt" || fail "eval rows missing"
+# 6. --estimate-grip: a simulated demonstration through single-contact CFs, its torques
+# reported with the grip 6 mm off along x; identify prints the offset it finds.
+"$BIN/cfid" model build config/tasks/rect_corner_2d.yaml -o "$tmp/rect.cfm" >/dev/null 2>&1 ||
+  fail "model build"
+printf 'grip_offset: [0.006, 0.0, 0.0]\n' > "$tmp/grip.yaml"
+"$BIN/cfid" simulate --model "$tmp/rect.cfm" --params "$tmp/grip.yaml" --seed 3 \
+  --sequence "B.v0/A.e2;B.e0/A.e2;B.v1/A.e2" --out "$tmp/grip.csv" >/dev/null || fail "simulate"
+sed 's/grip_sigma_position: 0.0 /grip_sigma_position: 0.005 /' config/estimator.yaml > "$tmp/est.yaml"
+grep -q 'grip_sigma_position: 0.005' "$tmp/est.yaml" || fail "prior not set in the config copy"
+"$BIN/cfid" identify --model "$tmp/rect.cfm" --config "$tmp/est.yaml" --estimate-grip \
+  --demo "$tmp/grip.csv" --plan "$tmp/grip_plan.yaml" >"$tmp/grip.txt" 2>/dev/null || fail "--estimate-grip"
+x=$(sed -n 's/^grip offset: x \([-+0-9.]*\) y \([-+0-9.]*\) mm.*/\1/p' "$tmp/grip.txt")
+[ -n "$x" ] || fail "no grip offset printed: $(cat "$tmp/grip.txt")"
+awk -v x="$x" 'BEGIN { exit !(x > 5.0 && x < 7.0) }' || fail "grip offset x $x mm, expected about 6"
+grep -q '^  - cf: ' "$tmp/grip_plan.yaml" || fail "--estimate-grip wrote no plan steps"
 echo "ok"

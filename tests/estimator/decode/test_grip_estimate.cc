@@ -1,0 +1,103 @@
+// The grip offset estimate against the simulator's truth: demonstrations whose torques carry a
+// known grip offset (SimParams::grip_offset), with the true steps (the simulator's segments),
+// give back that offset; a known grip gives back zero; the whitened residual left is the
+// sensor noise's (1 per equation), which checks the whitening; too few constraining samples
+// are reported, not guessed from.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "estimator/decode/grip_estimate.h"
+#include "estimator/filter/model_cache.h"
+#include "estimator/simulate/simulate.h"
+#include "tests/test_paths.h"
+
+using namespace cfid;
+
+namespace {
+
+model::Model rect_model() {
+  return filter::load_or_build_model(test::source_dir() + "/config/tasks/rect_corner_2d.yaml",
+                                     test::build_dir() + "/cache", nullptr);
+}
+
+std::vector<decode::PlanStep> true_steps(const model::Model& m, const simulate::SimulatedDemo& d) {
+  std::vector<decode::PlanStep> steps;
+  for (const auto& seg : d.segments) {
+    decode::PlanStep st;
+    st.cf = m.find_cf(seg.cf);
+    REQUIRE(st.cf >= 0);
+    st.t_start = seg.t_start;
+    st.t_end = seg.t_end;
+    steps.push_back(st);
+  }
+  return steps;
+}
+
+}  // namespace
+
+TEST_CASE("the grip offset comes back from the true steps") {
+  const auto m = rect_model();
+  const filter::FilterParams params;
+  // Through single-contact CFs (a vertex on an edge: cones flat in (fx, fy, tz)).
+  const std::vector<std::string> seq = {"B.v0/A.e2", "B.e0/A.e2", "B.v1/A.e2",
+                                        "B.v0/A.e3 + B.v1/A.e2", "B.v0/A.e3"};
+  for (const Eigen::Vector3d truth : {Eigen::Vector3d(0.004, -0.003, 0), Eigen::Vector3d(0, 0, 0),
+                                      Eigen::Vector3d(-0.008, 0.002, 0)}) {
+    for (const bool biased : {false, true}) {
+      simulate::SimParams sp;
+      sp.seed = 4;
+      sp.grip_offset = {truth.x(), truth.y(), truth.z()};
+      // The sensor's residual bias (up to 0.1 N, 0.002 N m) is a constant torque error too,
+      // which the offset partly absorbs: a few tenths of a millimetre.
+      if (!biased) sp.force_bias_max = sp.torque_bias_max = 0;
+      const auto demo = simulate::simulate(m, seq, sp);
+      const auto g = decode::estimate_grip_offset(m, params, demo.samples, true_steps(m, demo));
+      INFO("truth " << truth.transpose() << " m, estimate " << g.offset.transpose() << " m from "
+                    << g.samples << " samples, rms " << g.rms_before << " -> " << g.rms_after
+                    << (biased ? ", biased sensor" : ""));
+      REQUIRE(g.ok);
+      CHECK(g.samples > 1000);
+      CHECK((g.offset - truth).head<2>().norm() < (biased ? 6e-4 : 5e-5));
+      CHECK(std::abs(g.offset.z()) < 1e-6);  // planar: z moves no torque, the ridge keeps it 0
+      // Left over: sensor noise (and the residual bias), about 1 per whitened equation.
+      CHECK(g.rms_after > 0.7);
+      CHECK(g.rms_after < 1.5);
+      if (truth.norm() > 0) CHECK(g.rms_before > 3 * g.rms_after);
+      // Corrected, the torques are the known grip's: the same estimate on them gives ~0.
+      const auto corrected = decode::correct_grip(demo.samples, g.offset);
+      const auto again = decode::estimate_grip_offset(m, params, corrected, true_steps(m, demo));
+      CHECK(again.offset.head<2>().norm() < 1e-5);
+    }
+  }
+}
+
+TEST_CASE("the grip offset is not guessed from too few samples") {
+  const auto m = rect_model();
+  simulate::SimParams sp;
+  sp.grip_offset = {0.004, 0, 0};
+  const auto demo = simulate::simulate(m, {"B.v0/A.e2"}, sp);
+  auto steps = true_steps(m, demo);
+  REQUIRE(steps.size() == 1);
+  steps[0].t_end = steps[0].t_start + 0.25;  // 150 usable samples after the 50 ms edges
+  const auto g = decode::estimate_grip_offset(m, filter::FilterParams(), demo.samples, steps);
+  CHECK_FALSE(g.ok);
+  CHECK(g.offset.norm() == 0);
+  CHECK(g.samples < decode::kMinGripSamples);
+  CHECK(g.samples > 100);
+}
+
+TEST_CASE("an offset beyond 3 times the prior is refused") {
+  const auto m = rect_model();
+  simulate::SimParams sp;
+  sp.grip_offset = {0.008, 0, 0};
+  const auto demo = simulate::simulate(m, {"B.v0/A.e2", "B.e0/A.e2", "B.v1/A.e2"}, sp);
+  filter::FilterParams prior;
+  prior.grip_sigma_position = 0.004;  // 8 mm is within 3 sigma
+  CHECK(decode::estimate_grip_offset(m, prior, demo.samples, true_steps(m, demo)).ok);
+  prior.grip_sigma_position = 0.002;  // ... and beyond
+  const auto g = decode::estimate_grip_offset(m, prior, demo.samples, true_steps(m, demo));
+  CHECK_FALSE(g.ok);
+  CHECK(g.too_far);
+  CHECK(g.offset.x() == Approx(0.008).margin(6e-4));  // computed, reported, not used
+}
