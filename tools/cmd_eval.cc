@@ -115,9 +115,6 @@ int run_eval(const Args& args) {
           d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
       filter::FilterParams fp = setup.filter;
       std::vector<WrenchSample> input = samples;
-      if (p.has("estimate-grip") && fp.grip_sigma_position == 0 && &d == &demos.front())
-        std::fprintf(stderr, "cfid eval: note: filter.grip_sigma_position is 0, so the first "
-                             "identification believes the grip; give how far off it may be\n");
       if (p.has("estimate-grip")) {
         decode::GripPass g = decode::grip_pass(setup.model, fp, setup.decoder, samples);
         if (p.has("verbose"))

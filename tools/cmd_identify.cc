@@ -172,9 +172,6 @@ int run_identify(const Args& args) {
         throw InputError(p.get("labels") + ": CF '" + l.cf + "' is not in the model");
     const std::string python = p.has("plot") ? plotting_python() : std::string();
 
-    if (p.has("estimate-grip") && setup.filter.grip_sigma_position == 0)
-      std::fprintf(stderr, "cfid identify: note: filter.grip_sigma_position is 0, so the first "
-                           "identification believes the grip; give how far off it may be\n");
     if (p.has("estimate-grip")) {
       decode::GripPass g = decode::grip_pass(setup.model, setup.filter, setup.decoder, samples);
       if (g.grip.ok) {

@@ -1,11 +1,14 @@
 #include "estimator/decode/grip_estimate.h"
 
+#include "common/demand.h"
+#include "common/errors.h"
 #include "estimator/filter/particle_filter.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <Eigen/LU>
+#include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -47,46 +50,57 @@ GripEstimate estimate_grip_offset(const model::Model& model, const filter::Filte
   for (int i = 0; i < dim; ++i)
     var[i] = i < force_dim ? params.sigma_force * params.sigma_force : sigma_t * sigma_t;
 
-  // The constraining samples: (sample index, CF) inside steps of CFs with a span complement.
+  // Per pose of a CF whose every pose leaves a complement (only those constrain dp: a pose
+  // spanning the whole space fits any wrench): the whitened constraint rows L^-1 C, with
+  // L L^T = C Sigma C^T the noise the rows of C see together.
+  std::vector<std::vector<Eigen::MatrixXd>> whitened(model.cfs.size());
+  for (size_t c = 0; c < model.cfs.size(); ++c) {
+    bool all = !model.cfs[c].poses.empty();
+    for (const auto& pose : model.cfs[c].poses) all &= pose.cone.complement.rows() > 0;
+    if (!all) continue;
+    for (const auto& pose : model.cfs[c].poses) {
+      const Eigen::MatrixXd& cm = pose.cone.complement;
+      CFID_DEMAND(cm.cols() == dim);
+      const Eigen::MatrixXd noise = cm * var.asDiagonal() * cm.transpose();
+      whitened[c].push_back(noise.llt().matrixL().solve(cm));
+    }
+  }
+
+  // The constraining samples: finite, in contact, inside a step of such a CF, away from its
+  // ends. Steps are taken in any order (each finds its first sample by time).
   struct Use {
     size_t k;
     int cf;
   };
   std::vector<Use> uses;
-  size_t k = 0;
   for (const auto& st : steps) {
-    bool constrains = false;
-    for (const auto& pose : model.cfs[st.cf].poses) constrains |= pose.cone.complement.rows() > 0;
-    if (!constrains) continue;
-    while (k < samples.size() && samples[k].t < st.t_start + edge_s) ++k;
+    CFID_DEMAND(st.cf >= 0 && st.cf < model.n_cf());
+    if (whitened[st.cf].empty()) continue;
+    auto k = static_cast<size_t>(
+        std::lower_bound(samples.begin(), samples.end(), st.t_start + edge_s,
+                         [](const WrenchSample& s, double t) { return s.t < t; }) -
+        samples.begin());
     for (; k < samples.size() && samples[k].t <= st.t_end - edge_s; ++k)
-      if (samples[k].w.head<3>().norm() >= threshold) uses.push_back({k, st.cf});
+      if (samples[k].w.allFinite() && samples[k].w.head(force_dim).norm() >= threshold)
+        uses.push_back({k, st.cf});
   }
   out.samples = static_cast<int>(uses.size());
   if (out.samples < kMinGripSamples) return out;
 
-  // Each sample's equations at dp: r = W C (w + J dp), W whitening each row by the noise
-  // c^T Sigma c it sees. Its best pose is the one of least |r|^2; poses that span the whole
-  // space fit exactly and so constrain nothing.
+  // Each sample's equations at dp: r = L^-1 C (w + J dp), of its best pose (least |r|^2).
   Eigen::VectorXd w;
   Eigen::MatrixXd jac;
   auto residual = [&](const Use& u, const Eigen::Vector3d& dp, Eigen::VectorXd* r_out,
                       Eigen::MatrixXd* a_out) {
     model_wrench(samples[u.k].w, dim, w, jac);
+    const Eigen::VectorXd corrected = w + jac * dp;
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& pose : model.cfs[u.cf].poses) {
-      const Eigen::MatrixXd& c = pose.cone.complement;
-      if (c.rows() == 0) {
-        best = 0;
-        if (r_out) r_out->resize(0);
-        break;
-      }
-      const Eigen::VectorXd wt = (c.array().square().matrix() * var).cwiseSqrt().cwiseInverse();
-      const Eigen::VectorXd r = wt.asDiagonal() * (c * (w + jac * dp));
+    for (const Eigen::MatrixXd& wc : whitened[u.cf]) {
+      const Eigen::VectorXd r = wc * corrected;
       if (r.squaredNorm() < best) {
         best = r.squaredNorm();
         if (r_out) *r_out = r;
-        if (a_out) *a_out = wt.asDiagonal() * (c * jac);
+        if (a_out) *a_out = wc * jac;
       }
     }
     return best;
@@ -129,10 +143,18 @@ GripEstimate estimate_grip_offset(const model::Model& model, const filter::Filte
   }
   out.offset = dp;
   out.rms_after = rms(dp);
-  const Eigen::Matrix3d cov = (h + 1e-6 * (h.trace() / 3 + 1e-300) * Eigen::Matrix3d::Identity()).inverse();
+  // Standard errors of the directions the equations see; a direction they do not see (z in
+  // the plane, along an edge's axis in 3D) is held at 0 by the ridge and reported as 0.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(h);
+  const double seen = 1e-6 * eig.eigenvalues().maxCoeff();
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    if (eig.eigenvalues()[i] > seen)
+      cov += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose() /
+             eig.eigenvalues()[i];
   out.sigma = cov.diagonal().cwiseSqrt();
   out.too_far = params.grip_sigma_position > 0 && dp.norm() > 3 * params.grip_sigma_position;
-  out.ok = !out.too_far;
+  out.ok = h.trace() > 0 && !out.too_far;
   return out;
 }
 
@@ -148,6 +170,10 @@ std::vector<WrenchSample> correct_grip(const std::vector<WrenchSample>& samples,
 
 GripPass grip_pass(const model::Model& model, const filter::FilterParams& params,
                    const DecoderParams& decoder, const std::vector<WrenchSample>& samples) {
+  if (!(params.grip_sigma_position > 0))
+    throw InputError("--estimate-grip: filter.grip_sigma_position must be > 0: how far off the "
+                     "grip may be (the first identification's prior, and the bound on the "
+                     "estimate: 3 times it)");
   GripPass out;
   filter::ParticleFilter first(model, params);
   const auto steps = decode(run_filter(first, samples), model, decoder);

@@ -6,9 +6,11 @@
 // (model::WrenchCone::complement). So with the identified steps, each sample of such a CF
 // gives linear equations in dp: complement * (w + [f]x dp) == 0, where w + [f]x dp =
 // (f, tau - dp x f) is the corrected wrench. Weighted least squares over the samples, each
-// equation whitened by the sensor noise it sees, with the pose within the CF chosen per
-// sample as the one the corrected wrench fits best, and Huber weights against the samples
-// of misidentified steps; a few rounds of (pose choice, solve).
+// equation whitened by the noise the filter assumes (sigma_force, the torque scale; the rows
+// of one pose together, by Cholesky), with the pose within the CF chosen per sample as the
+// one the corrected wrench fits best, and Huber weights against the samples of
+// misidentified steps; a few rounds of (pose choice, solve). Only CFs all of whose poses
+// leave a complement count; NaN samples and those below the force threshold do not.
 #pragma once
 
 #include <Eigen/Core>
@@ -59,6 +61,7 @@ struct GripPass {
   std::vector<WrenchSample> samples;
   filter::FilterParams params;
 };
+// Throws cfid::InputError when params.grip_sigma_position is 0 (no prior).
 GripPass grip_pass(const model::Model& model, const filter::FilterParams& params,
                    const DecoderParams& decoder, const std::vector<WrenchSample>& samples);
 

@@ -68,6 +68,8 @@ struct FilterParams {
   // sqrt(sigma_t^2 + (grip_sigma_position grip_force)^2), at the typical contact force. The
   // rotation's error grows with the whole wrench, as relative_error's does: sigma_eff^2 =
   // 1 + (relative_error^2 + grip_sigma_rotation^2) |z_s|^2. 0: the grip is known.
+  // noise_aware only (like relative_error); `cfid identify --estimate-grip` reads
+  // grip_sigma_position as its prior.
   double grip_sigma_position = 0.0;     // m
   double grip_sigma_rotation = 0.0;     // rad
   double grip_force = 10.0;             // N, typical contact force (grip_sigma_position)

@@ -111,4 +111,21 @@ x=$(sed -n 's/^grip offset: x \([-+0-9.]*\) y \([-+0-9.]*\) mm.*/\1/p' "$tmp/gri
 [ -n "$x" ] || fail "no grip offset printed: $(cat "$tmp/grip.txt")"
 awk -v x="$x" 'BEGIN { exit !(x > 5.0 && x < 7.0) }' || fail "grip offset x $x mm, expected about 6"
 grep -q '^  - cf: ' "$tmp/grip_plan.yaml" || fail "--estimate-grip wrote no plan steps"
+# Without a prior (the shipped grip_sigma_position 0) it is refused, naming the key.
+set +e
+"$BIN/cfid" identify --model "$tmp/rect.cfm" --config config/estimator.yaml --estimate-grip \
+  --demo "$tmp/grip.csv" --plan "$tmp/grip_plan0.yaml" >/dev/null 2>"$tmp/grip0_err.txt"
+rc=$?
+set -e
+[ $rc = 2 ] || fail "--estimate-grip without a prior: exit $rc, expected 2"
+grep -q 'grip_sigma_position' "$tmp/grip0_err.txt" || fail "no prior: $(cat "$tmp/grip0_err.txt")"
+[ ! -e "$tmp/grip_plan0.yaml" ] || fail "a refused --estimate-grip wrote a plan"
+# eval takes it too, and says per demonstration what it found.
+mkdir "$tmp/gripdemos"
+cp "$tmp/grip.csv" "$tmp/gripdemos/demo_000.csv"
+cp "$tmp/grip.labels.csv" "$tmp/gripdemos/demo_000.labels.csv"
+"$BIN/cfid" eval --model "$tmp/rect.cfm" --config "$tmp/est.yaml" --estimate-grip --verbose \
+  --decoders viterbi --demos "$tmp/gripdemos" >"$tmp/grip_eval.txt" 2>/dev/null || fail "eval --estimate-grip"
+grep -q 'demo_000 *grip offset +0.00[5-7]' "$tmp/grip_eval.txt" ||
+  fail "eval --estimate-grip: $(cat "$tmp/grip_eval.txt")"
 echo "ok"

@@ -5,11 +5,16 @@
 // are reported, not guessed from.
 #include <catch2/catch.hpp>
 
-#include <cmath>
+#include <Eigen/SVD>
 
+#include <cmath>
+#include <limits>
+
+#include "common/errors.h"
 #include "estimator/decode/grip_estimate.h"
 #include "estimator/filter/model_cache.h"
 #include "estimator/simulate/simulate.h"
+#include "tests/estimator/simulate/sim_test_models.h"
 #include "tests/test_paths.h"
 
 using namespace cfid;
@@ -100,4 +105,57 @@ TEST_CASE("an offset beyond 3 times the prior is refused") {
   CHECK_FALSE(g.ok);
   CHECK(g.too_far);
   CHECK(g.offset.x() == Approx(0.008).margin(6e-4));  // computed, reported, not used
+}
+
+TEST_CASE("in 6-D: a vertex on a face gives the offset's three axes") {
+  // The test box (a vertex on the floor, tilting; its face flush), with each pose's span
+  // complement from its generators (the model builder's is not used here).
+  auto m = test::box_model_3d();
+  for (auto& cf : m.cfs)
+    for (auto& pose : cf.poses) {
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(pose.cone.generators, Eigen::ComputeFullU);
+      const auto& sv = svd.singularValues();
+      int rank = 0;
+      while (rank < sv.size() && sv[rank] > 1e-9 * sv[0]) ++rank;
+      pose.cone.complement = svd.matrixU().rightCols(6 - rank).transpose();
+    }
+  REQUIRE(m.cfs[0].poses[0].cone.complement.rows() == 3);  // a point contact: rank 3 of 6
+  simulate::SimParams sp;
+  sp.seed = 2;
+  sp.force_bias_max = sp.torque_bias_max = 0;
+  const Eigen::Vector3d truth(0.004, -0.003, 0.005);
+  sp.grip_offset = {truth.x(), truth.y(), truth.z()};
+  const auto demo = simulate::simulate(m, {"B.v0/A.f0", "B.f0/A.f0", "B.v0/A.f0"}, sp);
+  const auto g = decode::estimate_grip_offset(m, filter::FilterParams(), demo.samples,
+                                              true_steps(m, demo));
+  INFO("estimate " << g.offset.transpose() << " m, standard error " << g.sigma.transpose()
+                   << " from " << g.samples << " samples, rms " << g.rms_before << " -> "
+                   << g.rms_after);
+  REQUIRE(g.ok);
+  CHECK((g.offset - truth).norm() < 2e-4);
+  CHECK(g.rms_after > 0.7);
+  CHECK(g.rms_after < 1.5);
+  CHECK(g.sigma.maxCoeff() < 1e-4);
+  CHECK(g.sigma.minCoeff() > 0);
+}
+
+TEST_CASE("NaN samples are not used, and grip_pass needs a prior") {
+  const auto m = rect_model();
+  simulate::SimParams sp;
+  sp.grip_offset = {0.004, -0.003, 0};
+  auto demo = simulate::simulate(m, {"B.v0/A.e2", "B.e0/A.e2", "B.v1/A.e2"}, sp);
+  const auto clean = decode::estimate_grip_offset(m, filter::FilterParams(), demo.samples,
+                                                  true_steps(m, demo));
+  int poisoned = 0;
+  for (size_t k = 0; k < demo.samples.size(); k += 3, ++poisoned)
+    demo.samples[k].w[5] = std::numeric_limits<double>::quiet_NaN();
+  const auto g = decode::estimate_grip_offset(m, filter::FilterParams(), demo.samples,
+                                              true_steps(m, demo));
+  REQUIRE(g.ok);
+  CHECK(std::isfinite(g.rms_before));
+  CHECK(std::isfinite(g.rms_after));
+  CHECK(g.samples < clean.samples * 0.7);  // a third of them left out
+  CHECK((g.offset - clean.offset).norm() < 2e-4);
+  decode::DecoderParams dp;
+  CHECK_THROWS_AS(decode::grip_pass(m, filter::FilterParams(), dp, demo.samples), InputError);
 }
