@@ -174,6 +174,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   }
   for (int i = 0; i < dim_; ++i) scale_[i] = scale[i];
   gate_sine_ = std::sin(params.friction_cone_margin);
+  wrench_error_ = std::hypot(params.relative_error, params.grip_sigma_rotation);
 
   log_sphere_full_ = log_sphere_area(dim_);
   // Angular blur of a measurement: sigma_eff / |z_s| = sqrt(1 + (e |z_s|)^2) / |z_s| with
@@ -364,7 +365,7 @@ void StateSpace::prepare(const Wrench& z, Measurement& m) const {
   // The per-measurement terms of log_likelihood (the same expressions it used per state).
   // k: the error that grows with the wrench, from the model and from the grip's rotation
   // (filter_params.h), per axis in the scaled coordinates.
-  const double k = std::hypot(params_.relative_error, params_.grip_sigma_rotation) * m.v_norm;
+  const double k = wrench_error_ * m.v_norm;
   const double k2 = k * k;
   m.sigma2 = 1 + k2;
   m.sqrt_sigma2 = std::sqrt(m.sigma2);

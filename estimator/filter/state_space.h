@@ -229,6 +229,7 @@ class StateSpace {
   double force_threshold_ = 1;
   double scale_[6] = {1, 1, 1, 1, 1, 1};
   double gate_sine_ = 0;  // paper: sine of friction_cone_margin
+  double wrench_error_ = 0;  // hypot(relative_error, grip_sigma_rotation): error per |z_s|
   std::vector<int> cf_of_, pose_of_, cf_first_;
   std::vector<int> pn_offset_, pose_nb_;  // pose neighbours as state indices
   std::vector<int> cn_offset_, cf_nb_;

@@ -322,9 +322,11 @@ void validate(const SimParams& p) {
   check_value(p.approach_share, "approach_share", 0, 1, false);
   check_value(p.load_share_min, "load_share_min", 0, 1, true);
   check_value(p.generator_skew, "generator_skew", 0.1, 10, true);
+  const char* offset_keys[3] = {"grip_offset[0]", "grip_offset[1]", "grip_offset[2]"};
+  const char* rpy_keys[3] = {"grip_rpy[0]", "grip_rpy[1]", "grip_rpy[2]"};
   for (int j = 0; j < 3; ++j) {
-    check_value(p.grip_offset[j], "grip_offset", -1, 1, false);
-    check_value(p.grip_rpy[j], "grip_rpy", -M_PI, M_PI, false);
+    check_value(p.grip_offset[j], offset_keys[j], -1, 1, false);  // m
+    check_value(p.grip_rpy[j], rpy_keys[j], -M_PI, M_PI, false);  // rad
   }
   check_value(p.force_noise, "force_noise", 0, 1e3, false);
   check_value(p.torque_noise, "torque_noise", 0, 1e3, false);

@@ -224,7 +224,7 @@ TEST_CASE("a grip error reports B's wrench in the assumed frame (the driver's wr
   CHECK(moved > 1000);
   // Out of range: refused, naming the key.
   p.grip_rpy = {0, 0, 4.0};
-  CHECK_THROWS_WITH(sim::validate(p), Catch::Contains("grip_rpy"));
+  CHECK_THROWS_WITH(sim::validate(p), Catch::Contains("grip_rpy[2]"));
 }
 
 TEST_CASE("deterministic per seed") {
