@@ -113,10 +113,12 @@ int run_eval(const Args& args) {
       const auto labels = read_labels_csv(d.labels);
       const decode::Truth truth =
           d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
+      // --estimate-grip: the filter runs on g's corrected samples with g's params.
       filter::FilterParams fp = setup.filter;
-      std::vector<WrenchSample> input = samples;
+      const std::vector<WrenchSample>* input = &samples;
+      decode::GripPass g;
       if (p.has("estimate-grip")) {
-        decode::GripPass g = decode::grip_pass(setup.model, fp, setup.decoder, samples);
+        g = decode::grip_pass(setup.model, fp, setup.decoder, samples);
         if (p.has("verbose"))
           std::printf("%-10s grip offset %+.4f %+.4f %+.4f m (%s, %d samples, rms %.2f -> %.2f)\n",
                       d.name.c_str(), g.grip.offset.x(), g.grip.offset.y(), g.grip.offset.z(),
@@ -124,11 +126,11 @@ int run_eval(const Args& args) {
                                                                 : "too few samples, not corrected",
                       g.grip.samples,
                       g.grip.rms_before, g.grip.rms_after);
-        input = std::move(g.samples);
+        input = &g.samples;
         fp = g.params;
       }
       filter::ParticleFilter filter(setup.model, fp);
-      const decode::BeliefTrace trace = decode::run_filter(filter, input);
+      const decode::BeliefTrace trace = decode::run_filter(filter, *input);
       for (size_t m = 0; m < methods.size(); ++m) {
         decode::DecoderParams dp = setup.decoder;
         dp.method = methods[m];

@@ -43,9 +43,7 @@ GripEstimate estimate_grip_offset(const model::Model& model, const filter::Filte
   const int force_dim = dim == 3 ? 2 : 3;
   const double threshold =
       params.force_threshold >= 0 ? params.force_threshold : model.task.force_threshold;
-  const double sigma_t = params.torque_scale == filter::TorqueScale::kNoise
-                             ? params.sigma_torque
-                             : params.sigma_force * params.characteristic_length;
+  const double sigma_t = filter::sensor_torque_sigma(params);
   Eigen::VectorXd var(dim);  // sensor noise variance per model coordinate
   for (int i = 0; i < dim; ++i)
     var[i] = i < force_dim ? params.sigma_force * params.sigma_force : sigma_t * sigma_t;
@@ -129,7 +127,6 @@ GripEstimate estimate_grip_offset(const model::Model& model, const filter::Filte
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (const auto& u : uses) {
       const double r2 = residual(u, dp, &r, &a);
-      if (r.size() == 0) continue;
       const double n = std::sqrt(r2 / r.size());
       const double weight = n <= kHuber ? 1.0 : kHuber / n;
       // r(dp + delta) = r + a delta: solve for the step delta.

@@ -199,6 +199,11 @@ void validate(const FilterParams& p, const std::string& where) {
   if (!problems.empty()) throw InputError(where + ": " + problems);
 }
 
+double sensor_torque_sigma(const FilterParams& p) {
+  return p.torque_scale == TorqueScale::kNoise ? p.sigma_torque
+                                               : p.sigma_force * p.characteristic_length;
+}
+
 const char* to_string(MeasurementModel m) {
   return m == MeasurementModel::kPaper ? "paper" : "noise_aware";
 }

@@ -108,6 +108,10 @@ FilterParams load_filter_params(const std::string& path);
 // must be >= 1, got 0; filter.p_stay + ...").  `where` prefixes the message (a file name).
 void validate(const FilterParams& params, const std::string& where = "filter");
 
+// The sensor's torque noise scale of the noise-aware model: sigma_torque, or sigma_force *
+// characteristic_length with torque_scale: length (before any grip widening).
+double sensor_torque_sigma(const FilterParams& params);
+
 const char* to_string(MeasurementModel m);
 const char* to_string(Resampling r);
 

@@ -166,10 +166,8 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   if (params.measurement == MeasurementModel::kNoiseAware) {
     // The grip's position error dp adds dp x f to every torque: at the typical force, a torque
     // noise of grip_sigma_position * grip_force on top of the sensor's (filter_params.h).
-    const double sigma_t = std::hypot(params.torque_scale == TorqueScale::kNoise
-                                          ? params.sigma_torque
-                                          : params.sigma_force * params.characteristic_length,
-                                      params.grip_sigma_position * params.grip_force);
+    const double sigma_t =
+        std::hypot(sensor_torque_sigma(params), params.grip_sigma_position * params.grip_force);
     for (int i = 0; i < dim_; ++i) scale[i] = 1.0 / (i < force_dim_ ? params.sigma_force : sigma_t);
   }
   for (int i = 0; i < dim_; ++i) scale_[i] = scale[i];
@@ -182,7 +180,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   // value at the force threshold.
   {
     const bool aware = params.measurement == MeasurementModel::kNoiseAware;
-    const double e = aware ? std::hypot(params.relative_error, params.grip_sigma_rotation) : 0;
+    const double e = aware ? wrench_error_ : 0;
     const double rho_min = force_threshold_ * scale[0];
     double hi = rho_min > 0 ? std::sqrt(1 + e * e * rho_min * rho_min) / rho_min : 1.0;
     hi = std::min(std::max(hi, e), 1.0);

@@ -12,6 +12,7 @@
 #include "common/errors.h"
 #include "common/rng.h"
 #include "common/yaml_params.h"
+#include "estimator/model/geometry.h"
 
 namespace cfid::simulate {
 namespace {
@@ -556,10 +557,7 @@ SimulatedDemo simulate(const Model& model, const std::vector<std::string>& seque
   // The grip error (SimParams::grip_offset, grip_rpy): R = Rz(yaw) Ry(pitch) Rx(roll).
   const Eigen::Vector3d grip_p(params.grip_offset[0], params.grip_offset[1], params.grip_offset[2]);
   const Eigen::Matrix3d grip_r =
-      (Eigen::AngleAxisd(params.grip_rpy[2], Eigen::Vector3d::UnitZ()) *
-       Eigen::AngleAxisd(params.grip_rpy[1], Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(params.grip_rpy[0], Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
+      model::rotation_from_rpy(params.grip_rpy[0], params.grip_rpy[1], params.grip_rpy[2]);
   const bool grip_error = grip_p.squaredNorm() > 0 || params.grip_rpy[0] != 0 ||
                           params.grip_rpy[1] != 0 || params.grip_rpy[2] != 0;
   size_t pi = 0;
