@@ -29,10 +29,11 @@ void ExactFilter::predict() {
   const int n = space_.n_states(), n_cf = space_.n_cf();
   predicted_.setZero();
   cf_mass_.setZero();
-  // Mass that lands on a uniform CF and pose: from "no contact", and the jumps through it
-  // that are uniform (through_none_pose: uniform, or p_relocate).
+  // Mass that lands on a uniform CF and pose: the jumps through "no contact" that are uniform
+  // (through_none_pose: uniform, or p_relocate). The contact onset (from "no contact") lands
+  // by the onset distribution.
   double jump = 0;
-  jump += belief_[0];
+  const double onset = belief_[0];
   for (int s = 1; s < n; ++s) {
     const double m = belief_[s];
     if (m == 0) continue;
@@ -67,7 +68,7 @@ void ExactFilter::predict() {
     }
   }
   for (int c = 0; c < n_cf; ++c) {
-    const double mass = cf_mass_[c] + jump / n_cf;
+    const double mass = cf_mass_[c] + jump / n_cf + onset * space_.onset_probability(c);
     const int first = space_.first_state(c), count = space_.n_poses(c);
     for (int k = 0; k < count; ++k) predicted_[first + k] += mass / count;
   }

@@ -76,7 +76,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   cfid::yaml::check_keys(
       node, file, kContext,
       {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
-       "through_none_pose",
+       "through_none_pose", "onset_multi_contact",
        "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
        "grip_sigma_position", "grip_sigma_rotation", "grip_force",
@@ -90,6 +90,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   read(node, "p_through_none", p.p_through_none, file, kContext);
   read(node, "p_relocate", p.p_relocate, file, kContext);
   read(node, "pose_move", p.pose_move, file, kContext);
+  read(node, "onset_multi_contact", p.onset_multi_contact, file, kContext);
   p.neighbour_pose = parse_choice<NeighbourPose>(
       node, "neighbour_pose", file,
       {{"nearest", NeighbourPose::kNearest}, {"uniform", NeighbourPose::kUniform}},
@@ -161,6 +162,9 @@ void validate(const FilterParams& p, const std::string& where) {
        "filter.p_relocate: must be <= p_through_none (it is a part of it), got " +
            num(p.p_relocate) + " > " + num(p.p_through_none));
   probability(p.pose_move, "pose_move");
+  need(std::isfinite(p.onset_multi_contact) && p.onset_multi_contact > 0 &&
+           p.onset_multi_contact <= 1,
+       "filter.onset_multi_contact: must be in (0, 1], got " + num(p.onset_multi_contact));
   need(std::isfinite(p.force_threshold),
        "filter.force_threshold: must be finite (< 0 means the task's)");
   need(std::isfinite(p.friction_cone_margin) && p.friction_cone_margin >= 0 &&

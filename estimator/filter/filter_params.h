@@ -48,6 +48,13 @@ struct FilterParams {
   // p_relocate): kNearest, the new CF's pose nearest its own (B cannot move far in one
   // sample); kUniform, a uniform pose (every pose is one jump away).
   NeighbourPose through_none_pose = NeighbourPose::kNearest;
+  // Contact onset (from "no contact"): the weight of a CF of k principal contacts is
+  // onset_multi_contact^(k - 1), normalised over the CFs; a pose is uniform within its CF.
+  // First touch out of free space is one contact: two made within the same millisecond is a
+  // coincidence of the demonstrator's motion. 1 gives every CF the same weight (the model's
+  // graph: "none" linked to every CF). Neither p_through_none nor p_relocate uses it: those
+  // are the filter's recovery, which must reach every CF.
+  double onset_multi_contact = 0.01;
 
   // Measurement model.
   MeasurementModel measurement = MeasurementModel::kNoiseAware;

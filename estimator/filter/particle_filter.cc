@@ -175,13 +175,14 @@ int ParticleFilter::move(int s, double v) {
 void ParticleFilter::predict() {
   int32_t* state = ws_.state.data();
   if (all_none_) {
-    // From "no contact" every particle lands on a uniform CF and pose: drawn systematically
-    // (the i-th particle at (i + u) / N of the CFs, its remainder picking the pose), so every
-    // CF and pose gets its share to within one particle, sorted by state.
+    // From "no contact" every particle lands on a CF by the onset distribution and a uniform
+    // pose: drawn systematically (the i-th particle at (i + u) / N of the onset CDF, its
+    // remainder picking the pose), so every CF and pose gets its share to within one
+    // particle, sorted by state.
     const double u = rng_.uniform();
     for (int i = 0; i < n_; ++i) {
       double r = (i + u) / n_;
-      const int c = split(r, space_.n_cf());
+      const int c = space_.onset_cf(r);
       state[i] = space_.first_state(c) + split(r, space_.n_poses(c));
     }
     all_none_ = false;

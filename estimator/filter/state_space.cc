@@ -205,6 +205,25 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   cf_first_[n_cf_] = static_cast<int>(cf_of_.size());
   const int n_states = static_cast<int>(cf_of_.size());
 
+  // Contact onset: onset_multi_contact^(k - 1) per CF of k principal contacts; left empty
+  // (uniform, the same arithmetic as before the prior existed) when every CF weighs the same.
+  {
+    std::vector<double> weight(n_cf_);
+    bool all_same = true;
+    for (int c = 0; c < n_cf_; ++c) {
+      const int k = std::max<int>(1, static_cast<int>(model.cfs[c].contacts.size()));
+      weight[c] = std::pow(params.onset_multi_contact, k - 1);
+      all_same = all_same && weight[c] == weight[0];
+    }
+    if (!all_same) {
+      double total = 0;
+      for (double w : weight) total += w;
+      onset_cdf_.assign(n_cf_ + 1, 0.0);
+      for (int c = 0; c < n_cf_; ++c) onset_cdf_[c + 1] = onset_cdf_[c] + weight[c] / total;
+      onset_cdf_[n_cf_] = 1.0;
+    }
+  }
+
   // Graph and pose walk.
   cn_offset_.push_back(0);
   for (int c = 0; c < n_cf_; ++c) {
@@ -617,7 +636,7 @@ size_t StateSpace::bytes() const {
                         &entry_, &through_none_})
     b += v->capacity() * sizeof(int);
   b += (f_.capacity() + e_.capacity()) * sizeof(float);
-  for (const auto* v : {&ff_, &fe_, &log_extent_}) b += v->capacity() * sizeof(double);
+  for (const auto* v : {&ff_, &fe_, &log_extent_, &onset_cdf_}) b += v->capacity() * sizeof(double);
   return b;
 }
 

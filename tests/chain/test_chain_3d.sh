@@ -34,6 +34,10 @@ if ! "$src/scripts/run_chain.sh" "$task" --out "$out/run" --quiet > "$out/chain.
 fi
 cat "$out/chain.txt"
 run=$out/run
+# What the machine's load did to the stream (a loaded machine drops sensor polls and UDP
+# datagrams): for the record when the identification below differs.
+sed -n 's/^cfid-ft-driver: \(end of .*\)/driver:    \1/p' "$run/driver.err" | tail -n 1
+sed -n 's/^cfid-estimator: stopped: /estimator: /p' "$run/estimator.out" | tail -n 1
 
 grep -q '^plan check: .*: ok' "$out/chain.txt" || { echo "FAIL: the live plan does not check"; exit 1; }
 # Independently of run_chain's summary: the plan checks against the model.

@@ -47,7 +47,7 @@ TEST_CASE("the grip offset comes back from the true steps") {
   // Through single-contact CFs (a vertex on an edge: cones flat in (fx, fy, tz)).
   const std::vector<std::string> seq = {"B.v0/A.e2", "B.e0/A.e2", "B.v1/A.e2",
                                         "B.v0/A.e3 + B.v1/A.e2", "B.v0/A.e3"};
-  for (const Eigen::Vector3d truth : {Eigen::Vector3d(0.004, -0.003, 0), Eigen::Vector3d(0, 0, 0),
+  for (const Eigen::Vector3d& truth : {Eigen::Vector3d(0.004, -0.003, 0), Eigen::Vector3d(0, 0, 0),
                                       Eigen::Vector3d(-0.008, 0.002, 0)}) {
     for (const bool biased : {false, true}) {
       simulate::SimParams sp;

@@ -39,6 +39,7 @@ TEST_CASE("filter params: keys are read") {
   const FilterParams q = parse(
       "filter:\n  p_relocate: 0.0001\n  through_none_pose: uniform\n  neighbour_pose: uniform\n");
   CHECK(q.p_relocate == 0.0001);
+  CHECK(parse("filter:\n  onset_multi_contact: 1\n").onset_multi_contact == 1.0);
   CHECK(q.through_none_pose == NeighbourPose::kUniform);
   CHECK(q.neighbour_pose == NeighbourPose::kUniform);
   CHECK(FilterParams().through_none_pose == NeighbourPose::kNearest);
@@ -71,6 +72,11 @@ TEST_CASE("filter params: validated as a whole, every problem listed") {
   FilterParams p;
   p.resample_threshold = 1.5;
   CHECK_THROWS_AS(validate(p), cfid::InputError);
+  // The onset weight is a probability ratio: 0 would make some CFs unreachable from free space.
+  CHECK_THAT(error_of("filter:\n  onset_multi_contact: 0\n"),
+             Catch::Contains("filter.onset_multi_contact"));
+  CHECK_THAT(error_of("filter:\n  onset_multi_contact: 1.5\n"),
+             Catch::Contains("filter.onset_multi_contact"));
   // p_relocate is a part of p_through_none.
   CHECK_THAT(error_of("filter:\n  p_through_none: 0.001\n  p_stay: 0.995\n  p_relocate: 0.01\n"),
              Catch::Contains("filter.p_relocate") && Catch::Contains("p_through_none"));

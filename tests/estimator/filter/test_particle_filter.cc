@@ -92,12 +92,32 @@ TEST_CASE("the exact filter's prediction conserves probability and follows the g
   p.sigma_torque = 1e6;
   p.gate_width = 1e6;
   p.occam = false;  // no per-cone normalisation: the likelihood is flat
-  ExactFilter ex(m, p);
   cfid::Wrench z = cfid::Wrench::Zero();
   z[1] = 5;
-  ex.step(z);  // from no contact: uniform over CFs
-  for (int c = 0; c < m.n_cf(); ++c) CHECK(ex.cf_belief()[c] == Approx(0.25).margin(1e-6));
-  CHECK(ex.state_belief().sum() == Approx(1.0));
+  SECTION("onset uniform over CFs (onset_multi_contact 1)") {
+    p.onset_multi_contact = 1;
+    ExactFilter ex(m, p);
+    ex.step(z);
+    for (int c = 0; c < m.n_cf(); ++c) CHECK(ex.cf_belief()[c] == Approx(0.25).margin(1e-6));
+    CHECK(ex.state_belief().sum() == Approx(1.0));
+  }
+  SECTION("onset weighted by the CFs' principal contacts") {
+    // The corner model: three single contacts and one of two, so the onset gives each single
+    // contact 1 / (3 + w) and the double one w / (3 + w).
+    p.onset_multi_contact = 0.01;
+    ExactFilter ex(m, p);
+    ex.step(z);
+    const double w = p.onset_multi_contact;
+    int doubles = 0;
+    for (int c = 0; c < m.n_cf(); ++c) {
+      const bool two = m.cfs[c].contacts.size() == 2;
+      doubles += two;
+      INFO(m.cfs[c].name);
+      CHECK(ex.cf_belief()[c] == Approx((two ? w : 1.0) / (3 + w)).margin(1e-9));
+    }
+    CHECK(doubles == 1);
+    CHECK(ex.state_belief().sum() == Approx(1.0));
+  }
 }
 
 TEST_CASE("the particle filter samples the exact filter's transition kernel") {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "estimator/filter/rng.h"
 #include "estimator/filter/model_cache.h"
@@ -138,6 +139,55 @@ TEST_CASE("jumps through no contact land on each CF's nearest pose") {
   const StateSpace uniform(m, p);
   CHECK(uniform.through_none_state(1, 0) == -1);
   CHECK(uniform.entry_state(1, 0) == space.entry_state(1, 0));  // graph moves unchanged
+}
+
+TEST_CASE("contact onset: one contact first, by the inverse of its distribution") {
+  const auto m = rect_model();
+  FilterParams p;
+  p.onset_multi_contact = 0.01;
+  const StateSpace space(m, p);
+  // The weights by counting principal contacts in the CFs' names, not the model's lists.
+  std::vector<double> expected(m.n_cf());
+  double total = 0;
+  for (int c = 0; c < m.n_cf(); ++c) {
+    int k = 1;
+    for (size_t at = m.cfs[c].name.find(" + "); at != std::string::npos;
+         at = m.cfs[c].name.find(" + ", at + 1))
+      ++k;
+    expected[c] = std::pow(0.01, k - 1);
+    total += expected[c];
+  }
+  double sum = 0;
+  for (int c = 0; c < m.n_cf(); ++c) {
+    INFO(m.cfs[c].name);
+    CHECK(space.onset_probability(c) == Approx(expected[c] / total).epsilon(1e-12));
+    sum += space.onset_probability(c);
+  }
+  CHECK(sum == Approx(1.0).epsilon(1e-12));
+  // A fine grid of r lands on each CF in proportion to its probability, and the remainder
+  // passed on to the pose choice is uniform in [0, 1) within each CF.
+  const int grid = 1000000;
+  std::vector<int> hits(m.n_cf(), 0);
+  std::vector<double> remainder_sum(m.n_cf(), 0.0);
+  for (int i = 0; i < grid; ++i) {
+    double r = (i + 0.5) / grid;
+    const int c = space.onset_cf(r);
+    REQUIRE(c >= 0);
+    REQUIRE(c < m.n_cf());
+    REQUIRE(r >= 0.0);
+    REQUIRE(r < 1.0);
+    ++hits[c];
+    remainder_sum[c] += r;
+  }
+  for (int c = 0; c < m.n_cf(); ++c) {
+    INFO(m.cfs[c].name);
+    CHECK(std::abs(hits[c] - grid * space.onset_probability(c)) <= 1.0);
+    if (hits[c] > 100) CHECK(remainder_sum[c] / hits[c] == Approx(0.5).margin(0.01));
+  }
+  // 1: every CF the same.
+  p.onset_multi_contact = 1;
+  const StateSpace uniform(m, p);
+  for (int c = 0; c < m.n_cf(); ++c) CHECK(uniform.onset_probability(c) == Approx(1.0 / m.n_cf()));
 }
 
 TEST_CASE("grip uncertainty: analytic equivalents") {
