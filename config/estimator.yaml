@@ -14,8 +14,9 @@ filter:
   p_relocate: 1.0e-7        # the part of p_through_none that lands on any CF and pose: the
                             # filter's own loss of track; tiny, so that it cannot buy a CF a
                             # better fit by teleporting its pose
-  onset_multi_contact: 0.01 # contact onset (from "no contact"): a CF of k principal contacts
-                            # weighs 0.01^(k-1): first touch is one contact (1: uniform)
+  onset_multi_contact: 1.0  # contact onset (from "no contact"): a CF of k principal contacts
+                            # weighs this^(k-1); 1: uniform. < 1 (first touch is one contact)
+                            # costs the PF its match to the exact filter (README)
   pose_move: 0.003          # step to a neighbouring pose sample of the same CF (human pace:
                             # about one pose sample per 0.3 s; a hand holds a pose for a few
                             # tenths of a second)

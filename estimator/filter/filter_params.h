@@ -53,8 +53,9 @@ struct FilterParams {
   // First touch out of free space is one contact: two made within the same millisecond is a
   // coincidence of the demonstrator's motion. 1 gives every CF the same weight (the model's
   // graph: "none" linked to every CF). Neither p_through_none nor p_relocate uses it: those
-  // are the filter's recovery, which must reach every CF.
-  double onset_multi_contact = 0.01;
+  // are the filter's recovery, which must reach every CF. The particle filter lands
+  // uniformly and carries the prior in its weights. Shipped off (README, "An onset prior").
+  double onset_multi_contact = 1.0;
 
   // Measurement model.
   MeasurementModel measurement = MeasurementModel::kNoiseAware;

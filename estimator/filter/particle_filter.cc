@@ -175,15 +175,24 @@ int ParticleFilter::move(int s, double v) {
 void ParticleFilter::predict() {
   int32_t* state = ws_.state.data();
   if (all_none_) {
-    // From "no contact" every particle lands on a CF by the onset distribution and a uniform
-    // pose: drawn systematically (the i-th particle at (i + u) / N of the onset CDF, its
-    // remainder picking the pose), so every CF and pose gets its share to within one
-    // particle, sorted by state.
+    // From "no contact" every particle lands on a uniform CF and pose, drawn systematically
+    // (the i-th particle at (i + u) / N of the CFs, its remainder picking the pose), so every
+    // CF and pose gets its share to within one particle, sorted by state. The onset
+    // distribution is carried by the weights (importance sampling with a uniform proposal):
+    // landing by the onset distribution itself would leave a CF of two contacts a fraction of
+    // a particle per pose, and the first wrenches that do fit one would find none there.
     const double u = rng_.uniform();
     for (int i = 0; i < n_; ++i) {
       double r = (i + u) / n_;
-      const int c = space_.onset_cf(r);
+      const int c = split(r, space_.n_cf());
       state[i] = space_.first_state(c) + split(r, space_.n_poses(c));
+    }
+    if (!space_.uniform_onset()) {  // else the weights stay 1 / N
+      double* w = ws_.w.data();
+      double total = 0;
+      for (int i = 0; i < n_; ++i) total += w[i] = space_.onset_probability(space_.cf_of(state[i]));
+      const double scale = 1.0 / total;
+      for (int i = 0; i < n_; ++i) w[i] *= scale;
     }
     all_none_ = false;
     return;

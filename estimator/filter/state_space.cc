@@ -206,7 +206,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   const int n_states = static_cast<int>(cf_of_.size());
 
   // Contact onset: onset_multi_contact^(k - 1) per CF of k principal contacts; left empty
-  // (uniform, the same arithmetic as before the prior existed) when every CF weighs the same.
+  // (uniform: the particle filter's weights stay 1 / N) when every CF weighs the same.
   {
     std::vector<double> weight(n_cf_);
     bool all_same = true;
@@ -218,9 +218,8 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     if (!all_same) {
       double total = 0;
       for (double w : weight) total += w;
-      onset_cdf_.assign(n_cf_ + 1, 0.0);
-      for (int c = 0; c < n_cf_; ++c) onset_cdf_[c + 1] = onset_cdf_[c] + weight[c] / total;
-      onset_cdf_[n_cf_] = 1.0;
+      onset_p_.resize(n_cf_);
+      for (int c = 0; c < n_cf_; ++c) onset_p_[c] = weight[c] / total;
     }
   }
 
@@ -636,7 +635,7 @@ size_t StateSpace::bytes() const {
                         &entry_, &through_none_})
     b += v->capacity() * sizeof(int);
   b += (f_.capacity() + e_.capacity()) * sizeof(float);
-  for (const auto* v : {&ff_, &fe_, &log_extent_, &onset_cdf_}) b += v->capacity() * sizeof(double);
+  for (const auto* v : {&ff_, &fe_, &log_extent_, &onset_p_}) b += v->capacity() * sizeof(double);
   return b;
 }
 

@@ -149,28 +149,9 @@ class StateSpace {
   // Contact onset: the probability that a particle leaving "no contact" lands in CF `cf`
   // (onset_multi_contact^(k - 1) normalised, k the CF's principal contacts).
   double onset_probability(int cf) const {
-    return onset_cdf_.empty() ? 1.0 / n_cf_ : onset_cdf_[cf + 1] - onset_cdf_[cf];
+    return onset_p_.empty() ? 1.0 / n_cf_ : onset_p_[cf];
   }
-  // The onset CF of a uniform r in [0, 1), by the inverse of its distribution; r becomes the
-  // uniform remainder within that CF's interval (for the pose).
-  int onset_cf(double& r) const {
-    if (onset_cdf_.empty()) {  // uniform: r * n_cf, as the filter's other uniform choices
-      const double x = r * n_cf_;
-      int c = static_cast<int>(x);
-      if (c >= n_cf_) c = n_cf_ - 1;
-      r = x - c;
-      return c;
-    }
-    int lo = 0, hi = n_cf_ - 1;  // the c with cdf[c] <= r < cdf[c + 1]
-    while (lo < hi) {
-      const int mid = (lo + hi + 1) / 2;
-      if (onset_cdf_[mid] <= r) lo = mid; else hi = mid - 1;
-    }
-    const double width = onset_cdf_[lo + 1] - onset_cdf_[lo];
-    r = width > 0 ? std::min(std::max((r - onset_cdf_[lo]) / width, 0.0), std::nextafter(1.0, 0.0))
-                  : 0;
-    return lo;
-  }
+  bool uniform_onset() const { return onset_p_.empty(); }
   double force_threshold() const { return force_threshold_; }
   const FilterParams& params() const { return params_; }
 
@@ -265,7 +246,7 @@ class StateSpace {
   std::vector<int> entry_offset_, entry_;  // per state, per graph neighbour: nearest pose state
                                            // (only when through_none_ is not built)
   std::vector<int> through_none_;          // per state, per CF: nearest pose state (or empty)
-  std::vector<double> onset_cdf_;          // n_cf + 1: onset distribution's CDF (empty: uniform)
+  std::vector<double> onset_p_;            // per CF: the onset probability (empty: uniform)
   // Per state: facets and force-cone facets in blocks of kFacetBlock (cone_hrep.h; f_off_ and
   // ff_off_ count blocks), complement rows of both (dim_ / force_dim_ numbers each; e_off_ and
   // fe_off_ count rows).

@@ -144,6 +144,8 @@ TEST_CASE("the particle filter samples the exact filter's transition kernel") {
   z[1] = 5;
   for (double relocate : {0.0, 0.1}) {
     for (NeighbourPose landing : {NeighbourPose::kNearest, NeighbourPose::kUniform}) {
+      // The onset prior is carried by weights (and so resampling), a uniform onset by neither.
+      p.onset_multi_contact = relocate == 0 ? 1.0 : 0.01;
       p.p_relocate = relocate;
       p.through_none_pose = landing;
       p.neighbour_pose = landing;
@@ -155,13 +157,15 @@ TEST_CASE("the particle filter samples the exact filter's transition kernel") {
       }
       const int n = pf.states().n_states();
       Eigen::VectorXd hist = Eigen::VectorXd::Zero(n);
-      for (int32_t s : pf.workspace().state) hist[s] += 1.0 / p.particles;
+      const auto& ws = pf.workspace();
+      for (int i = 0; i < p.particles; ++i) hist[ws.state[i]] += ws.w[i];
       const double tv = 0.5 * (hist - ex.state_belief()).cwiseAbs().sum();
       // Sampling noise alone: about sqrt(n / (2 pi N)) = 0.009 at 194 states.
       INFO("relocate " << relocate << ", nearest " << (landing == NeighbourPose::kNearest)
+                       << ", onset_multi_contact " << p.onset_multi_contact
                        << ": state-level TV " << tv);
       CHECK(tv < 0.02);
-      CHECK(pf.counters().resamples == 0);
+      if (p.onset_multi_contact == 1.0) CHECK(pf.counters().resamples == 0);
     }
   }
   // The check has teeth: one step apart, the exact beliefs differ by far more than 0.02.

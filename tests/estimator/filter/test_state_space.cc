@@ -141,7 +141,7 @@ TEST_CASE("jumps through no contact land on each CF's nearest pose") {
   CHECK(uniform.entry_state(1, 0) == space.entry_state(1, 0));  // graph moves unchanged
 }
 
-TEST_CASE("contact onset: one contact first, by the inverse of its distribution") {
+TEST_CASE("contact onset: one contact first") {
   const auto m = rect_model();
   FilterParams p;
   p.onset_multi_contact = 0.01;
@@ -164,26 +164,6 @@ TEST_CASE("contact onset: one contact first, by the inverse of its distribution"
     sum += space.onset_probability(c);
   }
   CHECK(sum == Approx(1.0).epsilon(1e-12));
-  // A fine grid of r lands on each CF in proportion to its probability, and the remainder
-  // passed on to the pose choice is uniform in [0, 1) within each CF.
-  const int grid = 1000000;
-  std::vector<int> hits(m.n_cf(), 0);
-  std::vector<double> remainder_sum(m.n_cf(), 0.0);
-  for (int i = 0; i < grid; ++i) {
-    double r = (i + 0.5) / grid;
-    const int c = space.onset_cf(r);
-    REQUIRE(c >= 0);
-    REQUIRE(c < m.n_cf());
-    REQUIRE(r >= 0.0);
-    REQUIRE(r < 1.0);
-    ++hits[c];
-    remainder_sum[c] += r;
-  }
-  for (int c = 0; c < m.n_cf(); ++c) {
-    INFO(m.cfs[c].name);
-    CHECK(std::abs(hits[c] - grid * space.onset_probability(c)) <= 1.0);
-    if (hits[c] > 100) CHECK(remainder_sum[c] / hits[c] == Approx(0.5).margin(0.01));
-  }
   // 1: every CF the same.
   p.onset_multi_contact = 1;
   const StateSpace uniform(m, p);
