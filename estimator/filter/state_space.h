@@ -16,7 +16,7 @@
 //                    p_relocate goes to a uniform CF and pose whatever through_none_pose says
 //                    (the filter's own loss of track)
 // and from "no contact" (contact onset) to a CF weighted onset_multi_contact^(k - 1), k its
-// principal contacts (first touch is one contact), at a uniform pose in it. Below
+// principal contacts (shipped 1: uniform), at a uniform pose in it. Below
 // force_threshold the state is "no contact" with certainty, so those steps reset the belief to
 // "no contact".
 //
@@ -47,7 +47,6 @@
 
 #include <Eigen/Core>
 
-#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -81,12 +81,13 @@ echo "identified   ($(echo "$live" | wc -l) steps): $(echo "$live" | paste -sd';
 # wide multi-contact cones fit it as well as the true vertex; on a loaded machine (CI) one of
 # them once led long enough to open the plan (README, "An onset prior").
 first_demonstrated=$(sed -n 1p <<< "$demonstrated")
+first_identified=$(sed -n 1p <<< "$live")
 opening=$(sed -n 1,2p <<< "$live")
 grep -qxF -- "$first_demonstrated" <<< "$opening" ||
   { echo "FAIL: the first CF demonstrated, '$first_demonstrated', is not among the first two identified:" \
       "$(paste -sd';' - <<< "$opening")"; exit 1; }
-[ "$(sed -n 1p <<< "$live")" = "$first_demonstrated" ] ||
-  echo "note: the plan opens with '$(sed -n 1p <<< "$live")' before the first CF demonstrated"
+[ "$first_identified" = "$first_demonstrated" ] ||
+  echo "note: the plan opens with '$first_identified' before the first CF demonstrated"
 if [ "$distance" = 0 ]; then
   echo "sequence: identified exactly"
 else

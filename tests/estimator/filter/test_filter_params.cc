@@ -39,7 +39,7 @@ TEST_CASE("filter params: keys are read") {
   const FilterParams q = parse(
       "filter:\n  p_relocate: 0.0001\n  through_none_pose: uniform\n  neighbour_pose: uniform\n");
   CHECK(q.p_relocate == 0.0001);
-  CHECK(parse("filter:\n  onset_multi_contact: 1\n").onset_multi_contact == 1.0);
+  CHECK(parse("filter:\n  onset_multi_contact: 0.25\n").onset_multi_contact == 0.25);
   CHECK(q.through_none_pose == NeighbourPose::kUniform);
   CHECK(q.neighbour_pose == NeighbourPose::kUniform);
   CHECK(FilterParams().through_none_pose == NeighbourPose::kNearest);
