@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "common/errors.h"
 #include "common/yaml_params.h"
@@ -104,16 +105,39 @@ std::string format_beliefs_csv(const BeliefTrace& trace, const model::Model& mod
   return out;
 }
 
+std::vector<std::string> parse_overrides(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string pair;
+  while (ss >> pair) {
+    const size_t eq = pair.find('='), dot = pair.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
+      throw InputError("--set: '" + pair + "': expected section.key=value (e.g. decoder.transition_penalty=300)");
+    out.push_back(pair);
+  }
+  return out;
+}
+
 IdentifySetup load_identify_setup(const IdentifyConfig& c,
                                   const std::function<void(const std::string&)>& progress) {
   if (c.model_path.empty() == c.task_path.empty())
     throw InputError("give exactly one of --model M.cfm and --task TASK.yaml");
   IdentifySetup s;
-  if (!c.config_path.empty()) {
-    const YAML::Node doc = cfid::yaml::load_file(c.config_path);
-    if (!doc.IsMap()) throw InputError(c.config_path + ": expected a mapping (filter:, decoder:)");
-    if (doc["filter"]) s.filter = filter::parse_filter_params(doc, c.config_path);
-    if (doc["decoder"]) s.decoder = parse_decoder_params(doc, c.config_path);
+  if (!c.config_path.empty() || !c.overrides.empty()) {
+    const std::string name = c.config_path.empty() ? "--set" : c.config_path;
+    YAML::Node doc = c.config_path.empty() ? YAML::Node(YAML::NodeType::Map)
+                                           : cfid::yaml::load_file(c.config_path);
+    if (!doc.IsMap()) throw InputError(name + ": expected a mapping (filter:, decoder:)");
+    for (const auto& pair : c.overrides) {
+      const size_t eq = pair.find('='), dot = pair.find('.');
+      const std::string section = pair.substr(0, dot), key = pair.substr(dot + 1, eq - dot - 1);
+      if (section != "filter" && section != "decoder")
+        throw InputError("--set: '" + pair + "': section must be filter or decoder");
+      if (!doc[section]) doc[section] = YAML::Node(YAML::NodeType::Map);
+      doc[section][key] = YAML::Load(pair.substr(eq + 1));
+    }
+    if (doc["filter"]) s.filter = filter::parse_filter_params(doc, name);
+    if (doc["decoder"]) s.decoder = parse_decoder_params(doc, name);
   }
   if (c.particles >= 0) {
     if (c.particles < 1 || c.particles > 100000000)

@@ -42,7 +42,13 @@ struct IdentifyConfig {
   std::string config_path;  // estimator.yaml ("" : built-in defaults)
   long particles = -1;      // >= 1 overrides the config
   long long seed = -1;      // >= 0 overrides the config
+  // "section.key=value" pairs that override the config's keys (`--set`), e.g.
+  // "decoder.transition_penalty=300"; checked like the file's own keys.
+  std::vector<std::string> overrides;
 };
+// Splits `--set`'s text (pairs separated by spaces) into overrides; throws cfid::InputError
+// for a pair without '=' or without a section.
+std::vector<std::string> parse_overrides(const std::string& text);
 struct IdentifySetup {
   model::Model model;
   filter::FilterParams filter;
