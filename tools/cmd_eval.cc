@@ -154,8 +154,8 @@ int run_eval(const Args& args) {
         input = &g.samples;
         fp = g.params;
       }
-      filter::ParticleFilter filter(setup.model, fp);
-      const decode::BeliefTrace trace = decode::run_filter(filter, *input);
+      const auto filter = filter::make_filter(setup.model, fp);
+      const decode::BeliefTrace trace = decode::run_filter(*filter, *input);
       for (size_t m = 0; m < methods.size(); ++m) {
         decode::DecoderParams dp = setup.decoder;
         dp.method = methods[m];

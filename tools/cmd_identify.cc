@@ -195,9 +195,9 @@ int run_identify(const Args& args) {
       samples = std::move(g.samples);
       setup.filter = g.params;
     }
-    filter::ParticleFilter filter(setup.model, setup.filter);
-    std::fprintf(stderr, "%s\n", filter.memory().describe().c_str());
-    const decode::BeliefTrace trace = decode::run_filter(filter, samples);
+    const auto filter = filter::make_filter(setup.model, setup.filter);
+    std::fprintf(stderr, "%s\n", filter->memory().describe().c_str());
+    const decode::BeliefTrace trace = decode::run_filter(*filter, samples);
     const auto steps = decode::decode(trace, setup.model, setup.decoder);
     const decode::Plan plan = decode::make_plan(
         setup.model, steps, std::filesystem::path(p.get("demo")).filename().string(),
@@ -206,7 +206,7 @@ int run_identify(const Args& args) {
     if (p.has("beliefs"))
       write_file_atomically(p.get("beliefs"), decode::format_beliefs_csv(trace, setup.model));
 
-    const auto& c = filter.counters();
+    const auto& c = filter->counters();
     std::printf("samples: %zu (%llu in contact, %llu invalid skipped, %llu resamples, %llu restarts)\n",
                 samples.size(), static_cast<unsigned long long>(c.in_contact),
                 static_cast<unsigned long long>(c.invalid), static_cast<unsigned long long>(c.resamples),

@@ -172,8 +172,8 @@ GripPass grip_pass(const model::Model& model, const filter::FilterParams& params
                      "grip may be (the first identification's prior, and the bound on the "
                      "estimate: 3 times it)");
   GripPass out;
-  filter::ParticleFilter first(model, params);
-  const auto steps = decode(run_filter(first, samples), model, decoder);
+  const auto first = filter::make_filter(model, params);
+  const auto steps = decode(run_filter(*first, samples), model, decoder);
   out.grip = estimate_grip_offset(model, params, samples, steps);
   out.params = params;
   if (!out.grip.ok) {

@@ -72,7 +72,7 @@ std::vector<WrenchSample> read_demo(const std::string& path, const std::string& 
   return out;
 }
 
-BeliefTrace run_filter(filter::ParticleFilter& filter, const std::vector<WrenchSample>& samples) {
+BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples) {
   BeliefTrace trace;
   trace.n_cf = filter.states().n_cf();
   trace.t.reserve(samples.size());

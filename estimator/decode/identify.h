@@ -1,5 +1,5 @@
 // Offline identification, the code path of `cfid identify` and `cfid eval`: read a
-// demonstration (CSV or LCM log), run the same ParticleFilter the cfid-estimator process runs
+// demonstration (CSV or LCM log), run the same filter the cfid-estimator process runs
 // over it, and collect the per-sample beliefs for the decoders.
 #pragma once
 
@@ -10,7 +10,7 @@
 #include "common/demo_csv.h"
 #include "estimator/decode/decoder.h"
 #include "estimator/filter/filter_params.h"
-#include "estimator/filter/particle_filter.h"
+#include "estimator/filter/filter.h"
 
 namespace cfid::decode {
 
@@ -28,7 +28,7 @@ std::vector<WrenchSample> read_demo(const std::string& path, const std::string& 
 
 // One filter step per sample, from the filter's current state (call filter.reset() first
 // for a fresh run).
-BeliefTrace run_filter(filter::ParticleFilter& filter, const std::vector<WrenchSample>& samples);
+BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples);
 
 // Beliefs CSV: t,p_none,<one column per CF, named by index: p0,p1,...>, with a comment line
 // per CF naming it ("# p3 = B.e0/A.e2 + B.e3/A.e3").

@@ -1,51 +1,96 @@
 #include "estimator/filter/exact_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "common/errors.h"
 
 namespace cfid::filter {
 
-ExactFilter::ExactFilter(const model::Model& model, const FilterParams& params)
-    : space_(model, params) {
+MemoryReport ExactFilter::memory_for(const StateSpace& space, const FilterParams& params) {
+  const size_t n = static_cast<size_t>(space.n_states()), n_cf = static_cast<size_t>(space.n_cf());
+  MemoryReport r;
+  r.state_tables = space.bytes();
+  r.workspace = sizeof(ExactFilter) + n * (3 * sizeof(double) + 2 * sizeof(int) + sizeof(uint32_t)) +
+                2 * n_cf * sizeof(double);
+  r.total = r.state_tables + r.workspace;
+  r.budget = params.memory_budget;
+  return r;
+}
+
+ExactFilter::ExactFilter(const model::Model& model, const FilterParams& params, double prune)
+    : space_(model, params), prune_(prune) {
+  memory_ = memory_for(space_, params);
+  if (memory_.total > memory_.budget)
+    throw BudgetError(memory_.describe() + ": over budget by " +
+                      std::to_string(memory_.total - memory_.budget) +
+                      " bytes (raise filter.memory_budget)");
   const int n = space_.n_states();
   belief_ = Eigen::VectorXd::Zero(n);
   predicted_ = Eigen::VectorXd::Zero(n);
   ll_ = Eigen::VectorXd::Zero(n);
   cf_mass_ = Eigen::VectorXd::Zero(space_.n_cf());
   cf_belief_ = Eigen::VectorXd::Zero(space_.n_cf());
+  stamp_.assign(static_cast<size_t>(n), 0);
+  active_.reserve(static_cast<size_t>(n));
+  touched_.reserve(static_cast<size_t>(n));
   reset();
 }
 
 void ExactFilter::reset() {
   belief_.setZero();
   belief_[0] = 1;
+  predicted_.setZero();
+  active_.clear();
+  touched_.clear();
   cf_belief_.setZero();
   p_none_ = 1;
+  have_last_ = false;
   counters_ = FilterCounters{};
+}
+
+void ExactFilter::add(int s, double mass) {
+  if (stamp_[s] != generation_) {
+    stamp_[s] = generation_;
+    predicted_[s] = 0;
+    touched_.push_back(s);
+  }
+  predicted_[s] += mass;
 }
 
 void ExactFilter::predict() {
   const FilterParams& p = space_.params();
-  const int n = space_.n_states(), n_cf = space_.n_cf();
-  predicted_.setZero();
+  const int n_cf = space_.n_cf();
+  // A new generation of touched states (on wrap-around the stamps start over).
+  if (++generation_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    generation_ = 1;
+  }
+  touched_.clear();
   cf_mass_.setZero();
   // Mass that lands on a uniform CF and pose: the jumps through "no contact" that are uniform
   // (through_none_pose: uniform, or p_relocate). The contact onset (from "no contact") lands
   // by the onset distribution.
   double jump = 0;
   const double onset = belief_[0];
-  for (int s = 1; s < n; ++s) {
+  const bool gated = space_.gated() && have_last_;
+  for (const int s : active_) {
     const double m = belief_[s];
-    if (m == 0) continue;
     int count = 0;
     const int* nb = space_.pose_neighbours(s, count);
     const double stay = m * p.p_stay;
     if (count > 0 && p.pose_move > 0) {
-      predicted_[s] += stay * (1 - p.pose_move);
+      add(s, stay * (1 - p.pose_move));
       const double each = stay * p.pose_move / count;
-      for (int k = 0; k < count; ++k) predicted_[nb[k]] += each;
+      for (int k = 0; k < count; ++k) {
+        const double g = gated ? space_.gate(s, k, last_) : 1.0;
+        if (g > 0) add(nb[k], each * g);
+        add(s, each * (1 - g));
+      }
     } else {
-      predicted_[s] += stay;
+      add(s, stay);
     }
     int cf_count = 0;
     const int* cf_nb = space_.cf_neighbours(space_.cf_of(s), cf_count);
@@ -53,15 +98,25 @@ void ExactFilter::predict() {
       const double each = m * p.p_neighbour / cf_count;
       for (int k = 0; k < cf_count; ++k) {
         const int entry = space_.entry_state(s, k);
-        if (entry >= 0) predicted_[entry] += each;
-        else cf_mass_[cf_nb[k]] += each;
+        if (entry < 0) {
+          cf_mass_[cf_nb[k]] += each;
+          continue;
+        }
+        double accept = space_.landing_accept(s, cf_nb[k]);
+        if (gated && accept > 0) accept *= space_.gate(s, count + k, last_);
+        if (accept > 0) add(entry, each * accept);
+        add(s, each * (1 - accept));
       }
     } else {
-      predicted_[s] += m * p.p_neighbour;
+      add(s, m * p.p_neighbour);
     }
     if (space_.through_none_state(s, 0) >= 0) {
       const double each = m * (p.p_through_none - p.p_relocate) / n_cf;
-      for (int c = 0; c < n_cf; ++c) predicted_[space_.through_none_state(s, c)] += each;
+      for (int c = 0; c < n_cf; ++c) {
+        const double accept = space_.landing_accept(s, c);
+        if (accept > 0) add(space_.through_none_state(s, c), each * accept);
+        add(s, each * (1 - accept));
+      }
       jump += m * p.p_relocate;
     } else {
       jump += m * p.p_through_none;
@@ -69,15 +124,16 @@ void ExactFilter::predict() {
   }
   for (int c = 0; c < n_cf; ++c) {
     const double mass = cf_mass_[c] + jump / n_cf + onset * space_.onset_probability(c);
+    if (!(mass > 0)) continue;
     const int first = space_.first_state(c), count = space_.n_poses(c);
-    for (int k = 0; k < count; ++k) predicted_[first + k] += mass / count;
+    for (int k = 0; k < count; ++k) add(first + k, mass / count);
   }
 }
 
 void ExactFilter::marginals(StepStatus& status) {
   cf_belief_.setZero();
   double sum_sq = 0;
-  for (int s = 1; s < space_.n_states(); ++s) {
+  for (const int s : active_) {
     cf_belief_[space_.cf_of(s)] += belief_[s];
     sum_sq += belief_[s] * belief_[s];
   }
@@ -85,6 +141,12 @@ void ExactFilter::marginals(StepStatus& status) {
   sum_sq += p_none_ * p_none_;
   status.ess = sum_sq > 0 ? 1.0 / sum_sq : 0;
   status.set_most_likely(cf_belief_, p_none_);
+}
+
+void ExactFilter::to_none() {
+  for (const int s : active_) belief_[s] = 0;
+  active_.clear();
+  belief_[0] = 1;
 }
 
 StepStatus ExactFilter::step(const Wrench& z) {
@@ -97,8 +159,8 @@ StepStatus ExactFilter::step(const Wrench& z) {
     return status;
   }
   if (!space_.in_contact(z)) {
-    belief_.setZero();
-    belief_[0] = 1;
+    have_last_ = false;
+    to_none();
     marginals(status);
     return status;
   }
@@ -107,33 +169,60 @@ StepStatus ExactFilter::step(const Wrench& z) {
   Measurement m;
   space_.prepare(z, m);
   predict();
-  const int n = space_.n_states();
-  double best = -std::numeric_limits<double>::infinity();
-  for (int s = 1; s < n; ++s) {
-    ll_[s] = space_.log_likelihood(s, m);
+  constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+  double best = kNegInf;
+  for (const int s : touched_) {
+    ll_[s] = predicted_[s] > 0 ? space_.log_likelihood(s, m) : kNegInf;
     if (predicted_[s] > 0) best = std::max(best, ll_[s] + std::log(predicted_[s]));
   }
-  if (best == -std::numeric_limits<double>::infinity()) {
-    // The particle filter's restart: the posterior from the likelihood alone.
-    double top = -std::numeric_limits<double>::infinity();
-    for (int s = 1; s < n; ++s) top = std::max(top, ll_[s]);
-    if (top == -std::numeric_limits<double>::infinity()) {
+  counters_.states_evaluated += touched_.size();
+  for (const int s : active_) belief_[s] = 0;
+  belief_[0] = 0;
+  active_.clear();
+  if (best == kNegInf) {
+    // The particle filter's restart: the posterior from the likelihood alone, over every state.
+    const int n = space_.n_states();
+    double top = kNegInf;
+    for (int s = 1; s < n; ++s) top = std::max(top, ll_[s] = space_.log_likelihood(s, m));
+    if (top == kNegInf) {
       status.no_state_admits = true;
       ++counters_.no_state_admits;
-      belief_ = predicted_;
+      for (const int s : touched_) belief_[s] = predicted_[s];
     } else {
       status.restarted = true;
       ++counters_.restarts;
-      belief_[0] = 0;
       for (int s = 1; s < n; ++s) belief_[s] = std::exp(ll_[s] - top);
+      touched_.clear();
+      for (int s = 1; s < n; ++s) touched_.push_back(s);
     }
   } else {
-    belief_[0] = 0;
-    for (int s = 1; s < n; ++s)
+    for (const int s : touched_)
       belief_[s] = predicted_[s] > 0 ? std::exp(ll_[s] + std::log(predicted_[s]) - best) : 0;
   }
-  belief_ /= belief_.sum();
+  // Normalise, and drop the states below prune_ times the largest (their mass would need
+  // -log(prune_) nats of evidence to matter; the states left are the next step's work).
+  double sum = 0, top = 0;
+  for (const int s : touched_) {
+    sum += belief_[s];
+    top = std::max(top, belief_[s]);
+  }
+  const double cut = prune_ * top;
+  double kept = 0;
+  for (const int s : touched_) {
+    if (belief_[s] > cut && belief_[s] > 0) {
+      active_.push_back(s);
+      kept += belief_[s];
+    } else {
+      belief_[s] = 0;
+    }
+  }
+  (void)sum;
+  const double scale = kept > 0 ? 1.0 / kept : 0;
+  for (const int s : active_) belief_[s] *= scale;
+  std::sort(active_.begin(), active_.end());
   marginals(status);
+  last_ = m;
+  have_last_ = true;
   return status;
 }
 

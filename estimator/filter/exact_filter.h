@@ -1,7 +1,10 @@
 // The exact discrete Bayes filter over the same states, system model and measurement model
 // as the particle filter (state_space.h): the reference the particle filter is tested
-// against, and usable offline where n_states is small. O(n_states * neighbours) per step,
-// no allocation per step.
+// against, and an estimator of its own (filter.engine: exact). It works on the states that
+// hold mass: a step costs O(active states * their moves) and a likelihood per state the
+// prediction reaches, not a pass over every state. With `prune` > 0 a state whose posterior
+// falls below prune times the largest is dropped (set to 0); prune 0 keeps every state that
+// holds any mass, the exact filter to rounding. No allocation per step.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,36 +12,50 @@
 #include <vector>
 
 #include "common/demo_csv.h"
-#include "estimator/filter/particle_filter.h"
+#include "estimator/filter/filter.h"
 #include "estimator/filter/state_space.h"
 
 namespace cfid::filter {
 
-class ExactFilter {
+class ExactFilter final : public Filter {
  public:
-  ExactFilter(const model::Model& model, const FilterParams& params);
+  // Throws cfid::InputError (params do not fit the model) or cfid::BudgetError.
+  ExactFilter(const model::Model& model, const FilterParams& params, double prune = 0);
 
-  void reset();
+  void reset() override;
   // Same status semantics as ParticleFilter::step (ess is n_states-free: 1 / sum p^2 over
   // states; resampled is always false).
-  StepStatus step(const Wrench& z);
+  StepStatus step(const Wrench& z) override;
 
-  const Eigen::VectorXd& cf_belief() const { return cf_belief_; }
-  double p_none() const { return p_none_; }
+  const Eigen::VectorXd& cf_belief() const override { return cf_belief_; }
+  double p_none() const override { return p_none_; }
   const Eigen::VectorXd& state_belief() const { return belief_; }
-  const StateSpace& states() const { return space_; }
-  const FilterCounters& counters() const { return counters_; }
+  const StateSpace& states() const override { return space_; }
+  const FilterCounters& counters() const override { return counters_; }
+  const MemoryReport& memory() const override { return memory_; }
+  int particles() const override { return 0; }
+  static MemoryReport memory_for(const StateSpace& space, const FilterParams& params);
 
  private:
   void predict();
   void marginals(StepStatus& status);
+  void add(int s, double mass);  // predicted_[s] += mass, s touched this step
+  void to_none();                // every mass to "no contact"
 
   StateSpace space_;
-  Eigen::VectorXd belief_, predicted_, ll_;
+  Eigen::VectorXd belief_, predicted_, ll_;  // per state; predicted_ and ll_ valid on touched_
+  std::vector<int> active_;   // the CF states with belief > 0, ascending
+  std::vector<int> touched_;  // the states this step's prediction reached
+  std::vector<uint32_t> stamp_;  // per state: the generation that last touched it
+  uint32_t generation_ = 0;
+  double prune_ = 0;
   Eigen::VectorXd cf_mass_;  // per CF: mass arriving uniformly over its poses
   Eigen::VectorXd cf_belief_;
   double p_none_ = 1;
   FilterCounters counters_;
+  MemoryReport memory_;
+  Measurement last_;  // the last in-contact measurement (the motion gate's)
+  bool have_last_ = false;
 };
 
 }  // namespace cfid::filter

@@ -75,14 +75,19 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   if (node.IsNull()) return p;
   cfid::yaml::check_keys(
       node, file, kContext,
-      {"particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
-       "through_none_pose", "onset_multi_contact",
+      {"engine", "exact_prune", "particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
+       "through_none_pose", "motion_gate", "motion_gate_floor", "landing_distance",
+       "onset_multi_contact",
        "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
        "grip_sigma_position", "grip_sigma_rotation", "grip_force",
-       "gate_width", "outlier_probability", "occam", "occam_weight", "soft_membership", "occam_samples", "resampling", "resample_threshold", "roughening",
+       "gate_width", "outlier_probability", "occam", "occam_weight", "occam_extent_weight", "soft_membership", "occam_samples", "resampling", "resample_threshold", "roughening",
        "memory_budget"});
   using cfid::yaml::read;
+  p.engine = parse_choice<Engine>(node, "engine", file,
+                                 {{"particle", Engine::kParticle}, {"exact", Engine::kExact}},
+                                 p.engine);
+  read(node, "exact_prune", p.exact_prune, file, kContext);
   read(node, "particles", p.particles, file, kContext);
   if (node["seed"]) p.seed = parse_seed(node, "seed", file);
   read(node, "p_stay", p.p_stay, file, kContext);
@@ -99,6 +104,9 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       node, "through_none_pose", file,
       {{"nearest", NeighbourPose::kNearest}, {"uniform", NeighbourPose::kUniform}},
       p.through_none_pose);
+  read(node, "motion_gate", p.motion_gate, file, kContext);
+  read(node, "motion_gate_floor", p.motion_gate_floor, file, kContext);
+  read(node, "landing_distance", p.landing_distance, file, kContext);
   p.measurement = parse_choice<MeasurementModel>(
       node, "measurement", file,
       {{"paper", MeasurementModel::kPaper}, {"noise_aware", MeasurementModel::kNoiseAware}},
@@ -120,6 +128,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   read(node, "outlier_probability", p.outlier_probability, file, kContext);
   read(node, "occam", p.occam, file, kContext);
   read(node, "occam_weight", p.occam_weight, file, kContext);
+  read(node, "occam_extent_weight", p.occam_extent_weight, file, kContext);
   read(node, "soft_membership", p.soft_membership, file, kContext);
   read(node, "occam_samples", p.occam_samples, file, kContext);
   p.resampling = parse_choice<Resampling>(
@@ -150,6 +159,8 @@ void validate(const FilterParams& p, const std::string& where) {
     need(std::isfinite(v) && v >= 0 && v <= 1,
          std::string("filter.") + name + ": must be in [0, 1], got " + num(v));
   };
+  need(std::isfinite(p.exact_prune) && p.exact_prune >= 0 && p.exact_prune < 1,
+       "filter.exact_prune: must be in [0, 1), got " + num(p.exact_prune));
   need(p.particles >= 1, "filter.particles: must be >= 1, got " + std::to_string(p.particles));
   probability(p.p_stay, "p_stay");
   probability(p.p_neighbour, "p_neighbour");
@@ -195,6 +206,12 @@ void validate(const FilterParams& p, const std::string& where) {
        "filter.outlier_probability: must be in (0, 1), got " + num(p.outlier_probability));
   need(std::isfinite(p.occam_weight) && p.occam_weight > 0 && p.occam_weight <= 1,
        "filter.occam_weight: must be in (0, 1], got " + num(p.occam_weight));
+  need(std::isfinite(p.occam_extent_weight) && p.occam_extent_weight <= 1,
+       "filter.occam_extent_weight: must be <= 1 (< 0: occam_weight), got " +
+           num(p.occam_extent_weight));
+  probability(p.motion_gate_floor, "motion_gate_floor");
+  need(std::isfinite(p.landing_distance) && p.landing_distance >= 0 && p.landing_distance <= 1,
+       "filter.landing_distance: must be in [0, 1] m, got " + num(p.landing_distance));
   need(p.occam_samples >= 10 && p.occam_samples <= 1000000,
        "filter.occam_samples: must be in 10..1000000, got " + std::to_string(p.occam_samples));
   probability(p.resample_threshold, "resample_threshold");
@@ -211,6 +228,7 @@ double sensor_torque_sigma(const FilterParams& p) {
 const char* to_string(MeasurementModel m) {
   return m == MeasurementModel::kPaper ? "paper" : "noise_aware";
 }
+const char* to_string(Engine e) { return e == Engine::kExact ? "exact" : "particle"; }
 const char* to_string(Resampling r) {
   return r == Resampling::kSystematic ? "systematic" : "stratified";
 }

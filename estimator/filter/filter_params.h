@@ -17,6 +17,10 @@ enum class MeasurementModel {
   kNoiseAware,  // d scaled by the sensor noise, normalised by the wrench magnitude, soft gate
 };
 enum class Resampling { kSystematic, kStratified };
+enum class Engine {
+  kParticle,  // particle filter (particle_filter.h): cost set by the particle count
+  kExact,     // exact filter over the states that hold mass (exact_filter.h)
+};
 enum class TorqueScale {
   kNoise,   // torques divided by sigma_torque, forces by sigma_force
   kLength,  // torques divided by sigma_force * characteristic_length
@@ -30,8 +34,12 @@ enum class NeighbourPose {
 };
 
 struct FilterParams {
-  int particles = 10000;
-  uint64_t seed = 1;
+  Engine engine = Engine::kParticle;
+  int particles = 10000;  // particle engine
+  uint64_t seed = 1;      // particle engine
+  // exact engine: a state whose posterior falls below exact_prune times the largest is
+  // dropped (it would need -log(exact_prune) nats of evidence to matter); 0 keeps every state.
+  double exact_prune = 1e-30;
 
   // System model (paper eq. 10), per step of an in-contact particle; the three sum to 1.
   double p_stay = 0.995;           // stay in its CF
@@ -48,6 +56,19 @@ struct FilterParams {
   // p_relocate): kNearest, the new CF's pose nearest its own (B cannot move far in one
   // sample); kUniform, a uniform pose (every pose is one jump away).
   NeighbourPose through_none_pose = NeighbourPose::kNearest;
+  // Motion gate (motion_cone.h): B makes a pose step or a CF change only in a way its contacts
+  // allow, and the wrench shows it (slipping contacts push at their friction cone's edge,
+  // separating ones not at all). A move from state s is taken with probability
+  // motion_gate_floor + (1 - motion_gate_floor) exp(-d^2 / 2), d the distance of the last
+  // in-contact wrench from the move's motion cone in noise units (as the likelihood's); else
+  // the particle stays. false: every move is taken.
+  bool motion_gate = false;
+  double motion_gate_floor = 0.0;
+  // Landing distance of CF changes (along graph edges and through "no contact"): a move into
+  // CF c' lands on its pose nearest the particle's pose, and is taken with probability
+  // exp(-(d / landing_distance)^2 / 2), d the pose distance (task.h pose_distance, m): B's pose
+  // is continuous, so contact changes happen between poses that touch. 0: always taken.
+  double landing_distance = 0.0;
   // Contact onset (from "no contact"): the weight of a CF of k principal contacts is
   // onset_multi_contact^(k - 1), normalised over the CFs; a pose is uniform within its CF.
   // First touch out of free space is one contact: two made within the same millisecond is a
@@ -95,6 +116,12 @@ struct FilterParams {
   // (the demonstrator pushes steadily), so that evidence is one draw per correlation time
   // tau rather than one per sample: occam_weight = sample period / tau.
   double occam_weight = 0.05;  // 1 ms samples, tau = 20 ms
+  // Weight of the Occam factor's solid-angle term (the density over a cone's span; the rank
+  // terms, for cones that miss dimensions, keep occam_weight). < 0: occam_weight. Nested
+  // cones of one rank (a tilted two-vertex CF inside a flush one) both hold a wrench that
+  // stays put for seconds, and that evidence does not grow with the samples as the noise's
+  // does.
+  double occam_extent_weight = -1;
   int occam_samples = 2000;             // Monte Carlo directions per state for the cone's solid angle
 
   // Resampling.
@@ -122,5 +149,6 @@ double sensor_torque_sigma(const FilterParams& params);
 
 const char* to_string(MeasurementModel m);
 const char* to_string(Resampling r);
+const char* to_string(Engine e);
 
 }  // namespace cfid::filter

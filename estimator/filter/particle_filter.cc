@@ -14,18 +14,7 @@ namespace {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
-std::string mib(size_t bytes) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
-  return buf;
-}
-
 }  // namespace
-
-std::string MemoryReport::describe() const {
-  return "filter memory: " + mib(total) + " (" + std::to_string(total) + " bytes: state tables " +
-         mib(state_tables) + ", workspace " + mib(workspace) + ") of a budget of " + mib(budget);
-}
 
 void FilterWorkspace::allocate(int particles, const StateSpace& space) {
   const int n_states = space.n_states(), n_cf = space.n_cf();
@@ -43,6 +32,7 @@ void FilterWorkspace::allocate(int particles, const StateSpace& space) {
   state_mass.assign(n_states, 0.0);
   cf_partial.assign(static_cast<size_t>(kPartialSums) * (n_cf + 1), 0.0);
   cf_belief = Eigen::VectorXd::Zero(n_cf);
+  have_last = false;
   p_none = 1;
   stamp = 0;
 }
@@ -68,7 +58,7 @@ size_t FilterWorkspace::bytes() const {
          static_cast<size_t>(cf_belief.size()) * sizeof(double);
 }
 
-static MemoryReport report_for(const StateSpace& space, const FilterParams& params) {
+MemoryReport ParticleFilter::memory_for(const StateSpace& space, const FilterParams& params) {
   MemoryReport r;
   r.state_tables = space.bytes();
   r.workspace = FilterWorkspace::bytes_for(params.particles, space);
@@ -77,17 +67,9 @@ static MemoryReport report_for(const StateSpace& space, const FilterParams& para
   return r;
 }
 
-MemoryReport memory_report(const model::Model& model, const FilterParams& params) {
-  return report_for(StateSpace(model, params), params);
-}
-
-size_t required_bytes(const model::Model& model, const FilterParams& params) {
-  return memory_report(model, params).total;
-}
-
 ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& params)
     : model_(model), space_(model, params), n_(params.particles), rng_(params.seed) {
-  memory_ = report_for(space_, params);
+  memory_ = memory_for(space_, params);
   if (memory_.total > memory_.budget) {
     throw BudgetError(memory_.describe() + ": over budget by " +
                       std::to_string(memory_.total - memory_.budget) +
@@ -109,6 +91,7 @@ void ParticleFilter::reset() {
   ws_.cf_belief.setZero();
   ws_.p_none = 1;
   ws_.memo.invalidate();  // not needed for the values (the memo changes none), for the work
+  ws_.have_last = false;
   all_none_ = true;
   counters_ = FilterCounters{};
 }
@@ -133,9 +116,15 @@ int split(double& r, int count) {
 
 }  // namespace
 
+int ParticleFilter::taken(int s, int to, double accept) {
+  if (accept >= 1) return to;
+  return rng_.uniform() < accept ? to : s;
+}
+
 int ParticleFilter::move(int s, double v) {
   CFID_DEMAND(s > 0);  // "no contact" particles all land at the contact onset in predict()
   const FilterParams& p = space_.params();
+  const bool gated = space_.gated() && ws_.have_last;
   // Given no outright stay, x is uniform on the movers' mass, split as the kernel is: the pose
   // steps of the stay interval (pose_mass_), then p_neighbour, then p_through_none (its last
   // p_relocate lands anywhere). Every choice below reads the rest of the same uniform.
@@ -145,7 +134,8 @@ int ParticleFilter::move(int s, double v) {
     const int* nb = space_.pose_neighbours(s, count);
     if (count == 0) return s;
     double r = x / pose_mass_;
-    return nb[split(r, count)];
+    const int k = split(r, count);
+    return taken(s, nb[k], gated ? space_.gate(s, k, ws_.last) : 1.0);
   }
   x -= pose_mass_;
   if (x < p.p_neighbour) {
@@ -155,7 +145,12 @@ int ParticleFilter::move(int s, double v) {
     double r = x / p.p_neighbour;
     const int k = split(r, count);
     const int entry = space_.entry_state(s, k);
-    return entry >= 0 ? entry : space_.first_state(nb[k]) + split(r, space_.n_poses(nb[k]));
+    if (entry < 0) return space_.first_state(nb[k]) + split(r, space_.n_poses(nb[k]));
+    int pose_count = 0;
+    space_.pose_neighbours(s, pose_count);
+    double accept = space_.landing_accept(s, nb[k]);
+    if (gated && accept > 0) accept *= space_.gate(s, pose_count + k, ws_.last);
+    return taken(s, entry, accept);
   }
   x -= p.p_neighbour;
   if (!(p.p_through_none > 0)) return s;  // x past the last interval by rounding
@@ -167,7 +162,7 @@ int ParticleFilter::move(int s, double v) {
     return space_.first_state(c) + split(r, space_.n_poses(c));
   }
   const int landing = space_.through_none_state(s, c);
-  if (landing >= 0) return landing;
+  if (landing >= 0) return taken(s, landing, space_.landing_accept(s, c));
   r /= 1 - relocate;
   return space_.first_state(c) + split(r, space_.n_poses(c));
 }
@@ -365,6 +360,7 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     return status;
   }
   if (!space_.in_contact(z)) {
+    ws_.have_last = false;
     std::fill(ws_.state.begin(), ws_.state.end(), 0);
     std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
     all_none_ = true;
@@ -483,6 +479,8 @@ StepStatus ParticleFilter::step(const Wrench& z) {
     status.resampled = true;
     ++counters_.resamples;
   }
+  ws_.last = m;
+  ws_.have_last = true;
   return status;
 }
 

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "common/demo_csv.h"
+#include "estimator/filter/filter.h"
 #include "estimator/filter/filter_params.h"
 #include "estimator/filter/rng.h"
 #include "estimator/filter/state_space.h"
@@ -35,51 +36,6 @@
 
 namespace cfid::filter {
 
-struct StepStatus {
-  uint64_t step = 0;          // 1-based count of step() calls
-  bool invalid_input = false; // NaN or infinite sample: skipped, belief unchanged
-  bool in_contact = false;    // |f| >= force_threshold (invalid input: the held belief's)
-  int most_likely = -1;       // CF index of the largest marginal; -1: no contact
-  double p_most_likely = 1;
-  double ess = 0;             // effective sample size after the update
-  bool resampled = false;
-  bool restarted = false;        // every weight vanished: restarted from the likelihood
-  bool no_state_admits = false;  // no state has a positive likelihood: update skipped
-
-  // most_likely and p_most_likely from a CF marginal and P(no contact).
-  void set_most_likely(const Eigen::VectorXd& cf_belief, double p_none) {
-    most_likely = -1;
-    p_most_likely = p_none;
-    for (Eigen::Index c = 0; c < cf_belief.size(); ++c) {
-      if (cf_belief[c] > p_most_likely) {
-        p_most_likely = cf_belief[c];
-        most_likely = static_cast<int>(c);
-      }
-    }
-  }
-};
-
-struct FilterCounters {
-  uint64_t steps = 0;
-  uint64_t invalid = 0;
-  uint64_t in_contact = 0;
-  uint64_t resamples = 0;
-  uint64_t restarts = 0;
-  uint64_t no_state_admits = 0;
-  uint64_t states_evaluated = 0;  // likelihood evaluations (distinct occupied states per step)
-};
-
-struct MemoryReport {
-  size_t state_tables = 0;  // StateSpace
-  size_t workspace = 0;     // particles, caches, beliefs
-  size_t total = 0;
-  size_t budget = 0;
-  std::string describe() const;  // "filter memory: 1.2 MiB (tables 0.3 MiB, ...) of 64 MiB"
-};
-
-// What the filter needs for this model and params (builds the tables to measure them).
-MemoryReport memory_report(const model::Model& model, const FilterParams& params);
-size_t required_bytes(const model::Model& model, const FilterParams& params);
 
 // Everything a step writes. Sized once; its vectors never grow.
 struct FilterWorkspace {
@@ -97,6 +53,8 @@ struct FilterWorkspace {
   std::vector<double> cf_partial;          // kPartialSums x (n_cf + 1): marginal partial sums
   Eigen::VectorXd cf_belief;               // per CF: marginal posterior
   LikelihoodMemo memo;                     // per state: what the last full reads found
+  Measurement last;                        // the last in-contact measurement (the gate's)
+  bool have_last = false;
   double p_none = 1;
   uint32_t stamp = 0;
   // Independent accumulators in the per-particle sums: a chain of dependent adds (or adds to
@@ -108,28 +66,33 @@ struct FilterWorkspace {
   static size_t bytes_for(int particles, const StateSpace& space);
 };
 
-class ParticleFilter {
+class ParticleFilter final : public Filter {
  public:
   // Throws cfid::InputError (params do not fit the model) or cfid::BudgetError.
   ParticleFilter(const model::Model& model, const FilterParams& params);
 
   // All particles to "no contact", the RNG to params.seed.
-  void reset();
-  StepStatus step(const Wrench& z);
+  void reset() override;
+  StepStatus step(const Wrench& z) override;
 
-  const Eigen::VectorXd& cf_belief() const { return ws_.cf_belief; }  // n_cf
-  double p_none() const { return ws_.p_none; }
-  const FilterCounters& counters() const { return counters_; }
-  const StateSpace& states() const { return space_; }
+  const Eigen::VectorXd& cf_belief() const override { return ws_.cf_belief; }  // n_cf
+  double p_none() const override { return ws_.p_none; }
+  const FilterCounters& counters() const override { return counters_; }
+  const StateSpace& states() const override { return space_; }
   const FilterWorkspace& workspace() const { return ws_; }
   const model::Model& model() const { return model_; }
   const FilterParams& params() const { return space_.params(); }
-  const MemoryReport& memory() const { return memory_; }
-  int particles() const { return n_; }
+  // The tables and workspace a particle filter of these params needs.
+  static MemoryReport memory_for(const StateSpace& space, const FilterParams& params);
+  const MemoryReport& memory() const override { return memory_; }
+  int particles() const override { return n_; }
 
  private:
   // The system model given that s does not simply stay, from one uniform v in [0, 1).
   int move(int s, double v);
+  // A move from s to `to` taken with probability `accept` (the motion gate and the landing
+  // distance): `to`, else s. Draws a uniform only when accept < 1.
+  int taken(int s, int to, double accept);
   void predict();
   void pose_step(int32_t& s);
   void resample();

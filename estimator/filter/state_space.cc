@@ -10,6 +10,8 @@
 #include "common/errors.h"
 #include "estimator/filter/cone_hrep.h"
 #include "estimator/filter/rng.h"
+#include "estimator/model/cone_facets.h"
+#include "estimator/model/motion_cone.h"
 
 namespace cfid::filter {
 
@@ -172,6 +174,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   }
   for (int i = 0; i < dim_; ++i) scale_[i] = scale[i];
   gate_sine_ = std::sin(params.friction_cone_margin);
+  extent_weight_ = params.occam_extent_weight < 0 ? params.occam_weight : params.occam_extent_weight;
   wrench_error_ = std::hypot(params.relative_error, params.grip_sigma_rotation);
 
   log_sphere_full_ = log_sphere_area(dim_);
@@ -272,6 +275,23 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       for (int to = 0; to < n_cf_; ++to)
         through_none_[static_cast<size_t>(s) * n_cf_ + to] = nearest_state(s, to);
   }
+  // The landings' acceptance by their pose distance.
+  if (params.landing_distance > 0) {
+    landing_accept_.assign(static_cast<size_t>(n_states) * n_cf_, 1.0f);
+    for (int s = 1; s < n_states; ++s) {
+      if (pose_of_[s] < 0) continue;
+      const model::Pose& from = model.cfs[cf_of_[s]].poses[pose_of_[s]].pose;
+      for (int to = 0; to < n_cf_; ++to) {
+        const int t = through_none_.empty() ? nearest_state(s, to)
+                                            : through_none_[static_cast<size_t>(s) * n_cf_ + to];
+        if (pose_of_[t] < 0) continue;
+        const double d = model::pose_distance(model.task, radius, from,
+                                              model.cfs[to].poses[pose_of_[t]].pose) /
+                         params.landing_distance;
+        landing_accept_[static_cast<size_t>(s) * n_cf_ + to] = static_cast<float>(std::exp(-0.5 * d * d));
+      }
+    }
+  }
   // Graph moves land as jumps do when both are nearest: entry_state reads through_none_.
   nearest_entry_ = params.neighbour_pose == NeighbourPose::kNearest;
   if (nearest_entry_ && through_none_.empty()) {
@@ -283,6 +303,49 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
           entry_.push_back(nearest_state(s, cf_nb_[k]));
       }
       entry_offset_.push_back(static_cast<int>(entry_.size()));
+    }
+  }
+
+  // Motion gate: every move's motion cone (motion_cone.h), from the state's pose to the
+  // move's target, in the measurement's coordinates.
+  if (params.motion_gate && !params.use_resulting_cone) {
+    move_offset_.push_back(0);
+    mf_off_.push_back(0);
+    me_off_.push_back(0);
+    Eigen::MatrixXd generators;
+    for (int s = 0; s < n_states; ++s) {
+      if (s > 0 && pose_of_[s] >= 0) {
+        const int c = cf_of_[s];
+        const auto& from = model.cfs[c].poses[pose_of_[s]];
+        generators.setZero(dim_, static_cast<Eigen::Index>(from.contacts.size()) *
+                                     model::motion_edges(model.task, kMotionConeSides));
+        auto add = [&](int target) {
+          model::Displacement d;
+          if (target >= 0 && pose_of_[target] >= 0)
+            d = model::displacement_between(
+                from.pose, model.cfs[cf_of_[target]].poses[pose_of_[target]].pose, model.task.dim);
+          const int count = model::motion_generators(from.contacts, model.task, d,
+                                                     kMotionThreshold, kMotionConeSides, generators);
+          move_zero_.push_back(count == 0 ? 1 : 0);
+          if (count > 0) {
+            model::WrenchCone cone;
+            cone.generators = generators.leftCols(count);
+            model::compute_facets(cone);
+            Eigen::MatrixXd fs, es;
+            scale_cone(cone.facets.rows() ? cone.facets : Eigen::MatrixXd(0, dim_),
+                       cone.complement.rows() ? cone.complement : Eigen::MatrixXd(0, dim_), scale,
+                       fs, es);
+            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = fs;
+            append_facet_blocks(rows.data(), static_cast<int>(rows.rows()), dim_, mf_);
+            append_rows(me_, es);
+          }
+          mf_off_.push_back(static_cast<int>(mf_.size() / (static_cast<size_t>(dim_) * kFacetBlock)));
+          me_off_.push_back(static_cast<int>(me_.size() / dim_));
+        };
+        for (int k = pn_offset_[s]; k < pn_offset_[s + 1]; ++k) add(pose_nb_[k]);
+        for (int k = 0; k < cn_offset_[c + 1] - cn_offset_[c]; ++k) add(entry_state(s, k));
+      }
+      move_offset_.push_back(static_cast<int>(move_zero_.size()));
     }
   }
 
@@ -344,12 +407,36 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
   }
   // Tables are final: release any slack so that bytes() is what stays allocated.
   for (auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_, &cf_nb_,
-                  &f_off_, &e_off_, &ff_off_, &fe_off_, &entry_offset_, &entry_, &through_none_})
+                  &f_off_, &e_off_, &ff_off_, &fe_off_, &entry_offset_, &entry_, &through_none_,
+                  &move_offset_, &mf_off_, &me_off_})
     v->shrink_to_fit();
+  for (auto* v : {&mf_, &me_, &landing_accept_}) v->shrink_to_fit();
+  move_zero_.shrink_to_fit();
   f_.shrink_to_fit();
   e_.shrink_to_fit();
   for (auto* v : {&ff_, &fe_, &log_extent_}) v->shrink_to_fit();
   rank_.shrink_to_fit();
+}
+
+double StateSpace::gate(int s, int k, const Measurement& m) const {
+  if (move_offset_.empty() || s <= 0) return 1.0;
+  const int mv = move_offset_[s] + k;
+  CFID_DEMAND(k >= 0 && mv < move_offset_[s + 1]);
+  double d2 = 0;
+  if (move_zero_[mv]) {
+    d2 = m.v_norm * m.v_norm;  // B cannot move away from A while it pushes
+  } else {
+    const float* f = mf_.data() + static_cast<size_t>(mf_off_[mv]) * dim_ * kFacetBlock;
+    const float* e = me_.data() + static_cast<size_t>(me_off_[mv]) * dim_;
+    double off = 0, unused = 0;
+    facet_parts(static_cast<const float*>(nullptr), 0, e, me_off_[mv + 1] - me_off_[mv], dim_, m.v,
+                off, unused);
+    const int blocks = mf_off_[mv + 1] - mf_off_[mv];
+    const double worst = blocks > 0 ? facet_block_max(f, blocks, dim_, m.v) : 0.0;
+    d2 = off + (worst > 0 ? worst * worst : 0.0);
+  }
+  const double floor = params_.motion_gate_floor;
+  return floor + (1 - floor) * std::exp(-0.5 * d2 / m.sigma2);
 }
 
 bool StateSpace::valid(const Wrench& z) { return z.allFinite(); }
@@ -557,8 +644,8 @@ double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) c
         const int j = m.extent_j;
         extent = ext[j] + (m.extent_x - j) * (ext[j + 1] - ext[j]);
       }
-      main -= params_.occam_weight *
-              (missing * m.occam_per_missing + extent + (rank_[s] - 1) * m.log_rho);
+      main -= params_.occam_weight * (missing * m.occam_per_missing + (rank_[s] - 1) * m.log_rho) +
+              extent_weight_ * extent;
     }
     return main;
   };
@@ -632,8 +719,10 @@ size_t StateSpace::bytes() const {
   size_t b = sizeof(*this);
   for (const auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_,
                         &cf_nb_, &f_off_, &e_off_, &ff_off_, &fe_off_, &rank_, &entry_offset_,
-                        &entry_, &through_none_})
+                        &entry_, &through_none_, &move_offset_, &mf_off_, &me_off_})
     b += v->capacity() * sizeof(int);
+  b += (mf_.capacity() + me_.capacity() + landing_accept_.capacity()) * sizeof(float) +
+       move_zero_.capacity();
   b += (f_.capacity() + e_.capacity()) * sizeof(float);
   for (const auto* v : {&ff_, &fe_, &log_extent_, &onset_p_}) b += v->capacity() * sizeof(double);
   return b;

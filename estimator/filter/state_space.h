@@ -104,11 +104,16 @@ struct LikelihoodMemo {
   static size_t bytes_for(const StateSpace& space);
 };
 
+
 class StateSpace {
  public:
   // log_likelihood's shortcut reads this many blocks of a state's facets first (their facets
   // spread over the sphere); states with more blocks use the memo.
   static constexpr int kBoundBlocks = 2;
+  // Motion gate: sides of a sticking contact's friction polygon (dim 3), and the share of a
+  // move's largest point motion above which a contact counts as separating or slipping.
+  static constexpr int kMotionConeSides = 8;
+  static constexpr double kMotionThreshold = 0.2;
 
   // Throws cfid::InputError when the params do not fit the model (a CF without poses or
   // cones, cone matrices of the wrong size, a neighbour index out of range).
@@ -142,6 +147,18 @@ class StateSpace {
   // The state a particle in `state` (a CF state) lands on when it loses and regains contact
   // into CF `cf`: that CF's pose nearest its own with through_none_pose: nearest; -1 with
   // uniform (draw a uniform pose of `cf`).
+  // The probability that a move into CF `cf` from `state`, landing on through_none_state(state,
+  // cf), is taken: exp(-(d / landing_distance)^2 / 2) of the landing's pose distance d (1
+  // without landing_distance).
+  double landing_accept(int state, int cf) const {
+    return landing_accept_.empty() ? 1.0 : landing_accept_[static_cast<size_t>(state) * n_cf_ + cf];
+  }
+  // Motion gate (filter_params.h motion_gate): the probability that `state`'s k-th move is
+  // taken when the last in-contact wrench was `m`. Moves are numbered as the walk's: the pose
+  // neighbours first (pose_neighbours order), then the graph moves (cf_neighbours order,
+  // landing on entry_state). 1 without the gate.
+  double gate(int state, int k, const Measurement& m) const;
+  bool gated() const { return !move_offset_.empty(); }
   int through_none_state(int state, int cf) const {
     return through_none_.empty() ? -1 : through_none_[static_cast<size_t>(state) * n_cf_ + cf];
   }
@@ -237,6 +254,7 @@ class StateSpace {
   double force_threshold_ = 1;
   double scale_[6] = {1, 1, 1, 1, 1, 1};
   double gate_sine_ = 0;  // paper: sine of friction_cone_margin
+  double extent_weight_ = 0;  // occam_extent_weight, resolved
   double wrench_error_ = 0;  // hypot(relative_error, grip_sigma_rotation): error per |z_s|
   std::vector<int> cf_of_, pose_of_, cf_first_;
   std::vector<int> pn_offset_, pose_nb_;  // pose neighbours as state indices
@@ -246,6 +264,13 @@ class StateSpace {
                                            // (only when through_none_ is not built)
   std::vector<int> through_none_;          // per state, per CF: nearest pose state (or empty)
   std::vector<double> onset_p_;            // per CF: the onset probability (empty: uniform)
+  std::vector<float> landing_accept_;      // per state, per CF (with landing_distance)
+  // Motion gate: per state, its moves from move_offset_[state]; per move its motion cone in the
+  // measurement's coordinates, facets in blocks (mf_off_ counts blocks) and complement rows
+  // (me_off_ counts rows), and whether the cone is {0} (every contact separates).
+  std::vector<int> move_offset_, mf_off_, me_off_;
+  std::vector<float> mf_, me_;
+  std::vector<uint8_t> move_zero_;
   // Per state: facets and force-cone facets in blocks of kFacetBlock (cone_hrep.h; f_off_ and
   // ff_off_ count blocks), complement rows of both (dim_ / force_dim_ numbers each; e_off_ and
   // fe_off_ count rows).

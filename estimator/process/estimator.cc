@@ -176,7 +176,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
       lcm_(lcm),
       path_(std::move(path)),
       plan_(plan_memory(model, filter_params, params, path_ ? path_->bytes() : 0)),
-      filter_((check_budget(plan_), model), filter_params),
+      filter_((check_budget(plan_), filter::make_filter(model, filter_params))),
       input_(static_cast<size_t>(params.ring_capacity)),
       small_out_(static_cast<size_t>(params.out_queue_slots), small_slot_bytes(model)),
       large_out_(kLargeSlots, large_slot_bytes(model, params)) {
@@ -190,7 +190,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   status_msg_ = sized_status(model_);
   status_msg_.last_error.clear();  // capacity stays
   status_msg_.queue_capacity = params_.ring_capacity;
-  status_msg_.particles = filter_.particles();
+  status_msg_.particles = filter_->particles();
   status_msg_.memory_budget = static_cast<int64_t>(plan_.budget);
   status_msg_.memory_in_use = static_cast<int64_t>(plan_.total);
   model_msg_ = model_message(model_);
@@ -409,24 +409,24 @@ void Estimator::handle(const InputWrench& in) {
   }
   last_input_ = in;
   have_input_ = true;
-  const filter::StepStatus st = filter_.step(in.w);
+  const filter::StepStatus st = filter_->step(in.w);
   const int64_t t1 = mono_ns();
   ++steps_;
   const float step_us = static_cast<float>((t1 - t0) * 1e-3);
   if (step_time_count_ < step_times_.size()) step_times_[step_time_count_++] = step_us;
 
-  const Eigen::VectorXd& belief = filter_.cf_belief();
+  const Eigen::VectorXd& belief = filter_->cf_belief();
   belief_msg_.utime = in.utime;
   belief_msg_.wrench_seq = in.seq;
   for (int j = 0; j < belief_msg_.n_cf; ++j) belief_msg_.probability[j] = static_cast<float>(belief[j]);
-  belief_msg_.p_none = static_cast<float>(filter_.p_none());
+  belief_msg_.p_none = static_cast<float>(filter_->p_none());
   belief_msg_.most_likely = st.most_likely;
   belief_msg_.effective_sample_size = static_cast<float>(st.ess);
   belief_msg_.step_time_us = step_us;
   publish_belief(false);
   have_belief_ = true;
 
-  if (path_ && path_->push(in.utime * 1e-6, belief, filter_.p_none(), st.in_contact, in.w)) {
+  if (path_ && path_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
     // A new step, another CF or a step becoming final goes out now; an open step that only
     // grows is refreshed with the status (the decoder reports every decided sample).
     const int n = path_->n_steps();

@@ -36,7 +36,7 @@
 #include <cfid/cf_path_t.hpp>
 #include <cfid/cf_status_t.hpp>
 
-#include "estimator/filter/particle_filter.h"
+#include "estimator/filter/filter.h"
 #include "estimator/model/model.h"
 #include "estimator/process/doorbell.h"
 #include "estimator/process/path_source.h"
@@ -134,7 +134,7 @@ class Estimator {
   lcm::Subscription* subscription_ = nullptr;
   std::unique_ptr<PathSource> path_;
   MemoryPlan plan_;
-  filter::ParticleFilter filter_;
+  std::unique_ptr<filter::Filter> filter_;
   std::string channel_names_[kChannels];
 
   SpscRing<InputWrench> input_;

@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "common/yaml_params.h"
+#include "estimator/filter/particle_filter.h"
 #include "estimator/process/estimator.h"
 #include "estimator/process/process_params.h"
 #include "estimator/simulate/simulate.h"

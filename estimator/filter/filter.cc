@@ -1,0 +1,41 @@
+#include "estimator/filter/filter.h"
+
+#include <cstdio>
+
+#include "estimator/filter/exact_filter.h"
+#include "estimator/filter/particle_filter.h"
+
+namespace cfid::filter {
+
+namespace {
+
+std::string mib(size_t bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return buf;
+}
+
+}  // namespace
+
+std::string MemoryReport::describe() const {
+  return "filter memory: " + mib(total) + " (" + std::to_string(total) + " bytes: state tables " +
+         mib(state_tables) + ", workspace " + mib(workspace) + ") of a budget of " + mib(budget);
+}
+
+MemoryReport memory_report(const model::Model& model, const FilterParams& params) {
+  const StateSpace space(model, params);
+  return params.engine == Engine::kExact ? ExactFilter::memory_for(space, params)
+                                         : ParticleFilter::memory_for(space, params);
+}
+
+size_t required_bytes(const model::Model& model, const FilterParams& params) {
+  return memory_report(model, params).total;
+}
+
+std::unique_ptr<Filter> make_filter(const model::Model& model, const FilterParams& params) {
+  if (params.engine == Engine::kExact)
+    return std::make_unique<ExactFilter>(model, params, params.exact_prune);
+  return std::make_unique<ParticleFilter>(model, params);
+}
+
+}  // namespace cfid::filter
