@@ -2,8 +2,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
@@ -11,6 +13,7 @@
 #include "estimator/model/model_builder.h"
 #include "estimator/model/model_file.h"
 #include "estimator/model/model_show.h"
+#include "estimator/model/progress.h"
 #include "estimator/model/task.h"
 #include "tools/args.h"
 #include "tools/command.h"
@@ -49,6 +52,10 @@ int model_build(const Args& args) {
       std::fflush(stdout);
     }
   };
+  // Within stages: a bar with the time left on a terminal, plain lines otherwise (stderr).
+  model::ProgressPrinter printer(stderr, isatty(STDERR_FILENO) != 0);
+  model::StageFn stage;
+  if (!quiet) stage = [&](const std::string& name, long done, long total) { printer(name, done, total); };
   model::Model m;
   if (p.has("cache-dir")) {
     const model::BuildParams defaults;
@@ -56,13 +63,20 @@ int model_build(const Args& args) {
         bp.seed != defaults.seed)
       throw InputError("cfid model build: '--cache-dir' holds models of the default build params: "
                        "drop --poses, --voxel-size and --seed");
-    m = filter::load_or_build_model(task_path, p.get("cache-dir"), progress);
+    m = filter::load_or_build_model(task_path, p.get("cache-dir"), progress, stage);
   } else {
     model::Task task = model::load_task(task_path);
     if (!quiet) std::printf("task: %s (dim %d) from %s\n", task.name.c_str(), task.dim, task_path.c_str());
-    m = model::build_model(task, bp, progress);
+    m = model::build_model(task, bp, progress, stage);
   }
+  const auto t_save = std::chrono::steady_clock::now();
   model::save_model(m, out);
+  if (!quiet) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(out, ec);
+    std::printf("file: %.2f MB (%.2f s)\n", ec ? 0.0 : static_cast<double>(bytes) / 1e6,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_save).count());
+  }
   std::printf("wrote %s: %d CFs, hash %s\n", out.c_str(), m.n_cf(), m.hash.c_str());
   return kExitOk;
 }

@@ -31,16 +31,19 @@ bool have_model_builder() {
 }
 
 model::Model load_or_build_model(const std::string& task_path, const std::string& cache_dir,
-                                 const std::function<void(const std::string&)>& progress) {
+                                 const std::function<void(const std::string&)>& progress,
+                                 const std::function<void(const std::string&, long, long)>& stage) {
   const model::Task task = model::load_task(task_path);  // validates, names the errors
 #ifndef CFID_HAVE_MODEL_BUILDER
   (void)cache_dir;
   (void)progress;
+  (void)stage;
   throw InputError(task_path + ": cannot build a model: this build has no model builder "
                    "(estimator/model/model_builder.cc); build one elsewhere and pass --model");
 #else
   model::BuildParams params;
   std::string key_text = "cfid-model-cache/1\nformat " + std::to_string(model::kModelFormatVersion) +
+                         "\nbuilder " + std::to_string(model::kModelBuilderVersion) +
                          "\ntask " + sha256_hex(read_file(task_path));
   if (!task.a.mesh_path.empty()) key_text += "\nmesh_a " + sha256_hex(read_file(task.a.mesh_path));
   if (!task.b.mesh_path.empty()) key_text += "\nmesh_b " + sha256_hex(read_file(task.b.mesh_path));
@@ -65,7 +68,8 @@ model::Model load_or_build_model(const std::string& task_path, const std::string
     }
   }
   model::Model m = model::build_model(task, params, progress ? model::ProgressFn(progress)
-                                                             : model::ProgressFn());
+                                                             : model::ProgressFn(),
+                                      stage);
   fs::create_directories(dir, ec);
   try {
     model::save_model(m, path);

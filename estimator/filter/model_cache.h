@@ -19,8 +19,11 @@ bool have_model_builder();
 
 // Loads TASK.yaml's model from `cache_dir` (default_model_cache_dir() when empty) or builds
 // and stores it there. Throws cfid::InputError for a bad task file or when the tree has no
-// model builder. `progress` gets the builder's stage lines and "model cache: ..." lines.
-model::Model load_or_build_model(const std::string& task_path, const std::string& cache_dir,
-                                 const std::function<void(const std::string&)>& progress);
+// model builder. `progress` gets the builder's stage lines and "model cache: ..." lines,
+// `stage` (optional) the builder's progress within stages (estimator/model/progress.h).
+model::Model load_or_build_model(
+    const std::string& task_path, const std::string& cache_dir,
+    const std::function<void(const std::string&)>& progress,
+    const std::function<void(const std::string&, long, long)>& stage = {});
 
 }  // namespace cfid::filter

@@ -392,14 +392,22 @@ CfGraph enumerate_contact_formations(const TaskGeometry& g, const EnumerationPar
       }
     }
     follow_leads();
+    // The total grows while the search finds CFs: one more than found keeps the stage open.
+    if (params.progress) params.progress("enumerate search", static_cast<long>(i + 1),
+                                         static_cast<long>(found.size() + 1));
   }
+  if (params.progress)
+    params.progress("enumerate search", static_cast<long>(found.size()), static_cast<long>(found.size()));
 
   // Per CF: many poses realising exactly it, then a spread subset.
   const double length = 0.5 * b.size;
   const int want = 4 * params.poses_per_cf;
   const int max_gather = std::max(40 * params.poses_per_cf, 400);
   CfGraph graph;
+  if (params.progress) params.progress("enumerate poses", 0, static_cast<long>(found.size()));
   for (auto& f : found) {
+    if (params.progress)
+      params.progress("enumerate poses", static_cast<long>(graph.cfs.size()), static_cast<long>(found.size()));
     std::vector<Pose> valid;
     for (const auto& p : f.pool)
       if (g.classify(p) == f.contacts) valid.push_back(p);
@@ -443,6 +451,8 @@ CfGraph enumerate_contact_formations(const TaskGeometry& g, const EnumerationPar
     if (static_cast<int>(cf.poses.size()) < params.poses_per_cf) ++st.cfs_short_of_poses;
     graph.cfs.push_back(std::move(cf));
   }
+  if (params.progress)
+    params.progress("enumerate poses", static_cast<long>(found.size()), static_cast<long>(found.size()));
   std::sort(graph.cfs.begin(), graph.cfs.end(), [](const EnumeratedCf& p, const EnumeratedCf& q) {
     if (p.contacts.size() != q.contacts.size()) return p.contacts.size() < q.contacts.size();
     return p.name < q.name;

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "estimator/model/geometry.h"
+#include "estimator/model/progress.h"
 #include "estimator/model/task.h"
 
 namespace cfid::model {
@@ -33,6 +34,9 @@ struct EnumerationParams {
   int poses_per_cf = 24;   // pose samples kept per CF (n_x)
   int search_samples = 0;  // attempts per contact combination tried; 0: 24 (dim 2), 12 (dim 3)
   uint64_t seed = 1;
+  // Optional progress (progress.h): "enumerate search" over the CFs found so far (the total
+  // grows as the search finds more), then "enumerate poses" over the CFs.
+  StageFn progress;
 };
 
 struct EnumeratedCf {

@@ -126,8 +126,26 @@ void normalised_columns(const Eigen::MatrixXd& g, Eigen::MatrixXd& out, std::vec
 struct ConeHRep {
   Eigen::MatrixXd facets;      // k x d
   Eigen::MatrixXd complement;  // e x d
+  Eigen::MatrixXi support;     // (r - 1) x k: original column indices spanning each facet
   std::vector<int> extreme;    // original column indices of extreme generators
 };
+
+// Of the unit columns `candidates` (original indices) lying on one facet, `count` linearly
+// independent ones: the first pivots of a column-pivoted QR (the best-conditioned choice),
+// sorted. Fewer when the candidates span less.
+std::vector<int> spanning_subset(const Eigen::MatrixXd& generators, const std::vector<int>& candidates,
+                                 int count) {
+  std::vector<int> out;
+  if (count <= 0 || candidates.empty()) return out;
+  Eigen::MatrixXd v(generators.rows(), static_cast<Eigen::Index>(candidates.size()));
+  for (size_t j = 0; j < candidates.size(); ++j)
+    v.col(j) = generators.col(candidates[j]) / generators.col(candidates[j]).norm();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(v);
+  const int rank = std::min<int>(count, static_cast<int>(qr.rank()));
+  for (int i = 0; i < rank; ++i) out.push_back(candidates[qr.colsPermutation().indices()(i)]);
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
   const int d = static_cast<int>(generators.rows());
@@ -142,6 +160,7 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
   rep.complement = span.complement;
   const int r = static_cast<int>(span.basis.cols());
   rep.facets.resize(0, d);
+  rep.support.resize(std::max(r - 1, 0), 0);
   if (r == 0) return rep;  // the cone {0}
 
   Eigen::MatrixXd reduced = span.basis.transpose() * unit;  // r x k
@@ -159,6 +178,7 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
       const int j = pos >= 0 ? pos : neg;
       const double sign = pos >= 0 ? 1.0 : -1.0;
       rep.facets = -sign * span.basis.transpose();
+      rep.support.resize(0, 1);
       rep.extreme = {index[j]};
     }
     return rep;
@@ -182,11 +202,14 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
     }
     ConeHRep attempt;
     attempt.complement = rep.complement;
+    attempt.support.resize(r - 1, 0);
     qhT* qh = run.get();
     facetT* facet;
     vertexT* vertex;
     vertexT** vertexp;
     std::vector<Eigen::VectorXd> rows;
+    std::vector<std::vector<int>> supports;
+    bool representable = true;
     std::vector<char> on_origin_facet(static_cast<size_t>(k + 1), 0);
     FORALLfacets {
       bool through_origin = std::fabs(facet->offset) < 1e-10;
@@ -196,16 +219,26 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
         }
       }
       if (!through_origin) continue;
-      FOREACHvertex_(facet->vertices) {
-        const int id = qh_pointid(qh, vertex->point);
-        if (id >= 0 && id <= k) on_origin_facet[id] = 1;
-      }
       Eigen::VectorXd n(r);
       for (int i = 0; i < r; ++i) n(i) = facet->normal[i];
       Eigen::VectorXd row = span.basis * n;
       const double len = row.norm();
+      std::vector<int> on_plane;
+      FOREACHvertex_(facet->vertices) {
+        const int id = qh_pointid(qh, vertex->point);
+        if (id >= 0 && id <= k) on_origin_facet[id] = 1;
+        if (len > 0 && id >= 1 && id <= k && std::fabs(row.dot(unit.col(id - 1))) <= 1e-9 * len)
+          on_plane.push_back(index[id - 1]);
+      }
       if (!(len > 0)) continue;
       rows.push_back(row / len);
+      // The facet as the hyperplane through r - 1 of its generators (and the origin): its
+      // normal is then a function of the generators alone (facets_from_support), so a model
+      // file can store the indices. A merged qhull facet whose vertices do not lie on its
+      // plane has no such support: the cone keeps qhull's normals.
+      std::vector<int> support = spanning_subset(generators, on_plane, r - 1);
+      if (static_cast<int>(support.size()) != r - 1) representable = false;
+      supports.push_back(std::move(support));
     }
     // Extreme rays: for a pointed cone (the origin is a hull vertex) the generators on a facet
     // through the origin; otherwise (a lineality space) every hull vertex, which still spans it.
@@ -221,6 +254,21 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
     std::sort(attempt.extreme.begin(), attempt.extreme.end());
     attempt.facets.resize(static_cast<Eigen::Index>(rows.size()), d);
     for (size_t i = 0; i < rows.size(); ++i) attempt.facets.row(i) = rows[i].transpose();
+    if (representable) {
+      // Each facet once (a merged facet's pieces can give the same support).
+      std::sort(supports.begin(), supports.end());
+      supports.erase(std::unique(supports.begin(), supports.end()), supports.end());
+      Eigen::MatrixXi support(r - 1, static_cast<Eigen::Index>(supports.size()));
+      for (size_t f = 0; f < supports.size(); ++f)
+        for (int i = 0; i < r - 1; ++i) support(i, static_cast<Eigen::Index>(f)) = supports[f][i];
+      Eigen::MatrixXd facets = facets_from_support(generators, rep.complement, support);
+      // Through r - 1 generators exactly, a thin facet's plane may tilt against qhull's: keep
+      // it only when it still holds every generator.
+      if (facets.rows() == 0 || (facets * unit).maxCoeff() <= 1e-9) {
+        attempt.facets = std::move(facets);
+        attempt.support = std::move(support);
+      }
+    }
     const double worst = attempt.facets.rows() > 0 ? (attempt.facets * unit).maxCoeff() : 0.0;
     if (worst < best_worst) {
       best_worst = worst;
@@ -243,10 +291,47 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
 
 // ----- cones --------------------------------------------------------------------------------
 
+Eigen::MatrixXd facets_from_support(const Eigen::MatrixXd& source, const Eigen::MatrixXd& complement,
+                                    const Eigen::MatrixXi& support) {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
+  const int d = static_cast<int>(source.rows());
+  const int e = static_cast<int>(complement.rows());
+  const int k = static_cast<int>(support.cols());
+  Eigen::MatrixXd out(k, d);
+  if (k == 0) return out;
+  CFID_DEMAND(d <= 8 && complement.cols() == d && support.rows() + e == d - 1);
+  // The side the generators are on: the sum of the unit generators (strictly inside every
+  // facet's half-space, since every facet leaves some generator off it).
+  Eigen::VectorXd inside = Eigen::VectorXd::Zero(d);
+  double max_norm = 0;
+  for (int j = 0; j < source.cols(); ++j) max_norm = std::max(max_norm, source.col(j).norm());
+  for (int j = 0; j < source.cols(); ++j) {
+    const double n = source.col(j).norm();
+    if (n > 1e-12 * max_norm && n > 0) inside += source.col(j) / n;
+  }
+  Mat m(d, d - 1);
+  for (int i = 0; i < e; ++i) m.col(support.rows() + i) = complement.row(i).transpose();
+  for (int f = 0; f < k; ++f) {
+    for (int i = 0; i < support.rows(); ++i) {
+      const int j = support(i, f);
+      CFID_DEMAND(j >= 0 && j < source.cols());
+      m.col(i) = source.col(j) / source.col(j).norm();
+    }
+    // The unit vector orthogonal to the d - 1 columns: the last column of Q in m = Q R.
+    const Eigen::HouseholderQR<Mat> qr(m);
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> n = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>::Unit(d, d - 1);
+    n.applyOnTheLeft(qr.householderQ());
+    if (n.dot(inside) > 0) n = -n;
+    out.row(f) = n.transpose() / n.norm();
+  }
+  return out;
+}
+
 void compute_facets(WrenchCone& cone) {
   ConeHRep rep = cone_hrep(cone.generators);
   cone.facets = std::move(rep.facets);
   cone.complement = std::move(rep.complement);
+  cone.facet_support = std::move(rep.support);
 }
 
 void compute_facets_from(WrenchCone& cone, const Eigen::MatrixXd& outer_generators) {
@@ -263,8 +348,14 @@ void compute_facets_from(WrenchCone& cone, const Eigen::MatrixXd& outer_generato
     throw Error("compute_facets_from: the outer cone spans " +
                 std::to_string(outer_generators.rows() - outer.complement.rows()) +
                 " dimensions, the cone " + std::to_string(span.basis.cols()));
-  cone.facets = std::move(outer.facets);
+  // The facets are functions of the outer generators and the complement: recomputed with the
+  // cone's own complement so that facets_from_support(outer, complement, support) gives them.
+  // Without a support (qhull's normals kept) the outer facets stay as they are.
+  cone.facets = outer.support.cols() == outer.facets.rows() && outer.facets.rows() > 0
+                    ? facets_from_support(outer_generators, span.complement, outer.support)
+                    : std::move(outer.facets);
   cone.complement = span.complement;
+  cone.facet_support = std::move(outer.support);
 }
 
 Eigen::MatrixXd extreme_generators(const Eigen::MatrixXd& generators, int max_hull_generators) {

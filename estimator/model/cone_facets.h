@@ -31,13 +31,24 @@ namespace cfid::model {
 
 // ----- cones --------------------------------------------------------------------------------
 
-// Fills cone.facets and cone.complement from cone.generators (exact: the facet cone equals the
-// generator cone up to rounding). Throws cfid::Error if qhull fails.
+// Fills cone.facets, cone.facet_support and cone.complement from cone.generators (exact: the
+// facet cone equals the generator cone up to rounding). Throws cfid::Error if qhull fails.
+// Each facet is stored as the hyperplane through r - 1 linearly independent generators on it
+// (r the rank; of a merged qhull facet the best-conditioned r - 1 of its vertices), so that
+// facets_from_support() recomputes it exactly from the generators.
 void compute_facets(WrenchCone& cone);
+
+// Facet rows (k x d) from supports ((r - 1) x k column indices of `source`): row f is the unit
+// vector orthogonal to complement's rows and to the normalised source columns support(., f),
+// signed so that the source's columns lie on its non-positive side. Deterministic: the same
+// inputs give the same bits (model files rely on it).
+Eigen::MatrixXd facets_from_support(const Eigen::MatrixXd& source, const Eigen::MatrixXd& complement,
+                                    const Eigen::MatrixXi& support);
 
 // Fills cone.facets from `outer_generators` (same row count), whose cone must contain the cone
 // of cone.generators and have the same span (e.g. a coarser circumscribed linearisation of the
-// same friction cones), and cone.complement from cone.generators' span. The facet form then
+// same friction cones), cone.facet_support (columns of outer_generators), and cone.complement
+// from cone.generators' span. The facet form then
 // describes a cone that contains the generator cone: membership is conservative (never rejects a
 // true wrench), with fewer facets. Throws cfid::Error if qhull fails.
 void compute_facets_from(WrenchCone& cone, const Eigen::MatrixXd& outer_generators);

@@ -30,6 +30,11 @@ struct WrenchCone {
   Eigen::MatrixXd generators;  // wrench_dim x m: unit-force edges of the linearised friction cones
   Eigen::MatrixXd facets;      // k x wrench_dim: outward unit normals; inside: facets * w <= 0
   Eigen::MatrixXd complement;  // e x wrench_dim: orthonormal; inside: complement * w == 0
+  // (rank - 1) x k: per facet, the columns of the generators the facets were computed from
+  // (cone_facets.h, wrench_space.h facet_source_generators) that span it. When it has a
+  // column per facet, `facets` is what facets_from_support() makes of them, and a model file
+  // stores these indices instead of the normals. Empty otherwise (facets stored as they are).
+  Eigen::MatrixXi facet_support;
   int dim() const { return static_cast<int>(generators.rows()); }
 };
 
@@ -52,6 +57,10 @@ struct ContactFormation {
 
 struct Model {
   Task task;
+  // dim 3: sides of the circumscribed friction linearisation the pose cones' facets come from
+  // (WrenchSpaceParams::facet_cone_sides, wrench_space.h); a model file recomputes pose
+  // generators and facets from the contacts with it.
+  int facet_cone_sides = 8;
   std::vector<ContactFormation> cfs;   // index order used everywhere (LCM, beliefs); no "none"
   // Similarity between CFs, n_cf x n_cf, entry (j, i) = gamma_{j,i}: defined for neighbours
   // (and the diagonal, 1); 0 elsewhere.

@@ -67,7 +67,8 @@ void link_pose_neighbours(const Task& task, int k, ContactFormation& cf) {
 
 }  // namespace
 
-Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress) {
+Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress,
+                  const StageFn& stage) {
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
@@ -85,6 +86,7 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   ep.poses_per_cf = params.poses_per_cf;
   ep.search_samples = params.search_samples;
   ep.seed = params.seed;
+  ep.progress = stage;
   CfGraph graph = enumerate_contact_formations(task, ep);
   if (graph.cfs.empty()) {
     throw InputError((task.path.empty() ? task.name : task.path) +
@@ -103,33 +105,37 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   t0 = Clock::now();
   size_t n_poses = 0, n_points = 0, n_dropped = 0;
   model.cfs.resize(graph.cfs.size());
-  for (size_t i = 0; i < graph.cfs.size(); ++i) {
-    const EnumeratedCf& e = graph.cfs[i];
-    ContactFormation& cf = model.cfs[i];
-    cf.name = e.name;
-    cf.contacts = e.contacts;
-    for (const Pose& pose : e.poses) {
-      PoseSample sample;
-      sample.pose = pose;
-      sample.contacts = vps.contacts(pose, cf.contacts);
-      // A pose whose voxel contacts miss one of its principal contacts would give a cone of
-      // another CF: drop it rather than mislabel wrenches.
-      std::vector<bool> seen(cf.contacts.size(), false);
-      for (const auto& c : sample.contacts)
-        if (c.principal >= 0 && c.principal < static_cast<int>(seen.size())) seen[c.principal] = true;
-      if (std::find(seen.begin(), seen.end(), false) != seen.end()) {
-        ++n_dropped;
-        continue;
+  {
+    StageCounter counter(stage, "contacts", static_cast<long>(graph.cfs.size()));
+    for (size_t i = 0; i < graph.cfs.size(); ++i) {
+      counter.add();
+      const EnumeratedCf& e = graph.cfs[i];
+      ContactFormation& cf = model.cfs[i];
+      cf.name = e.name;
+      cf.contacts = e.contacts;
+      for (const Pose& pose : e.poses) {
+        PoseSample sample;
+        sample.pose = pose;
+        sample.contacts = vps.contacts(pose, cf.contacts);
+        // A pose whose voxel contacts miss one of its principal contacts would give a cone of
+        // another CF: drop it rather than mislabel wrenches.
+        std::vector<bool> seen(cf.contacts.size(), false);
+        for (const auto& c : sample.contacts)
+          if (c.principal >= 0 && c.principal < static_cast<int>(seen.size())) seen[c.principal] = true;
+        if (std::find(seen.begin(), seen.end(), false) != seen.end()) {
+          ++n_dropped;
+          continue;
+        }
+        n_points += sample.contacts.size();
+        cf.poses.push_back(std::move(sample));
       }
-      n_points += sample.contacts.size();
-      cf.poses.push_back(std::move(sample));
+      if (cf.poses.empty()) {
+        throw Error("build: voxmap-pointshell found no complete contact set for any pose of CF '" +
+                    cf.name + "' (voxel " + std::to_string(vps.voxel_size()) +
+                    " m: try a smaller voxel_size)");
+      }
+      n_poses += cf.poses.size();
     }
-    if (cf.poses.empty()) {
-      throw Error("build: voxmap-pointshell found no complete contact set for any pose of CF '" +
-                  cf.name + "' (voxel " + std::to_string(vps.voxel_size()) +
-                  " m: try a smaller voxel_size)");
-    }
-    n_poses += cf.poses.size();
   }
   for (const auto& [a, b] : graph.edges) {
     CFID_DEMAND(a >= 0 && b >= 0 && a < model.n_cf() && b < model.n_cf() && a != b);
@@ -145,29 +151,55 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
 
   // 3. Wrench cones per pose and per CF, in generator and facet form (qhull).
   t0 = Clock::now();
-  // CFs are independent here (qhull runs are reentrant): spread them over the cores.
-  const int n_threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
-  std::vector<size_t> max_facets_of(n_threads, 0), sum_facets_of(n_threads, 0);
-  parallel_for(model.n_cf(), n_threads, [&](int i, int t) {
-    ContactFormation& cf = model.cfs[static_cast<size_t>(i)];
-    for (auto& p : cf.poses) {
-      p.cone = pose_wrench_cone(p.contacts, task);
-      if (p.cone.facets.size() == 0 && p.cone.complement.size() == 0) compute_facets(p.cone);
-      max_facets_of[t] = std::max<size_t>(max_facets_of[t], p.cone.facets.rows());
-      sum_facets_of[t] += p.cone.facets.rows();
+  const WrenchSpaceParams cone_params;
+  model.facet_cone_sides = cone_params.facet_cone_sides;
+  // Every pose cone and every CF's resulting cone is one independent qhull job (libqhull_r is
+  // reentrant): one queue over all of them on every core, costliest first (a job's cost grows
+  // with its contact points; a resulting cone has its CF's distinct points).
+  {
+    struct Job {
+      int cf, pose;  // pose -1: the CF's resulting cone
+      size_t points;
+    };
+    std::vector<Job> jobs;
+    for (int i = 0; i < model.n_cf(); ++i) {
+      size_t all = 0;
+      for (int p = 0; p < static_cast<int>(model.cfs[i].poses.size()); ++p) {
+        const size_t k = model.cfs[i].poses[p].contacts.size();
+        jobs.push_back({i, p, k});
+        all += k;
+      }
+      jobs.push_back({i, -1, all});
     }
-    ResultingCone rc = resulting_cone(cf, task);
-    cf.resulting_cone = std::move(rc.cone);
-    if (cf.resulting_cone.facets.size() == 0 && cf.resulting_cone.complement.size() == 0)
-      compute_facets(cf.resulting_cone);
-    cf.phi_res = rc.phi_res;
-    cf.omega_ratio = rc.omega_ratio;
-    link_pose_neighbours(task, params.pose_neighbours, cf);
-  });
+    std::vector<int> order(jobs.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return jobs[a].points > jobs[b].points; });
+    // Work units for the time left: a job's qhull input grows with its points.
+    long units = 0;
+    for (const Job& j : jobs) units += static_cast<long>(j.points) + 1;
+    StageCounter counter(stage, "cones", units);
+    parallel_for_queued(order, build_threads(), [&](int j, int) {
+      ContactFormation& cf = model.cfs[static_cast<size_t>(jobs[j].cf)];
+      if (jobs[j].pose >= 0) {
+        PoseSample& p = cf.poses[static_cast<size_t>(jobs[j].pose)];
+        p.cone = pose_wrench_cone(p.contacts, task, cone_params);
+      } else {
+        ResultingCone rc = resulting_cone(cf, task, cone_params);
+        cf.resulting_cone = std::move(rc.cone);
+        cf.phi_res = rc.phi_res;
+        cf.omega_ratio = rc.omega_ratio;
+      }
+      counter.add(static_cast<long>(jobs[j].points) + 1);
+    });
+  }
   size_t max_facets = 0, sum_facets = 0;
-  for (int t = 0; t < n_threads; ++t) {
-    max_facets = std::max(max_facets, max_facets_of[t]);
-    sum_facets += sum_facets_of[t];
+  for (auto& cf : model.cfs) {
+    for (const auto& p : cf.poses) {
+      max_facets = std::max<size_t>(max_facets, p.cone.facets.rows());
+      sum_facets += p.cone.facets.rows();
+    }
+    link_pose_neighbours(task, params.pose_neighbours, cf);
   }
   say(fmt("cones: %zu pose cones, facets mean %.1f max %zu (%.2f s)", n_poses,
           n_poses ? double(sum_facets) / n_poses : 0.0, max_facets, seconds_since(t0)));
@@ -182,7 +214,7 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
     sp.hull_cone_sides = params.hull_cone_sides;
   }
   SimilarityReport report;
-  Similarity sim = compute_similarity(model.cfs, task, sp, &report);
+  Similarity sim = compute_similarity(model.cfs, task, sp, &report, stage);
   model.gamma_f = std::move(sim.gamma_f);
   model.gamma = std::move(sim.gamma);
   model.gamma_iou = std::move(sim.gamma_iou);

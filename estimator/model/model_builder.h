@@ -8,8 +8,12 @@
 #include <string>
 
 #include "estimator/model/model.h"
+#include "estimator/model/progress.h"
 
 namespace cfid::model {
+
+// Changes whenever the builder's output for a task changes (model caches key on it).
+constexpr int kModelBuilderVersion = 2;
 
 struct BuildParams {
   int poses_per_cf = 24;        // n_x: pose samples per CF
@@ -24,6 +28,8 @@ struct BuildParams {
 // Called once per stage with a short line ("enumerate: 9 CFs, 16 edges (1.2 s)").
 using ProgressFn = std::function<void(const std::string& line)>;
 
-Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress = {});
+// `stage` (optional) gets each stage's progress (progress.h).
+Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress = {},
+                  const StageFn& stage = {});
 
 }  // namespace cfid::model

@@ -6,8 +6,10 @@
 #include <cstring>
 
 #include "common/atomic_file.h"
+#include "common/demand.h"
 #include "common/errors.h"
 #include "common/sha256.h"
+#include "estimator/model/wrench_space.h"
 
 namespace cfid::model {
 
@@ -132,6 +134,7 @@ class Reader {
     return v;
   }
   size_t pos() const { return pos_; }
+  size_t left() const { return data_.size() - pos_; }
 
  private:
   const std::string& data_;
@@ -193,6 +196,85 @@ WrenchCone read_cone(Reader& r, int wrench_dim) {
   return c;
 }
 
+// Pose cones. Built ones are derived from their contacts: the generators are
+// contact_generators() of them and the facets facets_from_support() of the facet source
+// generators, so only the complement and the support indices are stored (the normals and the
+// generators are most of a model's bytes otherwise). Any other cone is stored as it is.
+enum PoseConeKind : uint8_t { kDerived = 0, kDerivedExplicitFacets = 1, kExplicit = 2 };
+
+bool derived_generators(const WrenchCone& c, const std::vector<ContactPoint>& contacts, const Task& t) {
+  if (contacts.empty()) return false;
+  Eigen::MatrixXd g;
+  try {
+    g = contact_generators(contacts, t, false, t.cone_sides);
+  } catch (const Error&) {
+    return false;
+  }
+  return g.rows() == c.generators.rows() && g.cols() == c.generators.cols() &&
+         (g.array() == c.generators.array()).all();
+}
+
+void write_pose_cone(Writer& w, const WrenchCone& c, const std::vector<ContactPoint>& contacts,
+                     const Task& t) {
+  if (!derived_generators(c, contacts, t)) {
+    w.u8(kExplicit);
+    write_cone(w, c);
+    return;
+  }
+  const bool support = c.facets.rows() > 0 && c.facet_support.cols() == c.facets.rows();
+  w.u8(support ? kDerived : kDerivedExplicitFacets);
+  w.matrix(c.complement);
+  if (!support) {
+    w.matrix(c.facets);
+    return;
+  }
+  const int width = c.facet_support.maxCoeff() < 256 ? 1 : 2;
+  w.u32(static_cast<uint32_t>(c.facet_support.rows()));
+  w.u32(static_cast<uint32_t>(c.facet_support.cols()));
+  w.u8(static_cast<uint8_t>(width));
+  for (Eigen::Index f = 0; f < c.facet_support.cols(); ++f)
+    for (Eigen::Index i = 0; i < c.facet_support.rows(); ++i) {
+      const int v = c.facet_support(i, f);
+      CFID_DEMAND(v >= 0 && v < 65536);
+      w.u8(static_cast<uint8_t>(v & 0xff));
+      if (width == 2) w.u8(static_cast<uint8_t>(v >> 8));
+    }
+}
+
+WrenchCone read_pose_cone(Reader& r, const std::vector<ContactPoint>& contacts, const Task& t,
+                          int facet_cone_sides, int wrench_dim) {
+  const uint8_t kind = r.u8();
+  if (kind == kExplicit) return read_cone(r, wrench_dim);
+  if (kind != kDerived && kind != kDerivedExplicitFacets) r.fail("unknown pose cone kind " + std::to_string(kind));
+  Eigen::MatrixXd complement = r.matrix(6);
+  Eigen::MatrixXd facets;
+  Eigen::MatrixXi support;
+  if (kind == kDerivedExplicitFacets) {
+    facets = r.matrix(1u << 24);
+  } else {
+    const uint32_t rows = r.u32(), cols = r.u32();
+    if (rows > 5) r.fail("facet support of " + std::to_string(rows) + " rows");
+    const uint8_t width = r.u8();
+    if (width != 1 && width != 2) r.fail("facet support index width " + std::to_string(width));
+    if (rows > 0 && cols > (r.left() / (width * rows))) r.fail("facet support exceeds the file");
+    support.resize(rows, cols);
+    for (uint32_t f = 0; f < cols; ++f)
+      for (uint32_t i = 0; i < rows; ++i) {
+        int v = r.u8();
+        if (width == 2) v |= static_cast<int>(r.u8()) << 8;
+        support(i, f) = v;
+      }
+  }
+  WrenchSpaceParams params;
+  params.facet_cone_sides = facet_cone_sides;
+  try {
+    return restore_pose_cone(contacts, t, params, std::move(complement), std::move(support),
+                             std::move(facets));
+  } catch (const InputError& e) {
+    r.fail(e.what());
+  }
+}
+
 }  // namespace
 
 std::string serialize_model_payload(const Model& m) {
@@ -210,6 +292,7 @@ std::string serialize_model_payload(const Model& m) {
   for (const Range* r : {&t.x, &t.y, &t.z, &t.theta, &t.roll, &t.pitch, &t.yaw}) write_range(w, *r);
   w.str(t.goal);
   w.f64(t.voxel_size);
+  w.i32(m.facet_cone_sides);
 
   w.u32(static_cast<uint32_t>(m.cfs.size()));
   for (const auto& cf : m.cfs) {
@@ -229,7 +312,7 @@ std::string serialize_model_payload(const Model& m) {
         w.vec3(c.normal);
         w.i32(c.principal);
       }
-      write_cone(w, p.cone);
+      write_pose_cone(w, p.cone, p.contacts, t);
       w.ints(p.neighbours);
     }
   }
@@ -311,6 +394,9 @@ Model decode_model_file(const std::string& bytes, const std::string& name) {
   for (Range* rg : {&t.x, &t.y, &t.z, &t.theta, &t.roll, &t.pitch, &t.yaw}) *rg = read_range(r);
   t.goal = r.str();
   t.voxel_size = r.finite();
+  m.facet_cone_sides = r.i32();
+  if (m.facet_cone_sides != 0 && (m.facet_cone_sides < 3 || m.facet_cone_sides > 1000))
+    r.fail("facet_cone_sides " + std::to_string(m.facet_cone_sides));
   const int wd = wrench_dim(t);
 
   uint32_t n_cf = r.count(8);
@@ -337,7 +423,7 @@ Model decode_model_file(const std::string& bytes, const std::string& name) {
         c.principal = r.i32();
         if (c.principal < 0 || c.principal >= static_cast<int>(nc)) r.fail("contact point of an unknown principal contact");
       }
-      p.cone = read_cone(r, wd);
+      p.cone = read_pose_cone(r, p.contacts, t, m.facet_cone_sides, wd);
       p.neighbours = r.ints();
       for (int nb : p.neighbours)
         if (nb < 0 || nb >= static_cast<int>(np)) r.fail("pose neighbour out of range in CF '" + cf.name + "'");

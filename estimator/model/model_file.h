@@ -6,8 +6,13 @@
 //   order    u32      0x01020304 written natively: refuses files from a big-endian writer
 //   size     u64      payload bytes
 //   hash     32 bytes SHA-256 of the payload (the model's content hash)
-//   payload  the task, the CFs (names, principal contacts, neighbours, pose samples with
-//            contact points and cones as generators and facets), gamma_f, gamma, gamma_iou.
+//   payload  the task, facet_cone_sides, the CFs (names, principal contacts, neighbours,
+//            resulting cone, pose samples with contact points and cones), gamma_f, gamma,
+//            gamma_iou. A built pose cone is stored as its complement and, per facet, the
+//            indices of the generators that span it: loading recomputes its generators from
+//            the contacts and its facets from those indices (wrench_space.h
+//            restore_pose_cone), the same numbers the builder had. Other cones (made by hand)
+//            are stored as generators, facets and complement.
 // Loading checks every part and refuses truncated, corrupt or wrong-version files with a
 // cfid::InputError that names the file and what is wrong.
 #pragma once
@@ -18,7 +23,7 @@
 
 namespace cfid::model {
 
-constexpr unsigned kModelFormatVersion = 1;
+constexpr unsigned kModelFormatVersion = 2;
 
 // Serialises the model's content (without the header); its SHA-256 is the content hash.
 std::string serialize_model_payload(const Model& model);

@@ -5,6 +5,9 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <numeric>
 #include <chrono>
 #include <exception>
 #include <functional>
@@ -16,6 +19,7 @@
 #include <unordered_set>
 
 #include "common/errors.h"
+#include "estimator/model/progress.h"
 
 namespace cfid::model {
 namespace {
@@ -204,6 +208,13 @@ std::vector<DirectionRegion> force_regions_3d(const ContactFormation& cf, const 
   }
   return regions;
 }
+
+// Per-thread working memory of the pair tests.
+struct Scratch {
+  std::vector<double> buffer;  // facets x chunk products
+  std::vector<int> recent;     // facets that rejected recent samples, most recent first
+  Eigen::MatrixXd survivors;   // d x chunk: samples no recent facet rejected
+};
 
 // Hash of a rounded point for merging.
 struct KeyHash {
@@ -415,7 +426,8 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
 }
 
 Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Task& task,
-                              const SimilarityParams& params, SimilarityReport* report_out) {
+                              const SimilarityParams& params, SimilarityReport* report_out,
+                              const StageFn& stage) {
   params.validate();
   const int n = static_cast<int>(cfs.size());
   SimilarityReport report;
@@ -483,21 +495,37 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   report.hull_points.assign(static_cast<size_t>(n), 0);
   report.hull_facets.assign(static_cast<size_t>(n), 0);
   report.hull_volume.assign(static_cast<size_t>(n), 0.0);
-  const int threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
-  // On `threads` threads (common/parallel_for.h): each i writes only its own slots (qhull is
-  // the reentrant libqhull_r, one qhT per call).
-  parallel_for(n, threads, [&](int i, int) {
-    if (!used[i]) return;
-    const Eigen::MatrixXd pts = hypervolume_points(cfs[i], task, params, report.length_scale);
-    report.hull_points[i] = static_cast<int>(pts.cols());
-    try {
-      hulls[i] = convex_hull(pts);
-    } catch (const Error& e) {
-      throw Error("similarity: hypervolume of CF '" + cfs[i].name + "': " + e.what());
-    }
-    report.hull_facets[i] = hulls[i].facet_count();
-    report.hull_volume[i] = hulls[i].volume;
-  });
+  const int threads = build_threads();
+  // One queue over the CFs on every core (common/parallel_for.h), most points first: hull
+  // costs differ by 100x. Each i writes only its own slots (qhull is the reentrant libqhull_r,
+  // one qhT per call).
+  {
+    std::vector<Eigen::MatrixXd> points(static_cast<size_t>(n));
+    std::vector<int> order;
+    for (int i = 0; i < n; ++i)
+      if (used[i]) {
+        points[i] = hypervolume_points(cfs[i], task, params, report.length_scale);
+        order.push_back(i);
+      }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return points[a].cols() > points[b].cols(); });
+    long units = 0;  // a hull's cost grows with its points
+    for (int i : order) units += static_cast<long>(points[i].cols());
+    StageCounter counter(stage, "similarity hulls", units);
+    parallel_for_queued(order, threads, [&](int i, int) {
+      report.hull_points[i] = static_cast<int>(points[i].cols());
+      try {
+        hulls[i] = convex_hull(points[i]);
+      } catch (const Error& e) {
+        throw Error("similarity: hypervolume of CF '" + cfs[i].name + "': " + e.what());
+      }
+      const long cost = static_cast<long>(points[i].cols());
+      points[i].resize(0, 0);
+      report.hull_facets[i] = hulls[i].facet_count();
+      report.hull_volume[i] = hulls[i].volume;
+      counter.add(cost);
+    });
+  }
   for (int i = 0; i < n; ++i)
     if (used[i] && (!hulls[i].full_dimensional || !(hulls[i].volume > 0))) ++report.degenerate_hulls;
   report.seconds_hulls = seconds_since(t0);
@@ -507,27 +535,57 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   // Samples of every hull first (fixed seeds), so the pairs below can run on threads.
   std::vector<Eigen::MatrixXd> samples(static_cast<size_t>(n));
   if (sampled) {
-    parallel_for(n, threads, [&](int i, int) {
+    std::vector<int> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    parallel_for_queued(order, threads, [&](int i, int) {
       if (used[i] && hulls[i].full_dimensional && hulls[i].volume > 0)
         samples[i] = sample_hull(hulls[i], params.intersection_samples,
                                  0x5eed0000ull + static_cast<unsigned long long>(i));
     });
   }
-  // Share of `pts` inside `h`: blocked (facets x d) * (d x chunk) products into a buffer that
-  // only grows (large temporaries per pair cost more in page faults than in arithmetic).
-  auto share_inside = [](const Eigen::MatrixXd& pts, const ConvexHull& h, std::vector<double>& buffer) {
+  // Share of `pts` inside `h`. A sample outside usually leaves through a facet that an
+  // earlier sample left through: each sample is first tested against the few most recent
+  // such facets; the rest are tested against all facets by blocked (facets x d) * (d x chunk)
+  // products into a buffer that only grows (large temporaries per pair cost more in page
+  // faults than in arithmetic). The same test, facet by facet, as one full product.
+  auto share_inside = [](const Eigen::MatrixXd& pts, const ConvexHull& h, Scratch& s) {
     const double slack = 1e-12 * std::max(1.0, h.offsets.cwiseAbs().maxCoeff());
-    const Eigen::Index chunk = 256;
+    const Eigen::Index chunk = 64;
     const Eigen::Index rows = h.normals.rows();
-    if (buffer.size() < static_cast<size_t>(rows * chunk)) buffer.resize(static_cast<size_t>(rows * chunk));
+    const int d = static_cast<int>(pts.rows());
+    if (s.buffer.size() < static_cast<size_t>(rows * chunk)) s.buffer.resize(static_cast<size_t>(rows * chunk));
+    s.recent.clear();
+    s.survivors.resize(d, chunk);
     long long inside = 0;
     for (Eigen::Index start = 0; start < pts.cols(); start += chunk) {
       const Eigen::Index c = std::min(chunk, pts.cols() - start);
-      Eigen::Map<Eigen::MatrixXd> m(buffer.data(), rows, c);
-      m.noalias() = h.normals * pts.middleCols(start, c);
+      Eigen::Index kept = 0;
+      for (Eigen::Index k = 0; k < c; ++k) {
+        const auto x = pts.col(start + k);
+        bool out = false;
+        for (size_t r = 0; r < s.recent.size() && !out; ++r) {
+          const int f = s.recent[r];
+          if (h.normals.row(f).dot(x) - h.offsets(f) > slack) {
+            out = true;
+            std::rotate(s.recent.begin(), s.recent.begin() + static_cast<long>(r),
+                        s.recent.begin() + static_cast<long>(r) + 1);
+          }
+        }
+        if (!out) s.survivors.col(kept++) = x;
+      }
+      if (kept == 0) continue;
+      Eigen::Map<Eigen::MatrixXd> m(s.buffer.data(), rows, kept);
+      m.noalias() = h.normals * s.survivors.leftCols(kept);
       m.colwise() -= h.offsets;
-      for (Eigen::Index k = 0; k < c; ++k)
-        if (m.col(k).maxCoeff() <= slack) ++inside;
+      for (Eigen::Index k = 0; k < kept; ++k) {
+        Eigen::Index worst = 0;
+        if (m.col(k).maxCoeff(&worst) <= slack) {
+          ++inside;
+        } else {
+          s.recent.insert(s.recent.begin(), static_cast<int>(worst));
+          if (s.recent.size() > 8) s.recent.pop_back();
+        }
+      }
     }
     return static_cast<double>(inside) / static_cast<double>(pts.cols());
   };
@@ -537,7 +595,7 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
     return true;
   };
   // Each pair writes only its own entries (i, j) and (j, i): threads share nothing else.
-  auto evaluate_pair = [&](int i, int j, std::vector<double>& buffer) -> bool {
+  auto evaluate_pair = [&](int i, int j, Scratch& buffer) -> bool {
     const ConvexHull& hi = hulls[i];
     const ConvexHull& hj = hulls[j];
     if (!hi.full_dimensional || !hj.full_dimensional || !(hi.volume > 0) || !(hj.volume > 0)) {
@@ -574,10 +632,24 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
     return false;
   };
   std::vector<int> fallbacks(static_cast<size_t>(threads), 0);
-  std::vector<std::vector<double>> buffers(static_cast<size_t>(threads));
-  parallel_for(static_cast<int>(pairs.size()), threads, [&](int k, int t) {
-    fallbacks[t] += evaluate_pair(pairs[k].first, pairs[k].second, buffers[t]) ? 1 : 0;
-  });
+  std::vector<Scratch> buffers(static_cast<size_t>(threads));
+  {
+    // Costliest pairs first: a pair's tests grow with both hulls' facets.
+    std::vector<int> order(pairs.size());
+    std::iota(order.begin(), order.end(), 0);
+    auto cost = [&](int k) {
+      return static_cast<long long>(hulls[pairs[k].first].facet_count()) +
+             hulls[pairs[k].second].facet_count();
+    };
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
+    long units = 0;
+    for (size_t k = 0; k < pairs.size(); ++k) units += cost(static_cast<int>(k)) + 1;
+    StageCounter counter(stage, "similarity pairs", units);
+    parallel_for_queued(order, threads, [&](int k, int t) {
+      fallbacks[t] += evaluate_pair(pairs[k].first, pairs[k].second, buffers[t]) ? 1 : 0;
+      counter.add(cost(k) + 1);
+    });
+  }
   for (int f : fallbacks) report.fallback_pairs += f;
   report.seconds_pairs = seconds_since(t0);
   if (report_out) *report_out = std::move(report);

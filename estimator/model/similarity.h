@@ -50,6 +50,7 @@
 
 #include "estimator/model/cone_facets.h"
 #include "estimator/model/model.h"
+#include "estimator/model/progress.h"
 #include "estimator/model/task.h"
 #include "estimator/model/wrench_space.h"
 
@@ -94,8 +95,11 @@ struct SimilarityReport {
 };
 
 Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Task& task);
-Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Task& task,
-                              const SimilarityParams& params, SimilarityReport* report = nullptr);
+// `stage` (optional) gets (stage, done, total) progress of the hulls and the pairs
+// (model_builder.h StageFn).
+Similarity compute_similarity(
+    const std::vector<ContactFormation>& cfs, const Task& task, const SimilarityParams& params,
+    SimilarityReport* report = nullptr, const StageFn& stage = {});
 
 // ----- the parts, for tests and tools -------------------------------------------------------
 

@@ -411,16 +411,64 @@ WrenchCone pose_wrench_cone(const std::vector<ContactPoint>& contacts, const Tas
   return pose_wrench_cone(contacts, task, WrenchSpaceParams{});
 }
 
+namespace {
+bool circumscribed_facets(const Task& task, const WrenchSpaceParams& params) {
+  return task.dim == 3 && params.facet_cone_sides > 0 && task.friction > 0;
+}
+}  // namespace
+
+Eigen::MatrixXd facet_source_generators(const std::vector<ContactPoint>& contacts,
+                                        const Task& task, const WrenchSpaceParams& params) {
+  return circumscribed_facets(task, params)
+             ? contact_generators(contacts, task, true, params.facet_cone_sides)
+             : contact_generators(contacts, task, false, task.cone_sides);
+}
+
 WrenchCone pose_wrench_cone(const std::vector<ContactPoint>& contacts, const Task& task,
                             const WrenchSpaceParams& params) {
   params.validate();
   WrenchCone cone;
   cone.generators = contact_generators(contacts, task, false, task.cone_sides);
-  if (task.dim == 3 && params.facet_cone_sides > 0 && task.friction > 0) {
-    compute_facets_from(cone, contact_generators(contacts, task, true, params.facet_cone_sides));
+  if (circumscribed_facets(task, params)) {
+    compute_facets_from(cone, facet_source_generators(contacts, task, params));
   } else {
     compute_facets(cone);
   }
+  return cone;
+}
+
+WrenchCone restore_pose_cone(const std::vector<ContactPoint>& contacts, const Task& task,
+                             const WrenchSpaceParams& params, Eigen::MatrixXd complement,
+                             Eigen::MatrixXi facet_support, Eigen::MatrixXd explicit_facets) {
+  params.validate();
+  WrenchCone cone;
+  cone.generators = contact_generators(contacts, task, false, task.cone_sides);
+  const Eigen::MatrixXd source = circumscribed_facets(task, params)
+                                     ? facet_source_generators(contacts, task, params)
+                                     : cone.generators;
+  const int d = wrench_dim(task);
+  if (complement.size() == 0) complement.resize(0, d);
+  if (complement.cols() != d || complement.rows() > d)
+    throw InputError("pose cone: complement of " + std::to_string(complement.rows()) + " x " +
+                     std::to_string(complement.cols()) + " for wrenches of dimension " +
+                     std::to_string(d));
+  if (facet_support.cols() > 0) {
+    if (facet_support.rows() + complement.rows() != d - 1)
+      throw InputError("pose cone: facets spanned by " + std::to_string(facet_support.rows()) +
+                       " generators in a cone of rank " + std::to_string(d - complement.rows()));
+    if (facet_support.minCoeff() < 0 || facet_support.maxCoeff() >= source.cols())
+      throw InputError("pose cone: facet support index out of range (" +
+                       std::to_string(source.cols()) + " generators)");
+  }
+  if (facet_support.cols() > 0 && explicit_facets.rows() > 0)
+    throw InputError("pose cone: both a facet support and explicit facets");
+  if (explicit_facets.rows() > 0 && explicit_facets.cols() != d)
+    throw InputError("pose cone: explicit facets of the wrong dimension");
+  cone.facets = facet_support.cols() > 0 ? facets_from_support(source, complement, facet_support)
+                                         : std::move(explicit_facets);
+  if (cone.facets.size() == 0) cone.facets.resize(0, d);
+  cone.complement = std::move(complement);
+  cone.facet_support = std::move(facet_support);
   return cone;
 }
 

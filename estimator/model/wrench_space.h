@@ -73,10 +73,24 @@ Eigen::VectorXd contact_wrench(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 Eigen::MatrixXd contact_generators(const std::vector<ContactPoint>& contacts, const Task& task,
                                    bool circumscribed, int sides);
 
-// The cone of one pose sample's contacts, with facets and complement.
+// The cone of one pose sample's contacts, with facets, facet support and complement.
 WrenchCone pose_wrench_cone(const std::vector<ContactPoint>& contacts, const Task& task);
 WrenchCone pose_wrench_cone(const std::vector<ContactPoint>& contacts, const Task& task,
                             const WrenchSpaceParams& params);
+
+// The generators a pose cone's facets are computed from (and its facet_support indexes): the
+// circumscribed linearisation with facet_cone_sides in dim 3 with friction, else the
+// generators themselves.
+Eigen::MatrixXd facet_source_generators(const std::vector<ContactPoint>& contacts,
+                                        const Task& task, const WrenchSpaceParams& params);
+
+// pose_wrench_cone()'s result from its contacts, complement and facet support without qhull
+// (what a model file stores): the same numbers as the cone that was built. A cone whose
+// facets have no support (a merged qhull facet off its vertices, rare) passes them as
+// explicit_facets instead. Throws cfid::InputError for a support that does not fit.
+WrenchCone restore_pose_cone(const std::vector<ContactPoint>& contacts, const Task& task,
+                             const WrenchSpaceParams& params, Eigen::MatrixXd complement,
+                             Eigen::MatrixXi facet_support, Eigen::MatrixXd explicit_facets = {});
 
 // Section IV-A figures of one principal contact over a CF's poses.
 struct PrincipalConeFigures {

@@ -8,7 +8,9 @@
 #include "common/errors.h"
 #include "common/sha256.h"
 #include "estimator/model/model_file.h"
+#include "estimator/model/cone_facets.h"
 #include "estimator/model/model_show.h"
+#include "estimator/model/wrench_space.h"
 
 using namespace cfid::model;
 
@@ -138,4 +140,121 @@ TEST_CASE("model_json is valid JSON with CFs in index order and the matrices") {
   CHECK(j["gamma"][0][1].as<double>() == Approx(0.25));
   const std::string dot = model_dot(m);
   CHECK(dot.find("cf0 -- cf1") != std::string::npos);
+}
+
+namespace {
+
+// A 3D model whose pose cones are built from contacts (the builder's pose_wrench_cone): a
+// vertex on a floor, a tilted edge, a face patch.
+Model built_3d_model() {
+  Model m;
+  m.task.name = "built3d";
+  m.task.dim = 3;
+  m.task.friction = 0.4;
+  m.task.cone_sides = 60;
+  m.task.contact_uncertainty = {0.002, 0.002, 0.002};
+  m.task.contact_tolerance = 5e-4;
+  m.task.x = m.task.y = m.task.z = {0, 0.2};
+  const std::vector<std::vector<ContactPoint>> sets = [] {
+    auto c = [](Eigen::Vector3d p, Eigen::Vector3d n, int principal) {
+      ContactPoint cp;
+      cp.point = p;
+      cp.normal = n.normalized();
+      cp.principal = principal;
+      return cp;
+    };
+    return std::vector<std::vector<ContactPoint>>{
+        {c({-0.03, -0.02, -0.01}, {0.1, 0.05, 1}, 0)},
+        {c({-0.03, -0.02, -0.01}, {0.2, -0.1, 1}, 0), c({0.03, -0.02, -0.01}, {0.2, -0.1, 1}, 0),
+         c({-0.03, 0.02, 0.01}, {1, 0.1, 0.05}, 1)},
+        {c({-0.03, -0.02, -0.01}, {0, 0, 1}, 0), c({0.03, -0.02, -0.01}, {0, 0, 1}, 0),
+         c({0.03, 0.02, -0.01}, {0, 0, 1}, 0), c({-0.03, 0.02, -0.01}, {0, 0, 1}, 0),
+         c({-0.03, 0.0, 0.0}, {1, 0, 0}, 1), c({0.0, -0.02, 0.0}, {0, 1, 0}, 2)}};
+  }();
+  ContactFormation cf;
+  cf.name = "cf";
+  cf.contacts = {"B.v0/A.f6", "B.v1/A.f7", "B.v2/A.f8"};
+  for (const auto& contacts : sets) {
+    PoseSample p;
+    p.pose << 0.1, 0.1, 0.1, 1, 0, 0, 0;
+    p.contacts = contacts;
+    p.cone = pose_wrench_cone(contacts, m.task);
+    cf.poses.push_back(p);
+  }
+  cf.resulting_cone = cf.poses[0].cone;
+  m.cfs = {cf};
+  m.gamma_f = m.gamma = m.gamma_iou = Eigen::MatrixXd::Identity(1, 1);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("built pose cones are stored as facet supports and load with the same numbers") {
+  Model m = built_3d_model();
+  const std::string bytes = encode_model_file(m);
+  const Model back = decode_model_file(bytes, "m.cfm");
+  REQUIRE(back.cfs.size() == 1);
+  for (size_t i = 0; i < m.cfs[0].poses.size(); ++i) {
+    const WrenchCone& a = m.cfs[0].poses[i].cone;
+    const WrenchCone& b = back.cfs[0].poses[i].cone;
+    REQUIRE(a.facet_support.cols() == a.facets.rows());  // every facet has a support
+    REQUIRE(b.facets.rows() == a.facets.rows());
+    CHECK((b.generators.array() == a.generators.array()).all());
+    CHECK((b.facets.array() == a.facets.array()).all());
+    CHECK((b.complement.array() == a.complement.array()).all());
+    // A second method: the restored facets are the facet form of the circumscribed generators
+    // (what they were computed from), by NNLS distance on random wrenches.
+    WrenchSpaceParams params;
+    WrenchCone outer;
+    outer.generators = facet_source_generators(m.cfs[0].poses[i].contacts, m.task, params);
+    CHECK((b.facets * outer.generators).maxCoeff() <= 1e-9);
+    std::srand(7);
+    int inside = 0;
+    for (int k = 0; k < 400; ++k) {
+      // Half inside (a positive combination of the generators), half anywhere.
+      Eigen::VectorXd w = Eigen::VectorXd::Random(6);
+      if (k % 2 == 0)
+        w = outer.generators * Eigen::VectorXd::Random(outer.generators.cols()).cwiseAbs();
+      const double d = cone_distance(outer, w) / w.norm();
+      if (d < 1e-7 || d > 1e-5) {  // away from the boundary (rounding either way)
+        CHECK(facets_contain(b, w, 1e-6) == (d < 1e-7));
+        inside += d < 1e-7;
+      }
+    }
+    CHECK(inside > 0);
+  }
+  CHECK(serialize_model_payload(back) == serialize_model_payload(m));
+  // The generators and facets as numbers would be several times the whole file.
+  size_t numbers = 0;
+  for (const auto& p : m.cfs[0].poses) numbers += 8 * (p.cone.generators.size() + p.cone.facets.size());
+  CHECK(3 * bytes.size() < numbers);
+  // Without a support the facets are stored as they are, and come back so.
+  Model explicit_facets = m;
+  for (auto& p : explicit_facets.cfs[0].poses) p.cone.facet_support.resize(0, 0);
+  const Model e = decode_model_file(encode_model_file(explicit_facets), "e.cfm");
+  CHECK((e.cfs[0].poses[2].cone.facets.array() == m.cfs[0].poses[2].cone.facets.array()).all());
+  CHECK((e.cfs[0].poses[2].cone.generators.array() == m.cfs[0].poses[2].cone.generators.array()).all());
+}
+
+TEST_CASE("a model file of an older format version is refused with a rebuild hint") {
+  Model m = tiny_model();
+  std::string bytes = encode_model_file(m);
+  bytes[8] = 1;  // version 1, little-endian u32 after the magic
+  bytes[9] = bytes[10] = bytes[11] = 0;
+  try {
+    decode_model_file(bytes, "old.cfm");
+    FAIL("accepted a version 1 file");
+  } catch (const cfid::InputError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("old.cfm") == 0);
+    CHECK(what.find("version 1") != std::string::npos);
+    CHECK(what.find("cfid model build") != std::string::npos);
+  }
+}
+
+TEST_CASE("a facet support that does not fit the contacts is refused") {
+  Model m = built_3d_model();
+  m.cfs[0].poses[0].cone.facet_support(0, 0) = 200;  // beyond the vertex contact's 8 generators
+  const std::string bytes = encode_model_file(m);
+  CHECK_THROWS_AS(decode_model_file(bytes, "bad.cfm"), cfid::InputError);
 }

@@ -1,0 +1,111 @@
+// Build progress: the printer's bar and plain lines against a fake clock, and the counter
+// from many threads.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "estimator/model/progress.h"
+
+using namespace cfid::model;
+
+namespace {
+
+// Captures what a printer writes.
+struct Capture {
+  char* text = nullptr;
+  size_t size = 0;
+  std::FILE* file = open_memstream(&text, &size);
+  ~Capture() {
+    std::fclose(file);
+    std::free(text);
+  }
+  std::string str() {
+    std::fflush(file);
+    return std::string(text, size);
+  }
+};
+
+size_t count(const std::string& s, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("plain progress lines: none in the first second, then every 5 s, time left by rate") {
+  Capture out;
+  double now = 100;
+  ProgressPrinter p(out.file, false, [&] { return now; });
+  p("cones", 0, 100);
+  now += 0.5;
+  p("cones", 10, 100);
+  CHECK(out.str().empty());  // a stage shorter than a second shows nothing
+  now = 102;                 // 2 s in, 20 of 100 done: 8 s left
+  p("cones", 20, 100);
+  CHECK(out.str() == "cones: 20%, about 8 s left\n");
+  now = 104;
+  p("cones", 40, 100);  // within 5 s of the last line: none
+  CHECK(count(out.str(), "\n") == 1);
+  now = 107.5;  // 7.5 s in, 75 done: 2.5 s left, rounded up
+  p("cones", 75, 100);
+  CHECK(out.str().find("cones: 75%, about 3 s left\n") != std::string::npos);
+  p("cones", 100, 100);
+  CHECK(count(out.str(), "\n") == 2);  // the end adds nothing (the summary line follows)
+}
+
+TEST_CASE("terminal bar: drawn in place, cleared at the end of the stage") {
+  Capture out;
+  double now = 0;
+  ProgressPrinter p(out.file, true, [&] { return now; });
+  p("similarity pairs", 0, 1000);
+  now = 3;  // 3 s for half: 3 s left
+  p("similarity pairs", 500, 1000);
+  const std::string bar = out.str();
+  CHECK(bar.rfind("\r\033[K", 0) == 0);
+  CHECK(bar.find("[###############---------------]  50%, about 3 s left") != std::string::npos);
+  CHECK(bar.find('\n') == std::string::npos);
+  now = 3.05;  // redrawn at most every 0.1 s
+  p("similarity pairs", 510, 1000);
+  CHECK(out.str() == bar);
+  p("similarity pairs", 1000, 1000);
+  CHECK(out.str() == bar + "\r\033[K");
+  // A short stage after it draws nothing.
+  p("cones", 0, 10);
+  p("cones", 10, 10);
+  CHECK(out.str() == bar + "\r\033[K");
+}
+
+TEST_CASE("durations read as seconds, then minutes") {
+  CHECK(format_duration(0.2) == "1 s");
+  CHECK(format_duration(59) == "59 s");
+  CHECK(format_duration(125) == "2 min 05 s");
+}
+
+TEST_CASE("the stage counter adds work from many threads and always reports the end") {
+  std::vector<long> seen;
+  long last_total = 0;
+  StageFn fn = [&](const std::string& stage, long done, long total) {
+    CHECK(stage == "work");
+    seen.push_back(done);
+    last_total = total;
+  };
+  {
+    StageCounter counter(fn, "work", 4000);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+      threads.emplace_back([&] {
+        for (int i = 0; i < 500; ++i) counter.add(2);
+      });
+    for (auto& t : threads) t.join();
+  }
+  REQUIRE(seen.size() >= 2);
+  CHECK(seen.front() == 0);
+  CHECK(seen.back() == 4000);
+  CHECK(last_total == 4000);
+  for (size_t i = 1; i + 1 < seen.size(); ++i) CHECK((seen[i] > 0 && seen[i] < 4000));
+}
