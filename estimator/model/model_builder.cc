@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 #include <numeric>
 #include <thread>
@@ -29,6 +30,14 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU seconds of the whole process (every thread): beside the wall time it tells, on a shared
+// machine, what a stage costs.
+double process_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
@@ -77,11 +86,13 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   if (params.voxel_size < 0) throw InputError("build: voxel_size must be >= 0");
 
   const auto t_start = Clock::now();
+  const double cpu_start = process_cpu();
   Model model;
   model.task = task;
 
   // 1. Which CFs B can reach, the graph, and pose samples per CF (FCL).
   auto t0 = Clock::now();
+  double c0 = process_cpu();
   EnumerationParams ep;
   ep.poses_per_cf = params.poses_per_cf;
   ep.search_samples = params.search_samples;
@@ -92,17 +103,19 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
     throw InputError((task.path.empty() ? task.name : task.path) +
                      ": no contact formation is reachable within pose_limits");
   }
-  say(fmt("enumerate: %zu CFs, %zu edges (%.2f s)", graph.cfs.size(), graph.edges.size(),
-          seconds_since(t0)));
+  say(fmt("enumerate: %zu CFs, %zu edges (%.2f s, cpu %.2f s)", graph.cfs.size(),
+          graph.edges.size(), seconds_since(t0), process_cpu() - c0));
 
   // 2. Contacts of every pose sample by voxmap-pointshell (OctoMap).
   t0 = Clock::now();
+  c0 = process_cpu();
   const double voxel = params.voxel_size > 0 ? params.voxel_size : task.voxel_size;
   VoxmapPointshell vps(task, voxel);
-  say(fmt("voxmap: voxel %.2f mm, %zu shell points (%.2f s)", 1e3 * vps.voxel_size(),
-          vps.shell_points(), seconds_since(t0)));
+  say(fmt("voxmap: voxel %.2f mm, %zu shell points (%.2f s, cpu %.2f s)", 1e3 * vps.voxel_size(),
+          vps.shell_points(), seconds_since(t0), process_cpu() - c0));
 
   t0 = Clock::now();
+  c0 = process_cpu();
   size_t n_poses = 0, n_points = 0, n_dropped = 0;
   model.cfs.resize(graph.cfs.size());
   {
@@ -146,11 +159,12 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
     std::sort(cf.neighbours.begin(), cf.neighbours.end());
     cf.neighbours.erase(std::unique(cf.neighbours.begin(), cf.neighbours.end()), cf.neighbours.end());
   }
-  say(fmt("contacts: %zu poses, %zu contact points, %zu poses dropped (%.2f s)", n_poses, n_points,
-          n_dropped, seconds_since(t0)));
+  say(fmt("contacts: %zu poses, %zu contact points, %zu poses dropped (%.2f s, cpu %.2f s)",
+          n_poses, n_points, n_dropped, seconds_since(t0), process_cpu() - c0));
 
   // 3. Wrench cones per pose and per CF, in generator and facet form (qhull).
   t0 = Clock::now();
+  c0 = process_cpu();
   const WrenchSpaceParams cone_params;
   model.facet_cone_sides = cone_params.facet_cone_sides;
   // Every pose cone and every CF's resulting cone is one independent qhull job (libqhull_r is
@@ -201,11 +215,13 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
     }
     link_pose_neighbours(task, params.pose_neighbours, cf);
   }
-  say(fmt("cones: %zu pose cones, facets mean %.1f max %zu (%.2f s)", n_poses,
-          n_poses ? double(sum_facets) / n_poses : 0.0, max_facets, seconds_since(t0)));
+  say(fmt("cones: %zu pose cones, facets mean %.1f max %zu (%.2f s, cpu %.2f s)", n_poses,
+          n_poses ? double(sum_facets) / n_poses : 0.0, max_facets, seconds_since(t0),
+          process_cpu() - c0));
 
   // 4. Similarity between neighbouring CFs.
   t0 = Clock::now();
+  c0 = process_cpu();
   // 3D graphs reach hundreds of CFs and thousands of edges: the sampled 6-D intersections
   // (similarity.h) are cut to keep a build within minutes; 2D is exact anyway.
   SimilarityParams sp;
@@ -218,10 +234,12 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   model.gamma_f = std::move(sim.gamma_f);
   model.gamma = std::move(sim.gamma);
   model.gamma_iou = std::move(sim.gamma_iou);
-  say(fmt("similarity: %d pairs, %d degenerate hulls (force %.2f s, hulls %.2f s, pairs %.2f s)",
+  say(fmt("similarity: %d pairs, %d degenerate hulls (force %.2f s, hulls %.2f s, pairs %.2f s, "
+          "cpu %.2f s)",
           report.pairs, report.degenerate_hulls, report.seconds_force, report.seconds_hulls,
-          report.seconds_pairs));
-  say(fmt("model: %d CFs built in %.2f s", model.n_cf(), seconds_since(t_start)));
+          report.seconds_pairs, process_cpu() - c0));
+  say(fmt("model: %d CFs built in %.2f s (cpu %.2f s)", model.n_cf(), seconds_since(t_start),
+          process_cpu() - cpu_start));
   return model;
 }
 
