@@ -2,12 +2,16 @@
 // from many threads.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "common/parallel_for.h"
 #include "estimator/model/progress.h"
 
 using namespace cfid::model;
@@ -108,4 +112,26 @@ TEST_CASE("the stage counter adds work from many threads and always reports the 
   CHECK(seen.back() == 4000);
   CHECK(last_total == 4000);
   for (size_t i = 1; i + 1 < seen.size(); ++i) CHECK((seen[i] > 0 && seen[i] < 4000));
+}
+
+TEST_CASE("the builder's work queue runs every item once and rethrows the first error") {
+  std::vector<int> order(1000);
+  for (int i = 0; i < 1000; ++i) order[i] = 999 - i;
+  std::vector<std::atomic<int>> runs(1000);
+  std::vector<std::atomic<int>> by_thread(3);
+  cfid::parallel_for_queued(order, 3, [&](int i, int t) {
+    ++runs[i];
+    ++by_thread[t];
+  });
+  for (int i = 0; i < 1000; ++i) CHECK(runs[i] == 1);
+  CHECK(by_thread[0] + by_thread[1] + by_thread[2] == 1000);
+  std::atomic<int> started{0};
+  CHECK_THROWS_WITH(cfid::parallel_for_queued(order, 2,
+                                              [&](int i, int) {
+                                                ++started;
+                                                if (i == 990) throw std::runtime_error("item 990");
+                                                std::this_thread::sleep_for(std::chrono::microseconds(200));
+                                              }),
+                    "item 990");
+  CHECK(started < 1000);  // no new item starts after the error
 }
