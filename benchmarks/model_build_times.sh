@@ -54,7 +54,7 @@ for task in "${tasks[@]}"; do
   read -r wall cpu enum vps cones sim mb r <<< "$med"
   cfs=$(sed -n 's/^enumerate: \([0-9]*\) CFs.*/\1/p' "$out/run$r.log")
   edges=$(sed -n 's/^enumerate: [0-9]* CFs, \([0-9]*\) edges.*/\1/p' "$out/run$r.log")
-  printf '%-22s %4s %5s %8.1f %6s %6.2f %8.1f %8.1f %8.1f %8.1f %8.1f %7.2f %6.2f\n' "$name" "$cfs" "$edges" \
+  printf '%-22s %4s %5s %8.2f %6s %6.2f %8.2f %8.2f %8.2f %8.2f %8.2f %7.2f %6.2f\n' "$name" "$cfs" "$edges" \
     "$wall" "$target" "$(echo "$wall / $target" | bc -l)" "$cpu" "$enum" "$vps" "$cones" "$sim" "$mb" \
     "$(echo "$mb / 15" | bc -l)"
 done
