@@ -27,7 +27,7 @@ int model_build(const Args& args) {
               "[--cache-dir DIR] [--quiet]");
   p.positional("TASK.yaml", "task file (cfid-task/1)");
   p.option("o", "model file to write (.cfm)");
-  p.option("poses", "pose samples per CF (n_x)", "24");
+  p.option("poses", "pose samples per CF (n_x; 0: 96 in dim 2, 24 in dim 3)", "0");
   p.option("voxel-size", "voxel edge of A in m (0: the task's, or from the geometry's scale)", "0");
   p.option("seed", "seed of the pose sampling", "1");
   p.option("cache-dir", "reuse (or fill) the model cache of `cfid identify --task` in DIR; "
@@ -41,8 +41,8 @@ int model_build(const Args& args) {
   bp.poses_per_cf = static_cast<int>(p.get_int("poses"));
   bp.voxel_size = p.get_double("voxel-size");
   bp.seed = static_cast<uint64_t>(p.get_int("seed"));
-  if (bp.poses_per_cf < 1 || bp.poses_per_cf > 10000)
-    throw InputError("cfid model build: '--poses' must be in 1..10000");
+  if (bp.poses_per_cf < 0 || bp.poses_per_cf > 10000)
+    throw InputError("cfid model build: '--poses' must be in 0..10000");
   if (bp.voxel_size < 0) throw InputError("cfid model build: '--voxel-size' must be >= 0");
   const bool quiet = p.has("quiet");
 

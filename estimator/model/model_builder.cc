@@ -81,7 +81,7 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
-  if (params.poses_per_cf < 1) throw InputError("build: poses_per_cf must be >= 1");
+  if (params.poses_per_cf < 0) throw InputError("build: poses_per_cf must be >= 0 (0: by dim)");
   if (params.pose_neighbours < 0) throw InputError("build: pose_neighbours must be >= 0");
   if (params.voxel_size < 0) throw InputError("build: voxel_size must be >= 0");
 
@@ -94,7 +94,7 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   auto t0 = Clock::now();
   double c0 = process_cpu();
   EnumerationParams ep;
-  ep.poses_per_cf = params.poses_per_cf;
+  ep.poses_per_cf = params.poses_per_cf > 0 ? params.poses_per_cf : (task.dim == 2 ? 96 : 24);
   ep.search_samples = params.search_samples;
   ep.seed = params.seed;
   ep.progress = stage;

@@ -13,10 +13,13 @@
 namespace cfid::model {
 
 // Changes whenever the builder's output for a task changes (model caches key on it).
-constexpr int kModelBuilderVersion = 2;
+constexpr int kModelBuilderVersion = 3;
 
 struct BuildParams {
-  int poses_per_cf = 24;        // n_x: pose samples per CF
+  // n_x: pose samples per CF; 0: 96 in dim 2, 24 in dim 3. Dense enough in dim 2 that a CF's
+  // poses come within a contact tolerance of its neighbours' (the filter lands CF changes on
+  // poses that touch, filter_params.h landing_distance).
+  int poses_per_cf = 0;
   int search_samples = 0;       // attempts per contact combination while enumerating; 0: by dim
   double voxel_size = 0;        // 0: the task's, else a default from the geometry's scale
   int pose_neighbours = 4;      // pose samples linked for the filter's random walk

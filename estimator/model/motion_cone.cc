@@ -42,8 +42,10 @@ int motion_generators(const std::vector<ContactPoint>& contacts, const Task& tas
   double scale = 0;
   for (const auto& c : contacts)
     scale = std::max(scale, (d.translation + d.rotation.cross(c.point)).norm());
-  // Friction at the edge of the circumscribed polygon in dim 3 (the pose's facet form).
-  const double mu = dim == 2 || sides < 3 ? task.friction : task.friction / std::cos(M_PI / sides);
+  // Friction forces on the circle of radius mu (dim 3: a polygon inscribed in it), so that the
+  // motion cone lies inside the friction cones and so inside the pose's cone and its facet
+  // form (drawn around the circle, wrench_space.h).
+  const double mu = task.friction;
   int count = 0;
   auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& f) {
     if (dim == 2) {

@@ -38,9 +38,9 @@ ContactMotion classify_contact_motion(const ContactPoint& contact, const Displac
 // The motion cone's generators, written into the first columns of `out` (wrench_dim rows, at
 // least contacts.size() * motion_edges(task, sides) columns; nothing is allocated); returns
 // how many (0: every contact separates, the cone is {0}). A slipping contact gives one
-// generator (friction mu against the slip), a sticking one its friction polygon circumscribed
-// with `sides` edges (dim 2: its two edges), as the pose's own facet form is drawn
-// (wrench_space.h), so that the motion cone lies inside the pose's.
+// generator (friction mu against the slip), a sticking one the friction polygon of `sides`
+// edges inscribed in its friction cone (dim 2: its two edges), so that the motion cone lies
+// inside the pose's cone.
 int motion_generators(const std::vector<ContactPoint>& contacts, const Task& task,
                       const Displacement& d, double threshold, int sides, Eigen::MatrixXd& out);
 // Generators a sticking contact gives: 2 in dim 2, `sides` in dim 3.
