@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "estimator/filter/model_cache.h"
+#include "common/rng.h"
 #include "estimator/filter/particle_filter.h"
-#include "estimator/filter/rng.h"
+#include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
 
 namespace fs = std::filesystem;
@@ -29,7 +29,7 @@ namespace {
 // In-contact wrenches drawn from the model: a walk over CFs (graph edges), positive
 // combinations of a pose cone's generators, 3..15 N, sensor-like noise.
 std::vector<Wrench> demo_of(const model::Model& m, int n, uint64_t seed) {
-  filter::Rng rng(seed);
+  Rng rng(seed);
   std::vector<Wrench> out;
   int cf = 0, pose = 0;
   Eigen::VectorXd a;
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
                                             : filter::FilterParams{};
     for (const auto& in : inputs) {
       const bool is_task = fs::path(in).extension() == ".yaml";
-      const model::Model m = is_task ? filter::load_or_build_model(in, cache, nullptr) : model::load_model(in);
+      const model::Model m = is_task ? model::load_or_build_model(in, cache, nullptr) : model::load_model(in);
       bench(fs::path(in).stem().string(), m, std::max(100, steps), params, counts);
     }
   } catch (const Error& e) {

@@ -1,4 +1,4 @@
-// Figures of the F/T driver (issue 4):
+// Figures of the F/T driver:
 //  1. per sample, in-process: decode (two gauge frames), compensate (bias, payload, frames)
 //     and publish FT_RAW + FT_WRENCH on udpm: median and p99;
 //  2. CPU use of the cfid-ft-driver process at 7 kHz input, with the simulated sensor and

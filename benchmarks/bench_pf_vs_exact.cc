@@ -1,7 +1,7 @@
 // cfid-bench-pf-vs-exact: how far the particle filter's CF marginal is from the exact
 // filter's, per simulated demonstration (cfid simulate random walks), with the estimator
 // config as given. Prints per walk the mean total variation over in-contact samples, then the
-// median, the mean and how many walks exceed 0.02 (the bound).
+// median, the mean and how many walks exceed 0.02 (the bound the bundled-model tests hold).
 //
 //   build/bin/cfid-bench-pf-vs-exact MODEL.cfm|TASK.yaml [--walks N] [--particles N]
 //       [--config estimator.yaml] [--landing nearest|uniform] [--measurement paper|noise_aware]
@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "estimator/filter/model_cache.h"
 #include "estimator/filter/pf_vs_exact.h"
+#include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
 #include "estimator/simulate/simulate.h"
 
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   }
   try {
     const model::Model m = fs::path(input).extension() == ".yaml"
-                               ? filter::load_or_build_model(input, cache, nullptr)
+                               ? model::load_or_build_model(input, cache, nullptr)
                                : model::load_model(input);
     filter::FilterParams p = filter::load_filter_params(config);
     p.particles = particles;

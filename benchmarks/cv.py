@@ -5,7 +5,8 @@
 
 Each POINT names one candidate setting (a config of the estimator); its RESULTS files hold one
 row per demonstration and decoder (several files: e.g. one per filter seed, averaged per
-demonstration). Demonstrations are dealt to folds by their sorted index (i % K). For every fold
+demonstration). Rows of decoder variants (`cfid eval --decoder-grid`: decoder "viterbi|KEY=V")
+are points of their own, named POINT|KEY=V. Demonstrations are dealt to folds by their sorted index (i % K). For every fold
 the point with the best score on the other K-1 folds is chosen (score: exact sequences, then
 frame accuracy), and the held-out fold is scored with it. Printed: the choice and held-out
 figures per fold, their mean (the cross-validated figure), and the held-out figures per
@@ -23,20 +24,23 @@ def read_points(specs, decoder):
         if "=" not in spec:
             sys.exit(f"cv.py: '{spec}': expected POINT=RESULTS.csv[,RESULTS.csv...]")
         name, files = spec.split("=", 1)
-        per_demo = collections.defaultdict(list)
+        found = False
         for path in files.split(","):
             try:
                 with open(path, newline="") as f:
                     for row in csv.DictReader(f):
-                        if row["decoder"] == decoder:
-                            per_demo[row["demo"]].append(row)
+                        method, _, variant = row["decoder"].partition("|")
+                        if method != decoder:
+                            continue
+                        found = True
+                        point = name + ("|" + variant if variant else "")
+                        points.setdefault(point, collections.defaultdict(list))[row["demo"]].append(row)
             except OSError as e:
                 sys.exit(f"cv.py: {path}: {e.strerror}")
             except KeyError as e:
                 sys.exit(f"cv.py: {path}: no column {e}")
-        if not per_demo:
+        if not found:
             sys.exit(f"cv.py: {name}: no rows for decoder '{decoder}'")
-        points[name] = per_demo
     demos = None
     for name, per_demo in points.items():
         these = sorted(per_demo)
@@ -77,6 +81,7 @@ def main():
                     help="print only the name of the point best on all demonstrations")
     ap.add_argument("--summary", action="store_true",
                     help="print only the figures on all demonstrations, per demonstrated sequence")
+    ap.add_argument("--only", help="with --summary: print this point alone")
     ap.add_argument("points", nargs="+")
     a = ap.parse_args()
     if a.folds < 2:
@@ -87,6 +92,8 @@ def main():
         return
     if a.summary:
         for name, per_demo in points.items():
+            if a.only and name != a.only:
+                continue
             ex, fr, ed = summary(per_demo, demos)
             print(f"{name}: {len(demos)} demonstrations: exact {ex:.3f} frames {fr:.3f} edit {ed:.2f}")
             print_by_sequence({d: per_demo[d] for d in demos})
@@ -114,6 +121,8 @@ def main():
     if len(points) > 1:
         print("every point on all demonstrations (not cross-validated):")
         for name, per_demo in points.items():
+            if a.only and name != a.only:
+                continue
             ex, fr, ed = summary(per_demo, demos)
             print(f"  {name:<24} exact {ex:.3f} frames {fr:.3f} edit {ed:.2f}")
 

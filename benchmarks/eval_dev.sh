@@ -9,7 +9,8 @@
 #                 untouched second check), each with one folder per set
 #   --grid        candidate settings: every combination of the listed values is one point;
 #                 KEY is section.key of the estimator config (filter.x, decoder.y). Without a
-#                 grid the config alone is scored.
+#                 grid the config alone is scored. Decoder keys are scored on the same
+#                 filter run (`cfid eval --decoder-grid`).
 #   --seeds       filter seeds; each point's figure per demonstration is the mean over them
 #
 # For every point, set and seed: `cfid eval --results` over physics-dev-2 (and physics-dev).
@@ -52,9 +53,12 @@ for kv in $grid; do
 done
 mkdir -p "$out"
 
-# The points: every combination of the grid's values, as `--set` texts.
+# The points: every combination of the filter grid's values, as `--set` texts; the decoder
+# grid goes to `cfid eval --decoder-grid` (its variants share the filter's run).
 points=("")
+decoder_grid=""
 for kv in $grid; do
+  if [[ "$kv" == decoder.* ]]; then decoder_grid="${decoder_grid:+$decoder_grid }${kv#decoder.}"; continue; fi
   key=${kv%%=*} values=${kv#*=} next=()
   IFS=, read -r -a vs <<< "$values"
   for p in "${points[@]}"; do for v in "${vs[@]}"; do next+=("${p:+$p }$key=$v"); done; done
@@ -68,6 +72,7 @@ run_set() {  # run_set SETDIR POINT SEED CSV
   local args=(eval --task-per-demo --demos "$1" --config "$config" --decoders "$decoders"
               --seed "$3" --jobs "$jobs" --results "$4")
   [ -z "$2" ] || args+=(--set "$2")
+  [ -z "$decoder_grid" ] || args+=(--decoder-grid "$decoder_grid")
   "$bin/cfid" "${args[@]}" > "${4%.csv}.log" 2>&1 ||
     { echo "eval_dev: cfid eval failed, see ${4%.csv}.log" >&2; tail -3 "${4%.csv}.log" >&2; exit 1; }
 }
@@ -97,14 +102,14 @@ for set in $sets; do
     # The point chosen on all of physics-dev-2, scored on physics-dev (untouched).
     best=$(python3 "$root/benchmarks/cv.py" --folds "$folds" --decoder "$dec" --best "${specs[@]}")
     [ -d "$data/physics-dev/$set" ] || continue
-    pick=""
-    for p in "${points[@]}"; do [ "$(point_name "$p")" = "$best" ] && pick=$p; done
+    best_filter=${best%%|*} pick=""
+    for p in "${points[@]}"; do [ "$(point_name "$p")" = "$best_filter" ] && pick=$p; done
     for s in $seeds; do
-      csv=$out/$set/$best/dev1_s$s.csv
+      csv=$out/$set/$best_filter/dev1_s$s.csv
       [ -f "$csv" ] || run_set "$data/physics-dev/$set" "$pick" "$s" "$csv"
     done
     echo "== $set, decoder $dec: physics-dev (untouched), point $best chosen on all of physics-dev-2"
-    python3 "$root/benchmarks/cv.py" --folds 2 --decoder "$dec" --summary \
-      "$best=$(ls "$out/$set/$best"/dev1_s*.csv | paste -sd, -)"
+    python3 "$root/benchmarks/cv.py" --folds 2 --decoder "$dec" --summary --only "$best" \
+      "$best_filter=$(ls "$out/$set/$best_filter"/dev1_s*.csv | paste -sd, -)"
   done
 done

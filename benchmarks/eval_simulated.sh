@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Identification accuracy on simulated demonstrations (issue 3, "Figures"): builds the task's
+# Identification accuracy on simulated demonstrations (docs/results.md): builds the task's
 # model (or reuses it), simulates N random walks through its CF graph, and scores every decoder
 # with `cfid eval`.
 #

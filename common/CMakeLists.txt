@@ -8,3 +8,5 @@ add_library(cfid_common
   yaml_params.cc)
 target_link_libraries(cfid_common PUBLIC yaml-cpp Eigen3::Eigen Threads::Threads PRIVATE OpenSSL::Crypto)
 target_link_libraries(cfid_all INTERFACE cfid_common cfid_lcmtypes)
+
+add_subdirectory(cli)

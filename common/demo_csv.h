@@ -1,19 +1,12 @@
-// Demonstration CSV files (../shared/spec/demo-csv.md): t,fx,fy,fz,tx,ty,tz.
+// Demonstration CSV files (docs/formats.md): t,fx,fy,fz,tx,ty,tz; and their labels, t,cf.
 #pragma once
-
-#include <Eigen/Core>
 
 #include <string>
 #include <vector>
 
+#include "common/wrench.h"
+
 namespace cfid {
-
-using Wrench = Eigen::Matrix<double, 6, 1>;  // fx fy fz tx ty tz
-
-struct WrenchSample {
-  double t = 0;  // s
-  Wrench w = Wrench::Zero();
-};
 
 // Reads a demonstration. Throws cfid::InputError "PATH:LINE: what is wrong" on a missing
 // column, a non-numeric cell, NaN or infinity, a time that does not increase, an empty file.

@@ -1,8 +1,10 @@
-// xoshiro256** (Blackman & Vigna) seeded through splitmix64: fast, seedable, no allocation,
-// the same stream on every platform and standard library (std:: distributions differ between
-// standard libraries, so cfid uses none). Users add the distributions they need on top.
+// cfid's random numbers: xoshiro256** (Blackman & Vigna) seeded through splitmix64, and the
+// few distributions cfid draws from it. Fast, seedable, no allocation, the same stream on every
+// platform and standard library (std:: distributions differ between standard libraries, so
+// cfid uses none).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace cfid {
@@ -38,6 +40,42 @@ class Xoshiro256 {
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   uint64_t s_[4];
+};
+
+// The distributions over the generator.
+class Rng : public Xoshiro256 {
+ public:
+  explicit Rng(uint64_t seed = 1) : Xoshiro256(seed) {}
+
+  // Uniform in [0, 1) with 53 random bits.
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+  // Uniform in (0, 1]: never 0, so that logs and powers of it are safe.
+  double uniform_positive() { return (static_cast<double>(next() >> 11) + 1.0) * 0x1.0p-53; }
+
+  // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; the bias is below 2^-32 for
+  // every n cfid uses, far under any Monte Carlo error).
+  uint32_t below(uint32_t n) {
+    return static_cast<uint32_t>(((next() >> 32) * static_cast<uint64_t>(n)) >> 32);
+  }
+
+  // Standard normal (Box-Muller over uniform_positive(); the second value of each pair is
+  // kept for the next call).
+  double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = uniform_positive(), u2 = uniform_positive();
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2 * M_PI * u2);
+    has_spare_ = true;
+    return r * std::cos(2 * M_PI * u2);
+  }
+
+ private:
+  double spare_ = 0;
+  bool has_spare_ = false;
 };
 
 }  // namespace cfid

@@ -1,10 +1,10 @@
 #include "common/yaml_params.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <utility>
 #include <vector>
+
+#include "common/atomic_file.h"
 
 namespace cfid::yaml {
 
@@ -23,14 +23,7 @@ YAML::Node load_string(const std::string& text, const std::string& name) {
   }
 }
 
-YAML::Node load_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read failed");
-  return load_string(ss.str(), path);
-}
+YAML::Node load_file(const std::string& path) { return load_string(read_file(path), path); }
 
 static std::string key_name(const std::string& context, const char* key) {
   return context.empty() ? std::string(key) : context + "." + key;

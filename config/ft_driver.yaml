@@ -4,9 +4,11 @@
 # sensor, so FT_WRENCH reproduces the CSV (to the gauges' resolution, ~0.01 N).
 #   build/bin/cfid-ft-driver --config config/ft_driver.yaml
 #   build/bin/cfid-ft-driver --config config/ft_driver.yaml --transport sim:OTHER.csv
-# Relative paths are resolved against this file's folder.
+# Relative paths are resolved against this file's folder. demos/rect_corner_2d.csv is a
+# simulated demonstration of the bundled 2D task (`cfid simulate --sequence
+# "B.v0/A.e2;B.e0/A.e2;B.v1/A.e2" --seed 1` on its model).
 transport:
-  url: "sim:../../shared/data/physics-dev/box_corner_3d/demo_000.csv"
+  url: "sim:demos/rect_corner_2d.csv"
 
 sensor:
   protocol: ati_netcan

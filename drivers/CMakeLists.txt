@@ -1,4 +1,4 @@
-# The F/T driver (issue 4): transports (SocketCAN, slcan, sim, candump replay), the ATI
+# The F/T driver: transports (SocketCAN, slcan, sim, candump replay), the ATI
 # Net CAN OEM protocol, compensation (bias, payload, inertia, frames, Ceres payload
 # identification) and the process cfid-ft-driver.
 add_library(cfid_drivers
@@ -6,9 +6,9 @@ add_library(cfid_drivers
   transport/slcan.cc
   transport/socketcan.cc
   transport/candump.cc
-  transport/sim_transport.cc
   sensor/ati_netcan.cc
   sensor/ati_rdt.cc
+  sensor/sim_sensor.cc
   compensation/frames.cc
   compensation/compensator.cc
   compensation/payload_identification.cc
@@ -19,4 +19,4 @@ target_link_libraries(cfid_drivers PUBLIC cfid_common cfid_lcmtypes Eigen3::Eige
 target_link_libraries(cfid_all INTERFACE cfid_drivers)
 
 add_executable(cfid-ft-driver process/main.cc)
-target_link_libraries(cfid-ft-driver PRIVATE cfid_drivers cfid_tools_args)
+target_link_libraries(cfid-ft-driver PRIVATE cfid_drivers cfid_cli)

@@ -13,6 +13,8 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/yaml_params.h"
+#include "plan/plan_file.h"
+#include "planner_export/make_plan.h"
 
 namespace cfid::planner_export {
 
@@ -143,8 +145,8 @@ std::optional<std::string> Exporter::export_pending(bool explicit_end) {
     for (const auto& s : steps)
       if (!s.is_final) return std::nullopt;  // the decoder may still change them
   }
-  decode::Plan plan = decode::make_plan(model_, steps, params_.source, decoder_);
-  const std::string text = decode::format_plan(plan);
+  const plan::Plan plan = make_plan(model_, steps, params_.source, decoder_);
+  const std::string text = plan::format_plan(plan);
   // Never overwrite an earlier plan: a name taken already gets a suffix.
   const std::string base = next_plan_path();
   std::string path;
@@ -162,51 +164,6 @@ std::optional<std::string> Exporter::export_pending(bool explicit_end) {
   ++counters_.plans_written;
   written_.push_back(path);
   return path;
-}
-
-std::vector<std::string> check_plan(const decode::Plan& plan, const model::Model& model,
-                                    double no_contact_gap_s) {
-  std::vector<std::string> problems;
-  if (!plan.model_hash.empty() && plan.model_hash != model.hash)
-    problems.push_back("plan is for model " + plan.model_hash + ", not " + model.hash);
-  if (!plan.task.empty() && plan.task != model.task.name)
-    problems.push_back("plan is for task '" + plan.task + "', the model's is '" + model.task.name + "'");
-  std::vector<decode::PlanStep> steps;
-  for (size_t i = 0; i < plan.steps.size(); ++i) {
-    const auto& s = plan.steps[i];
-    const std::string where = "step " + std::to_string(i) + " (" + s.cf + ")";
-    int cf = model.find_cf(s.cf);
-    if (cf < 0) {
-      problems.push_back(where + ": no CF of that name in the model");
-      continue;
-    }
-    if (!s.contacts.empty() && s.contacts != model.cfs[cf].contacts)
-      problems.push_back(where + ": contacts differ from the CF's principal contacts");
-    if (!(s.t_end >= s.t_start)) problems.push_back(where + ": t_end before t_start");
-    double after = s.t_start;
-    for (const auto& [g0, g1] : s.gaps) {
-      if (!(g0 >= after && g1 >= g0 && g1 <= s.t_end))
-        problems.push_back(where + ": gap [" + std::to_string(g0) + ", " + std::to_string(g1) +
-                           "] is not inside the step, after the previous gap");
-      after = g1;
-    }
-    if (!steps.empty()) {
-      const auto& prev = steps.back();
-      if (s.t_start < prev.t_end) problems.push_back(where + ": starts before the previous step ends");
-      if (prev.cf == cf) problems.push_back(where + ": same CF as the previous step");
-    }
-    decode::PlanStep p;
-    p.cf = cf;
-    p.t_start = s.t_start;
-    p.t_end = s.t_end;
-    if (!steps.empty() && steps.back().cf != cf &&
-        !decode::valid_transition(model, steps.back(), p, no_contact_gap_s / 1.5)) {
-      problems.push_back(where + ": " + model.cfs[steps.back().cf].name + " -> " + s.cf +
-                         " is not a graph edge and does not pass through no contact");
-    }
-    steps.push_back(p);
-  }
-  return problems;
 }
 
 }  // namespace cfid::planner_export

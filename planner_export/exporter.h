@@ -17,7 +17,7 @@
 #include <cfid/cf_model_t.hpp>
 #include <cfid/cf_path_t.hpp>
 
-#include "estimator/decode/plan_file.h"
+#include "estimator/decode/decoder.h"
 #include "estimator/model/model.h"
 
 namespace cfid::planner_export {
@@ -73,14 +73,9 @@ class Exporter {
   std::vector<std::string> removed_temporaries_;
 };
 
-// Steps of a CF_PATH message as decoder steps (checked against the model: throws InputError).
+// Steps of a CF_PATH message as decoder steps (checked against the model: throws InputError):
+// the inverse of what cfid-estimator publishes (Estimator::publish_path), the wire's steps
+// back into the decoders' type.
 std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model);
-
-// `cfid plan check`: problems of a plan against a model (empty when it is valid): unknown CF
-// names, contacts that differ from the CF's, transitions that are neither graph edges nor pass
-// through no contact, times that do not increase, two consecutive steps of the same CF, a
-// model hash that is not the model's.
-std::vector<std::string> check_plan(const decode::Plan& plan, const model::Model& model,
-                                    double no_contact_gap_s = 0.0015);
 
 }  // namespace cfid::planner_export

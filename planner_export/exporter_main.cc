@@ -4,39 +4,20 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <cerrno>
-#include <csignal>
-#include <cstring>
 #include <cstdio>
-#include <cstdlib>
+#include <cstring>
 
+#include "common/cli/args.h"
+#include "common/cli/process_main.h"
+#include "common/cli/run_guarded.h"
 #include "common/errors.h"
 #include "estimator/model/model_file.h"
 #include "planner_export/exporter.h"
-#include "tools/args.h"
-
-namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-volatile std::sig_atomic_t g_flush = 0;
-
-void on_signal(int sig) {
-  if (sig == SIGUSR1)
-    g_flush = 1;
-  else
-    g_stop = 1;
-}
-
-std::string default_lcm_url() {
-  const char* env = std::getenv("LCM_DEFAULT_URL");
-  return env && *env ? env : "udpm://239.255.76.67:7667?ttl=0";
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cfid;
-  return tools::run_guarded("cfid-exporter", [&]() -> int {
-    tools::ArgParser p("cfid-exporter",
+  return cli::run_guarded("cfid-exporter", [&]() -> int {
+    cli::ArgParser p("cfid-exporter",
                        "cfid-exporter --model M.cfm [--out-dir DIR] [--end-after S] [--config exporter.yaml] [--lcm-url URL]");
     p.option("model", "the model file the estimator runs");
     p.option("config", "exporter params (YAML: out_dir, end_after_s)");
@@ -53,7 +34,7 @@ int main(int argc, char** argv) {
     planner_export::validate(params);
     const model::Model model = model::load_model(p.get("model"));
 
-    const std::string url = p.has("lcm-url") ? p.get("lcm-url") : default_lcm_url();
+    const std::string url = cli::resolve_lcm_url(p.get("lcm-url"));
     lcm::LCM lcm(url);
     if (!lcm.good()) throw IoError("cannot open LCM at " + url);
     planner_export::Exporter exporter(model, params);
@@ -88,24 +69,20 @@ int main(int argc, char** argv) {
     s1->setQueueCapacity(1000);
     s2->setQueueCapacity(100);
 
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
-    sigaction(SIGUSR1, &sa, nullptr);
+    cli::install_stop_signals(/*flush_on_sigusr1=*/true);
     if (!quiet)
       std::fprintf(stderr, "cfid-exporter: model %s (%s), plans into %s/, end after %.2f s without contact\n",
                    model.hash.substr(0, 12).c_str(), model.task.name.c_str(), params.out_dir.c_str(),
                    params.end_after_s);
 
     std::string last_error;
-    while (!g_stop) {
+    const std::atomic<bool>& stop = cli::stop_flag();
+    while (!stop.load()) {
       int rc = lcm.handleTimeout(100);
       // A signal interrupts the wait (EINTR): that is how SIGTERM and SIGUSR1 arrive.
-      if (rc < 0 && errno != EINTR && !g_stop && !g_flush) throw IoError("LCM receive failed: " + std::string(std::strerror(errno)));
-      if (g_flush) {
-        g_flush = 0;
+      const bool flush = cli::take_flush_request();
+      if (rc < 0 && errno != EINTR && !stop.load() && !flush) throw IoError("LCM receive failed: " + std::string(std::strerror(errno)));
+      if (flush) {
         if (auto written = exporter.flush()) std::printf("plan: %s\n", written->c_str());
         std::fflush(stdout);
       }

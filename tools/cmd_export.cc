@@ -1,19 +1,21 @@
 // `cfid export LOG` (plans from a recorded LCM log) and `cfid plan check PLAN --model M`.
 #include <cstdio>
 
+#include "common/cli/args.h"
+#include "common/cli/run_guarded.h"
 #include "common/errors.h"
-#include "estimator/decode/plan_file.h"
 #include "estimator/model/model_file.h"
+#include "plan/check.h"
+#include "plan/plan_file.h"
 #include "planner_export/lcm_log_export.h"
-#include "tools/args.h"
 #include "tools/command.h"
 
 namespace cfid::tools {
 namespace {
 
 int run_export(const Args& args) {
-  return run_guarded("cfid export", [&]() -> int {
-    ArgParser p("cfid export", "cfid export LOG --model M.cfm [--out-dir DIR] [--end-after S]");
+  return cli::run_guarded("cfid export", [&]() -> int {
+    cli::ArgParser p("cfid export", "cfid export LOG --model M.cfm [--out-dir DIR] [--end-after S]");
     p.positional("LOG", "LCM log with CF_PATH (and CF_MODEL) events");
     p.option("model", "the model file the estimator ran");
     p.option("out-dir", "where plans are written", "plans");
@@ -39,20 +41,20 @@ int run_export(const Args& args) {
 }
 
 int run_plan(const Args& args) {
-  return run_guarded("cfid plan", [&]() -> int {
+  return cli::run_guarded("cfid plan", [&]() -> int {
     if (args.empty() || args[0] != "check") {
       std::fprintf(stderr, "usage: cfid plan check PLAN.yaml --model M.cfm\n");
       return (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) ? kExitOk : kExitBadInput;
     }
-    ArgParser p("cfid plan check", "cfid plan check PLAN.yaml --model M.cfm");
+    cli::ArgParser p("cfid plan check", "cfid plan check PLAN.yaml --model M.cfm");
     p.positional("PLAN.yaml", "plan file (cfid-plan/1)");
     p.option("model", "model file");
     p.option("gap", "a gap between steps longer than this (s) passes through no contact (1.5 samples at 1 kHz, as the decoders)", "0.0015");
     if (!p.parse(Args(args.begin() + 1, args.end()))) return kExitOk;
     if (!p.has("model")) throw InputError("cfid plan check: --model M.cfm is required");
     const model::Model m = model::load_model(p.get("model"));
-    const decode::Plan plan = decode::read_plan(p.positionals()[0]);
-    auto problems = planner_export::check_plan(plan, m, p.get_double("gap"));
+    const plan::Plan plan = plan::read_plan(p.positionals()[0]);
+    auto problems = plan::check_plan(plan, m, p.get_double("gap"));
     for (const auto& s : problems) std::printf("%s: %s\n", p.positionals()[0].c_str(), s.c_str());
     if (!problems.empty()) return kExitBadInput;
     std::printf("%s: ok, %zu steps:", p.positionals()[0].c_str(), plan.steps.size());

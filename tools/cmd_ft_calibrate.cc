@@ -8,11 +8,12 @@
 #include <string>
 
 #include "common/atomic_file.h"
+#include "common/cli/args.h"
+#include "common/cli/run_guarded.h"
 #include "common/errors.h"
 #include "drivers/compensation/payload_identification.h"
 #include "drivers/compensation/static_poses.h"
 #include "drivers/process/driver_params.h"
-#include "tools/args.h"
 #include "tools/command.h"
 
 namespace cfid::tools {
@@ -53,8 +54,8 @@ std::string replace_payload(const std::string& text, const std::string& section)
 }
 
 int run(const Args& argv) {
-  return run_guarded("cfid ft-calibrate", [&]() -> int {
-    ArgParser args("cfid ft-calibrate",
+  return cli::run_guarded("cfid ft-calibrate", [&]() -> int {
+    cli::ArgParser args("cfid ft-calibrate",
                    "cfid ft-calibrate LOG [options]\n"
                    "Identifies payload mass, centre of mass and bias from an LCM log of static poses\n"
                    "(FT_RAW and the robot's flange state), robustly (Ceres, Cauchy loss).");

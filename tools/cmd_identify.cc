@@ -9,18 +9,23 @@
 #include <string>
 
 #include "common/atomic_file.h"
+#include "common/cli/args.h"
+#include "common/cli/run_guarded.h"
 #include "common/errors.h"
 #include "estimator/decode/decoder.h"
-#include "estimator/decode/grip_estimate.h"
-#include "estimator/decode/identify.h"
 #include "estimator/decode/metrics.h"
-#include "estimator/decode/plan_file.h"
 #include "estimator/filter/filter_params.h"
-#include "estimator/filter/model_cache.h"
 #include "estimator/filter/particle_filter.h"
+#include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
-#include "tools/args.h"
+#include "estimator/offline/demo_input.h"
+#include "estimator/offline/grip_estimate.h"
+#include "estimator/offline/identify.h"
+#include "estimator/offline/plot_csv.h"
+#include "plan/plan_file.h"
+#include "planner_export/make_plan.h"
 #include "tools/command.h"
+#include "tools/identify_options.h"
 
 namespace cfid::tools {
 
@@ -59,42 +64,7 @@ std::string plotting_python() {
 void draw_plot(const model::Model& model, const decode::BeliefTrace& trace,
                const std::vector<decode::PlanStep>& steps, const std::vector<LabelSample>& labels,
                const std::string& png, const std::string& python) {
-  // One CSV with everything per sample: wrench, beliefs, identified CF, label (-1: none,
-  // -2: no label), and the CF names as comment lines.
-  std::string csv;
-  for (int c = 0; c < model.n_cf(); ++c) csv += "# cf " + std::to_string(c) + " " + model.cfs[c].name + "\n";
-  csv += "# dim " + std::to_string(model.task.dim) + "\n# task " + model.task.name + "\n";
-  csv += "t,fx,fy,fz,tx,ty,tz,p_none";
-  for (int c = 0; c < model.n_cf(); ++c) csv += ",p" + std::to_string(c);
-  csv += ",identified,label\n";
-  size_t si = 0, li = 0;
-  char buf[64];
-  for (size_t k = 0; k < trace.size(); ++k) {
-    const double t = trace.t[k];
-    std::snprintf(buf, sizeof buf, "%.4f", t);
-    csv += buf;
-    for (int i = 0; i < 6; ++i) {
-      std::snprintf(buf, sizeof buf, ",%.5g", trace.wrench[k][i]);
-      csv += buf;
-    }
-    std::snprintf(buf, sizeof buf, ",%.4g", trace.p_none[k]);
-    csv += buf;
-    for (int c = 0; c < trace.n_cf; ++c) {
-      std::snprintf(buf, sizeof buf, ",%.4g", trace.belief(k)[c]);
-      csv += buf;
-    }
-    while (si < steps.size() && steps[si].t_end < t) ++si;
-    const int ident = si < steps.size() && steps[si].t_start <= t ? steps[si].cf : -1;
-    // The label nearest in time, when within half a label period (sample times jitter).
-    int label = -2;
-    while (li + 1 < labels.size() && std::abs(labels[li + 1].t - t) <= std::abs(labels[li].t - t)) ++li;
-    if (!labels.empty()) {
-      const double period = labels.size() > 1 ? (labels.back().t - labels.front().t) / (labels.size() - 1) : 1e-3;
-      if (std::abs(labels[li].t - t) <= 0.5 * period + 1e-9)
-        label = labels[li].cf == "none" ? -1 : model.find_cf(labels[li].cf);
-    }
-    csv += "," + std::to_string(ident) + "," + std::to_string(label) + "\n";
-  }
+  const std::string csv = offline::format_plot_csv(model, trace, steps, labels);
   char tmpl[] = "/tmp/cfid-plot-XXXXXX";
   const int fd = ::mkstemp(tmpl);
   if (fd < 0) throw IoError("--plot: cannot create a temporary file in /tmp");
@@ -109,32 +79,9 @@ void draw_plot(const model::Model& model, const decode::BeliefTrace& trace,
   if (rc != 0) throw IoError("--plot: tools/plot_identify.py failed (exit " + std::to_string(rc) + ")");
 }
 
-void add_identify_options(ArgParser& p) {
-  p.option("model", "model file (.cfm) from `cfid model build`");
-  p.option("task", "task file: build the model on the fly (cached by content hash)");
-  p.option("cache-dir", "model cache for --task (default $XDG_CACHE_HOME/cfid)");
-  p.option("config", "estimator config (filter:, decoder:), e.g. config/estimator.yaml");
-  p.option("particles", "number of particles (overrides the config)");
-  p.option("seed", "filter seed (overrides the config)");
-}
-
-decode::IdentifyConfig identify_config(const ArgParser& p) {
-  decode::IdentifyConfig c;
-  c.model_path = p.get("model");
-  c.task_path = p.get("task");
-  c.cache_dir = p.get("cache-dir");
-  c.config_path = p.get("config");
-  if (p.has("particles")) c.particles = p.get_int("particles");
-  if (p.has("seed")) {
-    c.seed = p.get_int("seed");
-    if (c.seed < 0) throw InputError("--seed: must be >= 0");
-  }
-  return c;
-}
-
 int run_identify(const Args& args) {
-  return run_guarded("cfid identify", [&]() {
-    ArgParser p("cfid identify",
+  return cli::run_guarded("cfid identify", [&]() {
+    cli::ArgParser p("cfid identify",
                 "cfid identify (--model M.cfm | --task TASK.yaml) --demo D.csv|D.lcmlog --plan P.yaml "
                 "[--beliefs B.csv] [--plot P.png] [--labels L.csv] [--decoder paper|viterbi|fixed-lag] "
                 "[--config estimator.yaml] [--particles N] [--seed N] [--estimate-grip]");
@@ -156,11 +103,11 @@ int run_identify(const Args& args) {
     if (!p.has("plan")) throw InputError("cfid identify: --plan is required");
 
     // Everything is read and checked before the filter runs.
-    decode::IdentifySetup setup = decode::load_identify_setup(
+    offline::IdentifySetup setup = offline::load_identify_setup(
         identify_config(p), [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
     if (p.has("decoder")) setup.decoder.method = decode::parse_method(p.get("decoder"), "--decoder");
-    decode::DemoReadReport read_report;
-    auto samples = decode::read_demo(p.get("demo"), p.get("channel"), &read_report);
+    offline::DemoReadReport read_report;
+    auto samples = offline::read_demo(p.get("demo"), p.get("channel"), &read_report);
     std::vector<LabelSample> labels;
     if (p.has("labels")) labels = read_labels_csv(p.get("labels"));
     const double label_shift = p.get_double("label-shift");
@@ -173,7 +120,7 @@ int run_identify(const Args& args) {
     const std::string python = p.has("plot") ? plotting_python() : std::string();
 
     if (p.has("estimate-grip")) {
-      decode::GripPass g = decode::grip_pass(setup.model, setup.filter, setup.decoder, samples);
+      offline::GripCorrection g = offline::correct_grip_offset(setup.model, setup.filter, setup.decoder, samples);
       if (g.grip.ok) {
         const Eigen::Vector3d mm = 1e3 * g.grip.offset, se = 1e3 * g.grip.sigma;
         if (setup.model.wrench_dim() == 3)  // planar: x, y only (z moves no planar torque)
@@ -191,20 +138,20 @@ int run_identify(const Args& args) {
                     1e3 * g.grip.offset.norm(), 1e3 * setup.filter.grip_sigma_position);
       else
         std::printf("grip offset: not estimated (%d samples of single-contact steps, %d needed); "
-                    "not corrected\n", g.grip.samples, decode::kMinGripSamples);
+                    "not corrected\n", g.grip.samples, offline::kMinGripSamples);
       samples = std::move(g.samples);
       setup.filter = g.params;
     }
     const auto filter = filter::make_filter(setup.model, setup.filter);
     std::fprintf(stderr, "%s\n", filter->memory().describe().c_str());
-    const decode::BeliefTrace trace = decode::run_filter(*filter, samples);
+    const decode::BeliefTrace trace = offline::run_filter(*filter, samples);
     const auto steps = decode::decode(trace, setup.model, setup.decoder);
-    const decode::Plan plan = decode::make_plan(
+    const plan::Plan plan = planner_export::make_plan(
         setup.model, steps, std::filesystem::path(p.get("demo")).filename().string(),
         decode::to_string(setup.decoder.method));
-    decode::write_plan(plan, p.get("plan"));
+    plan::write_plan(plan, p.get("plan"));
     if (p.has("beliefs"))
-      write_file_atomically(p.get("beliefs"), decode::format_beliefs_csv(trace, setup.model));
+      write_file_atomically(p.get("beliefs"), offline::format_beliefs_csv(trace, setup.model));
 
     const auto& c = filter->counters();
     std::printf("samples: %zu (%llu in contact, %llu invalid skipped, %llu resamples, %llu restarts)\n",

@@ -8,21 +8,22 @@
 #include <filesystem>
 
 #include "common/atomic_file.h"
+#include "common/cli/args.h"
+#include "common/cli/run_guarded.h"
 #include "common/errors.h"
-#include "estimator/filter/model_cache.h"
 #include "estimator/model/model_builder.h"
+#include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
 #include "estimator/model/model_show.h"
 #include "estimator/model/progress.h"
 #include "estimator/model/task.h"
-#include "tools/args.h"
 #include "tools/command.h"
 
 namespace cfid::tools {
 namespace {
 
 int model_build(const Args& args) {
-  ArgParser p("cfid model build",
+  cli::ArgParser p("cfid model build",
               "cfid model build TASK.yaml -o MODEL.cfm [--poses N] [--voxel-size M] [--seed N] "
               "[--cache-dir DIR] [--quiet]");
   p.positional("TASK.yaml", "task file (cfid-task/1)");
@@ -63,7 +64,7 @@ int model_build(const Args& args) {
         bp.seed != defaults.seed)
       throw InputError("cfid model build: '--cache-dir' holds models of the default build params: "
                        "drop --poses, --voxel-size and --seed");
-    m = filter::load_or_build_model(task_path, p.get("cache-dir"), progress, stage);
+    m = model::load_or_build_model(task_path, p.get("cache-dir"), progress, stage);
   } else {
     model::Task task = model::load_task(task_path);
     if (!quiet) std::printf("task: %s (dim %d) from %s\n", task.name.c_str(), task.dim, task_path.c_str());
@@ -108,7 +109,7 @@ void render_png(const std::string& dot_text, const std::string& png_path) {
 }
 
 int model_show(const Args& args) {
-  ArgParser p("cfid model show", "cfid model show MODEL.cfm [--json] [--dot FILE] [--png FILE] [--force-only]");
+  cli::ArgParser p("cfid model show", "cfid model show MODEL.cfm [--json] [--dot FILE] [--png FILE] [--force-only]");
   p.positional("MODEL.cfm", "model file");
   p.flag("json", "print the model as JSON instead of the summary");
   p.option("dot", "write the CF graph as Graphviz DOT to FILE ('-' for stdout)");
@@ -138,7 +139,7 @@ int model_show(const Args& args) {
 }
 
 int run_model(const Args& args) {
-  return run_guarded("cfid model", [&]() -> int {
+  return cli::run_guarded("cfid model", [&]() -> int {
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
       std::printf("usage: cfid model build TASK.yaml -o MODEL.cfm [options]\n"
                   "       cfid model show MODEL.cfm [--json] [--dot FILE] [--png FILE]\n");

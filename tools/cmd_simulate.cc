@@ -5,11 +5,13 @@
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/cli/args.h"
+#include "common/cli/run_guarded.h"
 #include "common/demo_csv.h"
 #include "common/errors.h"
 #include "estimator/model/model_file.h"
 #include "estimator/simulate/simulate.h"
-#include "tools/args.h"
+#include "estimator/simulate/truth_file.h"
 #include "tools/command.h"
 
 namespace cfid::tools {
@@ -47,7 +49,7 @@ struct Output {
 };
 
 int run(const Args& args) {
-  ArgParser parser(kProgram,
+  cli::ArgParser parser(kProgram,
                    "cfid simulate --model M.cfm (--sequence \"CF;CF;...\" | --random N) --out demo.csv "
                    "[--labels labels.csv] [--truth demo.truth.json] [--seed N] [--params sim.yaml]\n\n"
                    "A demonstration at 1 kHz through the given contact formations (canonical names;\n"
@@ -125,7 +127,7 @@ int run(const Args& args) {
   return kExitOk;
 }
 
-int main_simulate(const Args& args) { return run_guarded(kProgram, [&] { return run(args); }); }
+int main_simulate(const Args& args) { return cli::run_guarded(kProgram, [&] { return run(args); }); }
 
 }  // namespace
 

@@ -16,7 +16,7 @@
 
 #include <cstdint>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 #include "drivers/compensation/frames.h"
 
 namespace cfid::drivers {

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 
 namespace cfid::drivers {
 

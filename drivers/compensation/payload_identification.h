@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 
 namespace cfid::drivers {
 

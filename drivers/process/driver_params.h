@@ -6,14 +6,14 @@
 
 #include <string>
 
-#include "common/demo_csv.h"
 #include "common/realtime.h"
+#include "common/wrench.h"
 #include "drivers/compensation/compensator.h"
 #include "drivers/compensation/frames.h"
 #include "drivers/sensor/ati_netcan.h"
 #include "drivers/sensor/ati_rdt.h"
+#include "drivers/sensor/sim_sensor.h"
 #include "drivers/transport/candump.h"
-#include "drivers/transport/sim_transport.h"
 #include "drivers/transport/slcan.h"
 #include "drivers/transport/socketcan.h"
 
@@ -38,7 +38,7 @@ struct DriverParams {
   SocketCanParams socketcan;
   CandumpParams candump;
   RdtParams rdt;
-  SimParams sim;
+  SimSensorParams sim;
   Eigen::Vector3d sim_gravity = Eigen::Vector3d(0, 0, -9.81);  // sensor frame, for the sim's payload
   Wrench sim_bias = Wrench::Zero();                              // the sim sensor's own offset
 

@@ -9,9 +9,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/demo_csv.h"
 #include "common/errors.h"
+#include "drivers/sensor/sim_sensor.h"
 #include "drivers/sensor/wrench_flags.h"
-#include "drivers/transport/sim_transport.h"
 
 namespace cfid::drivers {
 
@@ -36,7 +37,7 @@ std::unique_ptr<CanTransport> make_transport(const DriverParams& p) {
     auto inverse = std::make_shared<Compensator>(cp);
     MotionState motion;
     motion.gravity = p.sim_gravity;
-    return std::make_unique<SimTransport>(p.sim, std::move(samples),
+    return std::make_unique<SimSensor>(p.sim, std::move(samples),
                                           [inverse, motion](const Wrench& contact_b) {
                                             return inverse->reading_for(contact_b, motion);
                                           });
@@ -304,69 +305,69 @@ void FtDriver::on_robot_state(const lcm::ReceiveBuffer*, const std::string&, con
 }
 
 DriverOutcome FtDriver::run(const std::atomic<bool>& stop, double max_seconds, int64_t max_samples) {
+  const RunLimits limits{monotonic_us(), max_seconds, max_samples};
+  publish_status();
   DriverOutcome out;
-  if (rdt_) {  // the sensor streams: no polls
-    const int64_t status_period_us = static_cast<int64_t>(std::llround(1e6 / params_.status_rate_hz));
-    const int64_t t0 = monotonic_us();
-    int64_t next_status = t0, last_sample = t0;
-    const int lcm_fd = lcm_.getFileno();
-    RawSample samples[32];
-    publish_status();
-    while (!stop.load(std::memory_order_relaxed)) {
-      const int64_t now = monotonic_us();
-      if (max_seconds > 0 && now - t0 >= static_cast<int64_t>(max_seconds * 1e6)) {
-        out.end_reason = "duration reached";
-        break;
-      }
-      if (max_samples > 0 && seq_ >= max_samples) {
-        out.end_reason = "sample count reached";
-        break;
-      }
-      if (now >= next_status) {
-        publish_status();
-        next_status = std::max(next_status + status_period_us, now);
-      }
-      if (now - last_sample > 1000000) {  // the sensor stopped (or never started): ask again
-        rdt_->restart_stream();
-        last_sample = now;
-      }
-      const int n = rdt_->receive(samples, 32, std::max<int64_t>(0, std::min<int64_t>(next_status - now, 100000)), lcm_fd);
-      for (int i = 0; i < n; ++i) handle_sample(samples[i]);
-      if (n > 0) last_sample = monotonic_us();
-      if (wait_readable(lcm_fd, -1, 0) & 1) {
-        for (int guard = 0; guard < 64 && lcm_.handleTimeout(0) > 0; ++guard) {
-        }
-      }
+  out.end_reason = rdt_ ? run_streamed(stop, limits) : run_polled(stop, limits);
+  if (out.end_reason.empty()) out.end_reason = "stopped";
+  publish_status();
+  out.samples = seq_;
+  return out;
+}
+
+std::string FtDriver::limit_reached(const RunLimits& limits, int64_t now) const {
+  if (limits.max_seconds > 0 && now - limits.t0 >= static_cast<int64_t>(limits.max_seconds * 1e6))
+    return "duration reached";
+  if (limits.max_samples > 0 && seq_ >= limits.max_samples) return "sample count reached";
+  return "";
+}
+
+void FtDriver::handle_lcm_input(int lcm_fd) {
+  if (wait_readable(lcm_fd, -1, 0) & 1) {
+    for (int guard = 0; guard < 64 && lcm_.handleTimeout(0) > 0; ++guard) {
     }
-    if (out.end_reason.empty()) out.end_reason = "stopped";
-    publish_status();
-    out.samples = seq_;
-    return out;
   }
+}
+
+// RDT: the sensor streams, no polls; a stream silent for a second is asked for again.
+std::string FtDriver::run_streamed(const std::atomic<bool>& stop, const RunLimits& limits) {
+  const int64_t status_period_us = static_cast<int64_t>(std::llround(1e6 / params_.status_rate_hz));
+  int64_t next_status = limits.t0, last_sample = limits.t0;
+  const int lcm_fd = lcm_.getFileno();
+  RawSample samples[32];
+  while (!stop.load(std::memory_order_relaxed)) {
+    const int64_t now = monotonic_us();
+    if (std::string reason = limit_reached(limits, now); !reason.empty()) return reason;
+    if (now >= next_status) {
+      publish_status();
+      next_status = std::max(next_status + status_period_us, now);
+    }
+    if (now - last_sample > 1000000) {  // the sensor stopped (or never started): ask again
+      rdt_->restart_stream();
+      last_sample = now;
+    }
+    const int n = rdt_->receive(samples, 32, std::max<int64_t>(0, std::min<int64_t>(next_status - now, 100000)), lcm_fd);
+    for (int i = 0; i < n; ++i) handle_sample(samples[i]);
+    if (n > 0) last_sample = monotonic_us();
+    handle_lcm_input(lcm_fd);
+  }
+  return "";
+}
+
+// CAN: a gauge poll every period (when polling), frames decoded as they come.
+std::string FtDriver::run_polled(const std::atomic<bool>& stop, const RunLimits& limits) {
   const int64_t period_us = static_cast<int64_t>(std::llround(1e6 / params_.poll_rate_hz));
   const int64_t status_period_us = static_cast<int64_t>(std::llround(1e6 / params_.status_rate_hz));
-  const int64_t t0 = monotonic_us();
-  int64_t next_poll = t0;
-  int64_t next_status = t0;
+  int64_t next_poll = limits.t0;
+  int64_t next_status = limits.t0;
   const int lcm_fd = lcm_.getFileno();
   CanFrame frames[64];
   RawSample samples[2];
   const CanFrame request = decoder_.gauge_request();
-  publish_status();
   while (!stop.load(std::memory_order_relaxed)) {
     int64_t now = monotonic_us();
-    if (max_seconds > 0 && now - t0 >= static_cast<int64_t>(max_seconds * 1e6)) {
-      out.end_reason = "duration reached";
-      break;
-    }
-    if (max_samples > 0 && seq_ >= max_samples) {
-      out.end_reason = "sample count reached";
-      break;
-    }
-    if (transport_->finished()) {
-      out.end_reason = "end of " + transport_->describe();
-      break;
-    }
+    if (std::string reason = limit_reached(limits, now); !reason.empty()) return reason;
+    if (transport_->finished()) return "end of " + transport_->describe();
     if (transport_->counters().reconnects != last_reconnects_) {
       last_reconnects_ = transport_->counters().reconnects;
       decoder_.abandon_poll();  // the poll in flight died with the device
@@ -393,15 +394,9 @@ DriverOutcome FtDriver::run(const std::atomic<bool>& stop, double max_seconds, i
       const int k = decoder_.on_frame(frames[i], samples);
       for (int j = 0; j < k; ++j) handle_sample(samples[j]);
     }
-    if (wait_readable(lcm_fd, -1, 0) & 1) {
-      for (int guard = 0; guard < 64 && lcm_.handleTimeout(0) > 0; ++guard) {
-      }
-    }
+    handle_lcm_input(lcm_fd);
   }
-  if (out.end_reason.empty()) out.end_reason = "stopped";
-  publish_status();
-  out.samples = seq_;
-  return out;
+  return "";
 }
 
 }  // namespace cfid::drivers

@@ -52,6 +52,18 @@ class FtDriver {
   int64_t samples() const { return seq_; }
 
  private:
+  // The two loops of run(): the same limits, the same ending.
+  struct RunLimits {
+    int64_t t0 = 0;  // monotonic us at the start
+    double max_seconds = 0;
+    int64_t max_samples = 0;
+  };
+  std::string run_streamed(const std::atomic<bool>& stop, const RunLimits& limits);
+  std::string run_polled(const std::atomic<bool>& stop, const RunLimits& limits);
+  // Why the run ends now ("duration reached", ...), "" to go on.
+  std::string limit_reached(const RunLimits& limits, int64_t now) const;
+  // Handles the LCM messages waiting (FT_COMMAND, the robot state), a bounded number.
+  void handle_lcm_input(int lcm_fd);
   void start_tare_at_start();
   void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::ft_command_t* msg);
   void on_robot_state(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::robot_state_t* msg);

@@ -4,27 +4,21 @@
 //                  [--realtime] [--duration S] [--check]
 #include <lcm/lcm-cpp.hpp>
 
-#include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 
+#include "common/cli/args.h"
+#include "common/cli/process_main.h"
+#include "common/cli/run_guarded.h"
 #include "common/errors.h"
 #include "common/realtime.h"
 #include "drivers/process/driver_params.h"
 #include "drivers/process/ft_driver.h"
-#include "tools/args.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cfid;
-  return tools::run_guarded("cfid-ft-driver", [&]() -> int {
-    tools::ArgParser args("cfid-ft-driver",
+  return cli::run_guarded("cfid-ft-driver", [&]() -> int {
+    cli::ArgParser args("cfid-ft-driver",
                           "cfid-ft-driver --config FILE [options]\n"
                           "Reads a force/torque sensor and publishes FT_RAW, FT_WRENCH and FT_STATUS on LCM.");
     args.option("config", "driver configuration (YAML), e.g. config/ft_driver.yaml");
@@ -66,26 +60,18 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
 
-    std::string url = params.lcm_url;
-    if (args.has("lcm-url")) url = args.get("lcm-url");
-    if (url.empty()) {
-      const char* env = std::getenv("LCM_DEFAULT_URL");
-      url = env && *env ? env : "udpm://239.255.76.67:7667?ttl=0";
-    }
+    const std::string url = cli::resolve_lcm_url(args.has("lcm-url") ? args.get("lcm-url") : params.lcm_url);
     lcm::LCM lcm(url);
     if (!lcm.good()) throw IoError("LCM: cannot open '" + url + "'");
 
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    cli::install_stop_signals();
+    // A transport whose peer went away fails its write (EPIPE) instead of ending the process.
     std::signal(SIGPIPE, SIG_IGN);
 
     drivers::FtDriver driver(params, lcm, std::move(transport));
     driver.start();
     apply_realtime(params.realtime, "cfid-ft-driver");
-    const drivers::DriverOutcome out = driver.run(g_stop, duration);
+    const drivers::DriverOutcome out = driver.run(cli::stop_flag(), duration);
     std::fprintf(stderr, "cfid-ft-driver: %s after %lld samples\n", out.end_reason.c_str(),
                  static_cast<long long>(out.samples));
     return kExitOk;

@@ -1,5 +1,5 @@
-// ATI Net CAN OEM board (9105-NETCANOEM; Schunk FT-CAN speaks the same protocol), after
-// ../shared/spec/sensor-protocols.md:
+// ATI Net CAN OEM board (9105-NETCANOEM; Schunk FT-CAN speaks the same protocol;
+// docs/formats.md, "Sensor protocols"):
 //   ID = (base_id << 4) | opcode, responses big-endian;
 //   0x0 read gauges -> 0x0 (DLC 8: u16 status, SG0, SG2, SG4) + 0x1 (DLC 6: SG1, SG3, SG5)
 //   0x2 calibration row r -> 0x2, 0x3, 0x4 (two float32 each); 0x5 serial; 0x6 set active

@@ -1,4 +1,4 @@
-// ATI RDT over UDP (Net F/T, Ethernet Axia80), after ../shared/spec/sensor-protocols.md:
+// ATI RDT over UDP (Net F/T, Ethernet Axia80; docs/formats.md, "Sensor protocols"):
 // request (8 bytes, big-endian) u16 0x1234, u16 command, u32 sample_count (0: endless);
 // commands 0x0000 stop, 0x0002 real-time stream, 0x0042 set software bias; records
 // (36 bytes, big-endian) u32 rdt_sequence, u32 ft_sequence, u32 status, i32 Fx Fy Fz Tx Ty Tz,

@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 
 namespace cfid::drivers {
 

@@ -1,6 +1,6 @@
 // The transport layer: moves CAN frames to and from a bus, knows nothing about sensors.
-// Implementations: SocketCAN (socketcan.h), serial slcan (slcan.h), the simulated sensor
-// (sim_transport.h), and recorded candump logs (candump.h).
+// Implementations: SocketCAN (socketcan.h), serial slcan (slcan.h) and recorded candump logs
+// (candump.h); the emulated ATI board (sensor/sim_sensor.h) is one too.
 #pragma once
 
 #include <cstdint>

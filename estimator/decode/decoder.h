@@ -31,7 +31,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 #include "estimator/model/model.h"
 
 namespace cfid::decode {

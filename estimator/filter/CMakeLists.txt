@@ -4,9 +4,6 @@ file(GLOB CFID_FILTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
 add_library(cfid_filter ${CFID_FILTER_SOURCES})
 target_link_libraries(cfid_filter PUBLIC cfid_model cfid_common Eigen3::Eigen yaml-cpp)
 target_link_libraries(cfid_all INTERFACE cfid_filter)
-if(EXISTS ${CMAKE_SOURCE_DIR}/estimator/model/model_builder.cc)
-  target_compile_definitions(cfid_filter PRIVATE CFID_HAVE_MODEL_BUILDER=1)
-endif()
 # The blocked facet kernel is bit-equal to the row-by-row one (tests/estimator/filter/
 # test_facet_blocks.cc) only if neither is contracted into fused multiply-adds.
 set_source_files_properties(cone_hrep.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

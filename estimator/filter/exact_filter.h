@@ -11,7 +11,7 @@
 
 #include <vector>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 #include "estimator/filter/filter.h"
 #include "estimator/filter/state_space.h"
 

@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 #include "estimator/filter/filter_params.h"
 #include "estimator/filter/state_space.h"
 #include "estimator/model/model.h"

@@ -27,10 +27,10 @@
 #include <string>
 #include <vector>
 
-#include "common/demo_csv.h"
+#include "common/rng.h"
+#include "common/wrench.h"
 #include "estimator/filter/filter.h"
 #include "estimator/filter/filter_params.h"
-#include "estimator/filter/rng.h"
 #include "estimator/filter/state_space.h"
 #include "estimator/model/model.h"
 

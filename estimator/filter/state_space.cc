@@ -8,8 +8,8 @@
 
 #include "common/demand.h"
 #include "common/errors.h"
+#include "common/rng.h"
 #include "estimator/filter/cone_hrep.h"
-#include "estimator/filter/rng.h"
 #include "estimator/model/cone_facets.h"
 #include "estimator/model/motion_cone.h"
 

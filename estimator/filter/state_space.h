@@ -53,7 +53,7 @@
 #include <limits>
 #include <vector>
 
-#include "common/demo_csv.h"
+#include "common/wrench.h"
 #include "estimator/filter/cone_hrep.h"
 #include "estimator/filter/filter_params.h"
 #include "estimator/model/model.h"

@@ -5,4 +5,4 @@ target_link_libraries(cfid_process PUBLIC cfid_decode cfid_filter cfid_model cfi
 target_link_libraries(cfid_all INTERFACE cfid_process)
 
 add_executable(cfid-estimator main.cc)
-target_link_libraries(cfid-estimator PRIVATE cfid_process cfid_tools_args)
+target_link_libraries(cfid-estimator PRIVATE cfid_process cfid_estimator_config cfid_cli)

@@ -33,7 +33,7 @@ int64_t wall_utime() {
 
 constexpr size_t kErrorCapacity = 255;
 constexpr size_t kDecoderNameCapacity = 31;
-constexpr size_t kLargeSlots = 16;
+constexpr size_t kPathModelSlots = 16;  // CF_PATH and CF_MODEL: rare, but large
 
 size_t mib_text(char* buf, size_t n, size_t bytes) {
   return static_cast<size_t>(std::snprintf(buf, n, "%.2f MiB", bytes / (1024.0 * 1024.0)));
@@ -98,11 +98,11 @@ cfid::cf_model_t model_message(const model::Model& m) {
 
 size_t round_up(size_t n) { return (n + 63) / 64 * 64; }
 
-size_t small_slot_bytes(const model::Model& m) {
+size_t belief_status_slot_bytes(const model::Model& m) {
   return round_up(std::max<size_t>(sized_belief(m).getEncodedSize(), sized_status(m).getEncodedSize()));
 }
 
-size_t large_slot_bytes(const model::Model& m, const ProcessParams& p) {
+size_t path_model_slot_bytes(const model::Model& m, const ProcessParams& p) {
   return round_up(std::max<size_t>(sized_path(m, p).getEncodedSize(), model_message(m).getEncodedSize()));
 }
 
@@ -111,13 +111,6 @@ size_t step_time_slots(const ProcessParams& p) {
 }
 
 }  // namespace
-
-std::string resolve_lcm_url(const std::string& flag_value) {
-  if (!flag_value.empty()) return flag_value;
-  const char* env = std::getenv("LCM_DEFAULT_URL");
-  if (env && *env) return env;
-  return kDefaultLcmUrl;
-}
 
 size_t model_bytes(const model::Model& m) {
   size_t n = sizeof(model::Model) + m.task.name.size() + m.hash.size();
@@ -147,8 +140,8 @@ MemoryPlan plan_memory(const model::Model& m, const filter::FilterParams& fp,
   plan.model = model_bytes(m);
   plan.filter = filter::required_bytes(m, fp);
   plan.input_ring = (static_cast<size_t>(p.ring_capacity) + 1) * sizeof(InputWrench);
-  plan.output_rings = static_cast<size_t>(p.out_queue_slots) * small_slot_bytes(m) +
-                      kLargeSlots * large_slot_bytes(m, p);
+  plan.output_rings = static_cast<size_t>(p.out_queue_slots) * belief_status_slot_bytes(m) +
+                      kPathModelSlots * path_model_slot_bytes(m, p);
   plan.decoder = decoder_bytes;
   plan.messages = static_cast<size_t>(p.path_max_steps) * sizeof(cfid::cf_path_step_t) +
                   static_cast<size_t>(m.n_cf()) * (sizeof(float) + 64) +
@@ -170,16 +163,17 @@ void check_budget(const MemoryPlan& plan) {
 }
 
 Estimator::Estimator(const model::Model& model, const filter::FilterParams& filter_params,
-                     const ProcessParams& params, lcm::LCM& lcm, std::unique_ptr<PathSource> path)
+                     const ProcessParams& params, lcm::LCM& lcm,
+                     std::unique_ptr<decode::FixedLagDecoder> decoder)
     : model_(model),
       params_(params),
       lcm_(lcm),
-      path_(std::move(path)),
-      plan_(plan_memory(model, filter_params, params, path_ ? path_->bytes() : 0)),
+      decoder_(std::move(decoder)),
+      plan_(plan_memory(model, filter_params, params, decoder_ ? decoder_->bytes() : 0)),
       filter_((check_budget(plan_), filter::make_filter(model, filter_params))),
       input_(static_cast<size_t>(params.ring_capacity)),
-      small_out_(static_cast<size_t>(params.out_queue_slots), small_slot_bytes(model)),
-      large_out_(kLargeSlots, large_slot_bytes(model, params)) {
+      belief_status_out_(static_cast<size_t>(params.out_queue_slots), belief_status_slot_bytes(model)),
+      path_model_out_(kPathModelSlots, path_model_slot_bytes(model, params)) {
   validate(params_);
   channel_names_[kBelief] = params_.channels.belief;
   channel_names_[kStatus] = params_.channels.status;
@@ -196,7 +190,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   model_msg_ = model_message(model_);
   no_belief_ = Eigen::VectorXd::Zero(model_.n_cf());
   path_msg_ = sized_path(model_, params_);
-  path_msg_.decoder.assign(path_ ? path_->name() : "none");
+  path_msg_.decoder.assign(decoder_ ? decode::to_string(decode::Method::kFixedLag) : "none");
   if (path_msg_.decoder.size() > kDecoderNameCapacity) path_msg_.decoder.resize(kDecoderNameCapacity);
   path_msg_.steps.clear();  // capacity stays
   path_msg_.n_steps = 0;
@@ -267,7 +261,7 @@ void Estimator::publish_loop(bool realtime) {
   for (;;) {
     const uint32_t seen = output_bell_.value();
     bool any = false;
-    for (MessageRing* ring : {&small_out_, &large_out_}) {
+    for (MessageRing* ring : {&belief_status_out_, &path_model_out_}) {
       int channel;
       const uint8_t* data;
       size_t length;
@@ -310,21 +304,23 @@ void Estimator::set_error(const char* text) {
 
 void Estimator::publish_belief(bool stale) {
   belief_msg_.stale = stale;
-  enqueue(small_out_, kBelief, belief_msg_);
+  enqueue(belief_status_out_, kBelief, belief_msg_);
 }
 
 void Estimator::publish_model() {
   model_msg_.utime = wall_utime();
-  enqueue(large_out_, kModel, model_msg_);
+  enqueue(path_model_out_, kModel, model_msg_);
 }
 
 void Estimator::publish_path(bool wait_for_room) {
-  if (!path_) return;
-  const int n = path_->n_steps();
+  if (!decoder_) return;
+  const std::vector<decode::PlanStep>& steps = decoder_->steps();
+  const int n = static_cast<int>(steps.size());
   const int first = std::max(0, n - params_.path_max_steps);
   path_msg_.steps.resize(static_cast<size_t>(n - first));  // within the reserved capacity
   for (int i = first; i < n; ++i) {
-    const PathStep s = path_->step(i);
+    // The decoder's steps onto the wire (planner_export::steps_of reads them back).
+    const decode::PlanStep& s = steps[static_cast<size_t>(i)];
     cfid::cf_path_step_t& out = path_msg_.steps[static_cast<size_t>(i - first)];
     out.cf = s.cf;
     out.t_start = s.t_start;
@@ -335,14 +331,14 @@ void Estimator::publish_path(bool wait_for_room) {
   }
   path_msg_.n_steps = n - first;
   path_sent_steps_ = n;
-  path_sent_cf_ = n > 0 ? path_->step(n - 1).cf : -1;
-  path_sent_final_ = n > 0 && path_->step(n - 1).is_final;
+  path_sent_cf_ = n > 0 ? steps.back().cf : -1;
+  path_sent_final_ = n > 0 && steps.back().is_final;
   path_dirty_ = false;
   path_msg_.utime = wall_utime();
   path_msg_.t_now = last_input_.utime * 1e-6;
-  path_msg_.t_last_contact = path_->t_last_contact();
-  path_msg_.in_contact = path_->in_contact();
-  enqueue(large_out_, kPath, path_msg_, wait_for_room);
+  path_msg_.t_last_contact = decoder_->t_last_contact();
+  path_msg_.in_contact = decoder_->in_contact();
+  enqueue(path_model_out_, kPath, path_msg_, wait_for_room);
 }
 
 void Estimator::publish_status() {
@@ -369,7 +365,7 @@ void Estimator::publish_status() {
     s.step_time_median_us = begin[step_time_count_ / 2];
   }
   step_time_count_ = 0;
-  enqueue(small_out_, kStatus, s);
+  enqueue(belief_status_out_, kStatus, s);
 }
 
 void Estimator::handle(const InputWrench& in) {
@@ -402,9 +398,9 @@ void Estimator::handle(const InputWrench& in) {
   // The input stopped (stale, or a jump in the sensor's clock beyond the stale timeout): the
   // decoder gets one no-contact sample just after the last wrench, so that no plan step
   // spans the dead time (a step of the same CF on both sides shows it in its `gaps`).
-  if (path_ && have_input_ &&
+  if (decoder_ && have_input_ &&
       (was_stale || (in.utime - last_input_.utime) * 1000 > stale_timeout_ns_)) {
-    if (path_->push(last_input_.utime * 1e-6 + 1e-3, no_belief_, 1.0, false, Wrench::Zero()))
+    if (decoder_->push(last_input_.utime * 1e-6 + 1e-3, no_belief_, 1.0, false, Wrench::Zero()))
       path_dirty_ = true;
   }
   last_input_ = in;
@@ -426,12 +422,14 @@ void Estimator::handle(const InputWrench& in) {
   publish_belief(false);
   have_belief_ = true;
 
-  if (path_ && path_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
+  if (decoder_ && decoder_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
     // A new step, another CF or a step becoming final goes out now; an open step that only
     // grows is refreshed with the status (the decoder reports every decided sample).
-    const int n = path_->n_steps();
-    const PathStep last = n > 0 ? path_->step(n - 1) : PathStep();
-    if (n != path_sent_steps_ || last.cf != path_sent_cf_ || last.is_final != path_sent_final_)
+    const std::vector<decode::PlanStep>& steps = decoder_->steps();
+    const int n = static_cast<int>(steps.size());
+    const int last_cf = n > 0 ? steps.back().cf : -1;
+    const bool last_final = n > 0 && steps.back().is_final;
+    if (n != path_sent_steps_ || last_cf != path_sent_cf_ || last_final != path_sent_final_)
       publish_path(false);
     else
       path_dirty_ = true;
@@ -505,11 +503,11 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   RunReport report;
   report.dropped_at_stop = input_.size();
   // All steps final, flushed before the threads end.
-  if (path_) {
-    path_->finish();
+  if (decoder_) {
+    decoder_->finish();
     publish_path(true);
   }
-  while (small_out_.full() && !io_failed_.load()) {
+  while (belief_status_out_.full() && !io_failed_.load()) {
     output_bell_.ring();
     timespec ts{0, 200000};
     nanosleep(&ts, nullptr);
@@ -527,7 +525,7 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   report.queue_overflows = input_.overflows();
   report.deadline_misses = deadline_misses_;
   report.messages_published = published_.load();
-  report.messages_dropped = small_out_.overflows() + large_out_.overflows();
+  report.messages_dropped = belief_status_out_.overflows() + path_model_out_.overflows();
   report.publish_errors = publish_errors_.load();
   report.io_failed = io_failed_.load();
   report.error = io_error_;

@@ -36,18 +36,14 @@
 #include <cfid/cf_path_t.hpp>
 #include <cfid/cf_status_t.hpp>
 
+#include "estimator/decode/fixed_lag.h"
 #include "estimator/filter/filter.h"
 #include "estimator/model/model.h"
 #include "estimator/process/doorbell.h"
-#include "estimator/process/path_source.h"
 #include "estimator/process/process_params.h"
 #include "estimator/process/spsc_ring.h"
 
 namespace cfid::process {
-
-// The LCM URL: --lcm-url if given, else $LCM_DEFAULT_URL, else the project's default.
-constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
-std::string resolve_lcm_url(const std::string& flag_value);
 
 struct InputWrench {
   int64_t utime = 0;
@@ -97,10 +93,12 @@ struct RunReport {
 class Estimator {
  public:
   // `lcm` must outlive the Estimator; it is used by the receive and publish threads only.
-  // `path` may be null (no CF_PATH). Throws InputError (params do not fit the model),
+  // `decoder`, the online fixed-lag smoother whose steps CF_PATH carries, may be null (no
+  // CF_PATH). Throws InputError (params do not fit the model),
   // BudgetError (over memory_budget) or IoError (LCM subscription).
   Estimator(const model::Model& model, const filter::FilterParams& filter_params,
-            const ProcessParams& params, lcm::LCM& lcm, std::unique_ptr<PathSource> path);
+            const ProcessParams& params, lcm::LCM& lcm,
+            std::unique_ptr<decode::FixedLagDecoder> decoder);
   ~Estimator();
   Estimator(const Estimator&) = delete;
   Estimator& operator=(const Estimator&) = delete;
@@ -132,15 +130,15 @@ class Estimator {
   ProcessParams params_;
   lcm::LCM& lcm_;
   lcm::Subscription* subscription_ = nullptr;
-  std::unique_ptr<PathSource> path_;
+  std::unique_ptr<decode::FixedLagDecoder> decoder_;
   MemoryPlan plan_;
   std::unique_ptr<filter::Filter> filter_;
   std::string channel_names_[kChannels];
 
   SpscRing<InputWrench> input_;
   Doorbell input_bell_;
-  MessageRing small_out_;  // CF_BELIEF, CF_STATUS
-  MessageRing large_out_;  // CF_PATH, CF_MODEL
+  MessageRing belief_status_out_;  // CF_BELIEF, CF_STATUS: every step, small slots
+  MessageRing path_model_out_;     // CF_PATH, CF_MODEL: rare, large slots
   Doorbell output_bell_;
 
   // Reused message objects (their containers sized once).

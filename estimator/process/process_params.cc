@@ -3,18 +3,14 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/yaml_params.h"
 
 namespace cfid::process {
 
-void check_config_sections(const YAML::Node& document, const std::string& file) {
-  if (!document || document.IsNull()) return;
-  if (!document.IsMap()) throw InputError(file + ": expected a map with filter, decoder, process");
-  yaml::check_keys(document, file, "", {"filter", "decoder", "process"});
-}
-
-ProcessParams parse_process_params(const YAML::Node& document, const std::string& file) {
+ProcessParams parse_process_params(const std::string& text, const std::string& file) {
+  const YAML::Node document = yaml::load_string(text, file);
   ProcessParams p;
   if (!document || !document.IsMap() || !document["process"]) return p;
   const YAML::Node node = document["process"];
@@ -83,6 +79,10 @@ void validate(const ProcessParams& p, const std::string& where) {
                          &p.channels.model, &p.channels.status})
     if (ch->empty() || ch->size() > 63) bad("channels: names must have 1..63 characters");
   if (problems.tellp() > 0) throw InputError(where + ": " + problems.str());
+}
+
+ProcessParams load_process_params(const std::string& path) {
+  return parse_process_params(read_file(path), path);
 }
 
 RealtimeParams realtime_for_filter(const ProcessParams& p, bool enabled) {

@@ -1,11 +1,10 @@
 // The cfid-estimator process' own parameters: `process:` in config/estimator.yaml (the
-// `filter:` and `decoder:` sections belong to the filter and the decoders).
+// `filter:` and `decoder:` sections belong to the filter and the decoders:
+// estimator/config/estimator_config.h).
 #pragma once
 
 #include <cstddef>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "common/realtime.h"
 
@@ -38,13 +37,12 @@ struct ProcessParams {
   Channels channels;
 };
 
-// Reads `process:` of a config document (absent: defaults). Unknown keys are InputError with
+// Reads `process:` of an estimator config (absent: defaults). Unknown keys are InputError with
 // file:line:col; validate() is called.
-ProcessParams parse_process_params(const YAML::Node& document, const std::string& file);
+ProcessParams parse_process_params(const std::string& yaml_text, const std::string& file);
+ProcessParams load_process_params(const std::string& path);
 // Throws InputError naming every bad value ("process.ring_capacity: must be >= 2, got 0").
 void validate(const ProcessParams& params, const std::string& where = "process");
-// Refuses top-level keys other than filter, decoder, process (a typo must not pass silently).
-void check_config_sections(const YAML::Node& document, const std::string& file);
 
 // Realtime settings for one of the process' threads.
 RealtimeParams realtime_for_filter(const ProcessParams& params, bool enabled);

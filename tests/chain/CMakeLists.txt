@@ -4,7 +4,7 @@ cfid_script_test(chain_test_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cha
 # The 3D model comes from the build's cache, built by filter_test_bundled_block_corner_3d.
 set_tests_properties(chain_test_3d PROPERTIES FIXTURES_REQUIRED model_block_corner_3d)
 
-# Record and replay, and the faults of issue 5 (tests/chain/test_chain_replay.sh,
+# Record and replay, and the chain's faults (tests/chain/test_chain_replay.sh,
 # test_chain_faults.sh SCENARIO PORT): real processes over udpm (ttl 0), each on its own port.
 cfid_script_test(chain_test_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_replay.sh 7682 7683 TIMEOUT 180 LABELS chain)
 cfid_script_test(chain_fault_driver_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_faults.sh driver-restart 7684 TIMEOUT 180 LABELS chain)

@@ -7,7 +7,7 @@
 #   LCM) gives the same sequence of CFs as the live exporter;
 # and against the simulated truth: the identified sequence is within edit distance 1 of the
 # demonstrated one (the quick start's seed, 1, is identified exactly; over seeds 1-7, 4 are, and
-# the misses drop the goal: README "Figures").
+# the misses drop the goal: docs/results.md).
 set -euo pipefail
 src=${CFID_SOURCE_DIR:?}
 bin=${CFID_BIN:?}

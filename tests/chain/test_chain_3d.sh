@@ -10,7 +10,7 @@
 # - the first CF demonstrated is not among the first two identified (simulator truth).
 # Prints the demonstrated sequence beside the identified one with their edit distance; a
 # mismatch there is reported, not failed (identification of the 3D task from wrenches alone
-# is far from exact: about 0.6 frame accuracy, README "Figures").
+# is far from exact: about 0.6 frame accuracy, docs/results.md).
 set -euo pipefail
 src=${CFID_SOURCE_DIR:?}
 bin=${CFID_BIN:?}
@@ -79,7 +79,7 @@ echo "identified   ($(echo "$live" | wc -l) steps): $(echo "$live" | paste -sd';
 # Against the truth, what the 3D filter does reliably: the first contact is identified, as the
 # plan's first step or right after a brief opening step. At the touch the wrench is small and
 # wide multi-contact cones fit it as well as the true vertex; on a loaded machine (CI) one of
-# them once led long enough to open the plan (README, "An onset prior").
+# them once led long enough to open the plan (docs/design.md, "An onset prior").
 first_demonstrated=$(sed -n 1p <<< "$demonstrated")
 first_identified=$(sed -n 1p <<< "$live")
 opening=$(sed -n 1,2p <<< "$live")

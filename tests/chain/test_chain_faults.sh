@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Whole-chain faults (issue 5), real processes over LCM (udpm, ttl 0, a port per scenario):
+# Whole-chain faults, real processes over LCM (udpm, ttl 0, a port per scenario):
 #   test_chain_faults.sh SCENARIO PORT
 # SCENARIO:
 #   driver-restart   the driver SIGKILLed mid-contact and restarted on the rest of the demo
@@ -58,8 +58,8 @@ scenario_driver_restart() {
     # final and the exporter ends the demonstration there. With the 0.5 s lead-in that is a
     # race, and when the contact resumes first in the same CF the exporter writes one plan
     # with two consecutive steps of that CF (no contact between them), which `cfid plan
-    # check` refuses: a product issue of its own (`cfid identify` of a "CF;none;CF"
-    # demonstration shows it too), not what this test is about.
+    # check` refuses (`cfid identify` of a "CF;none;CF" demonstration does the same): a
+    # matter of the exporter, not of this test.
     sed -e 's/^\(  lead_in_s:\).*/\1 1.5/' config/ft_driver.yaml > "$restart_config"
     grep -q '^  lead_in_s: 1.5$' "$restart_config" || fail "could not derive the restart config"
   else

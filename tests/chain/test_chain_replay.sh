@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Record and replay (issue 5): the chain runs once live on the 2D task (simulated sensor ->
+# Record and replay: the chain runs once live on the 2D task (simulated sensor ->
 # cfid-ft-driver -> cfid-estimator -> cfid-exporter, recorded by lcm-logger); then
 # lcm-logplayer plays only the driver's channels (FT_WRENCH, FT_RAW, FT_STATUS) of that log
 # into a FRESH cfid-estimator and cfid-exporter on another port. Checks:

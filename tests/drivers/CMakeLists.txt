@@ -1,4 +1,4 @@
-# Tests of the F/T driver (issue 4).
+# Tests of the F/T driver.
 cfid_test(test_drivers_ati_netcan SOURCES test_ati_netcan.cc LIBS cfid_drivers)
 cfid_test(test_drivers_slcan SOURCES test_slcan.cc LIBS cfid_drivers)
 cfid_test(test_drivers_socketcan SOURCES test_socketcan.cc LIBS cfid_drivers)

@@ -10,7 +10,7 @@
 #include "drivers/sensor/ati_netcan.h"
 #include "drivers/sensor/wrench_flags.h"
 #include "drivers/transport/candump.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::drivers;
 using cfid::Wrench;

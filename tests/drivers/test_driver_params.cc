@@ -5,7 +5,7 @@
 
 #include "common/errors.h"
 #include "drivers/process/driver_params.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::drivers;
 

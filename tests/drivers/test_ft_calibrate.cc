@@ -19,7 +19,7 @@
 #include "common/atomic_file.h"
 #include "drivers/compensation/static_poses.h"
 #include "drivers/process/driver_params.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::drivers;
 using Eigen::Vector3d;

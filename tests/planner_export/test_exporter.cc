@@ -13,8 +13,10 @@
 #include "estimator/model/model_builder.h"
 #include "estimator/model/model_file.h"
 #include "estimator/model/task.h"
+#include "plan/check.h"
+#include "plan/plan_file.h"
 #include "planner_export/exporter.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid;
 
@@ -95,13 +97,13 @@ TEST_CASE("a plan is written once the demonstration has ended, and it checks") {
   auto written = ex.on_path(path(good_walk(1.0), 4.1, 3.5, false));
   REQUIRE(written);
   CHECK(count_files(params.out_dir) == 1);
-  decode::Plan plan = decode::read_plan(*written);
+  plan::Plan plan = plan::read_plan(*written);
   REQUIRE(plan.steps.size() == 3);
   CHECK(plan.steps[0].cf == "B.v0/A.e3");
   CHECK(plan.steps[2].cf == "B.e0/A.e2 + B.e3/A.e3");
   CHECK(plan.model_hash == m.hash);
   CHECK(plan.task == "rect_corner_2d");
-  CHECK(planner_export::check_plan(plan, m).empty());
+  CHECK(plan::check_plan(plan, m).empty());
   // The same path again does not make a second plan.
   CHECK_FALSE(ex.on_path(path(good_walk(1.0), 4.5, 3.5, false)));
 }
@@ -125,8 +127,8 @@ TEST_CASE("waits for final steps unless the end is explicit; never overwrites") 
   CHECK(*second != *first);
   CHECK(read_file(*first) == before);
   CHECK(count_files(params.out_dir) == 2);
-  CHECK(decode::read_plan(*second).steps.size() == 3);
-  CHECK(decode::read_plan(*second).steps[0].t_start == Approx(10.0));
+  CHECK(plan::read_plan(*second).steps.size() == 3);
+  CHECK(plan::read_plan(*second).steps[0].t_start == Approx(10.0));
 }
 
 TEST_CASE("paths of another model and malformed paths are counted and skipped") {
@@ -149,11 +151,11 @@ TEST_CASE("paths of another model and malformed paths are counted and skipped") 
 
 TEST_CASE("plan check finds unknown CFs, non-edges, repeats and time errors") {
   const auto& m = rect_model();
-  decode::Plan plan;
+  plan::Plan plan;
   plan.task = m.task.name;
   plan.model_hash = m.hash;
   auto add = [&](const std::string& cf, double t0, double t1) {
-    decode::PlanFileStep s;
+    plan::Step s;
     s.cf = cf;
     s.t_start = t0;
     s.t_end = t1;
@@ -163,26 +165,26 @@ TEST_CASE("plan check finds unknown CFs, non-edges, repeats and time errors") {
   REQUIRE_FALSE(m.are_neighbours(m.find_cf("B.v0/A.e2"), m.find_cf("B.v0/A.e3")));
   add("B.v0/A.e2", 0, 1);
   add("B.v0/A.e3", 1.0005, 2);
-  CHECK(planner_export::check_plan(plan, m).size() == 1);
+  CHECK(plan::check_plan(plan, m).size() == 1);
   plan.steps[1].t_start = 1.5;  // half a second of no contact between them
-  CHECK(planner_export::check_plan(plan, m).empty());
+  CHECK(plan::check_plan(plan, m).empty());
   add("B.v0/A.e3", 2.0005, 3);
   add("B.nope/A.e9", 3, 4);
   add("B.e3/A.e3", 3.5, 3.2);
-  auto problems = planner_export::check_plan(plan, m);
+  auto problems = plan::check_plan(plan, m);
   CHECK(problems.size() >= 3);
   plan.model_hash = "0123";
-  CHECK(planner_export::check_plan(plan, m).size() > problems.size());
+  CHECK(plan::check_plan(plan, m).size() > problems.size());
 
   // Gaps must lie inside their step, in order.
   plan.model_hash = m.hash;
   plan.steps.resize(1);
   plan.steps[0].gaps = {{0.2, 0.4}, {0.5, 0.9}};
-  CHECK(planner_export::check_plan(plan, m).empty());
+  CHECK(plan::check_plan(plan, m).empty());
   plan.steps[0].gaps = {{0.5, 0.9}, {0.2, 0.4}};
-  CHECK(planner_export::check_plan(plan, m).size() == 1);
+  CHECK(plan::check_plan(plan, m).size() == 1);
   plan.steps[0].gaps = {{0.8, 1.2}};
-  CHECK(planner_export::check_plan(plan, m).size() == 1);
+  CHECK(plan::check_plan(plan, m).size() == 1);
 }
 
 TEST_CASE("write_new_file_atomically refuses to overwrite") {

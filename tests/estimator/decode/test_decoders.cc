@@ -5,13 +5,13 @@
 
 #include <cmath>
 
+#include "common/rng.h"
 #include "estimator/decode/decoder.h"
 #include "estimator/decode/fixed_lag.h"
-#include "estimator/decode/identify.h"
 #include "estimator/decode/metrics.h"
 #include "estimator/filter/particle_filter.h"
-#include "estimator/filter/rng.h"
-#include "tests/estimator/filter/small_models.h"
+#include "estimator/offline/identify.h"
+#include "tests/support/small_models.h"
 
 using namespace cfid::decode;
 using cfid::test::corner_model_2d;
@@ -109,7 +109,7 @@ TEST_CASE("decoders: a jump between non-neighbours becomes a valid path") {
 
 TEST_CASE("decoders keep their properties on random traces; fixed-lag with a long lag = Viterbi") {
   const auto m = corner_model_2d();
-  cfid::filter::Rng rng(5);
+  cfid::Rng rng(5);
   for (int trial = 0; trial < 20; ++trial) {
     BeliefTrace tr;
     tr.n_cf = m.n_cf();
@@ -177,7 +177,7 @@ TEST_CASE("filter + decoders identify a simulated demonstration of the hand mode
   cfid::filter::FilterParams fp;
   fp.particles = 3000;
   cfid::filter::ParticleFilter pf(m, fp);
-  const BeliefTrace tr = run_filter(pf, demo);
+  const BeliefTrace tr = cfid::offline::run_filter(pf, demo);
   for (Method method : kAll) {
     DecoderParams p;
     p.method = method;

@@ -5,18 +5,18 @@
 #include <cstdlib>
 #include <new>
 
+#include "common/rng.h"
 #include "estimator/decode/fixed_lag.h"
-#include "estimator/filter/rng.h"
-#include "tests/estimator/filter/small_models.h"
+#include "tests/support/small_models.h"
 
-#include "tests/alloc_interposer.h"
+#include "tests/support/alloc_interposer.h"
 
 TEST_CASE("fixed-lag push/finish: zero allocations over 20,000 samples") {
   const auto m = cfid::test::corner_model_2d();
   cfid::decode::DecoderParams p;
   p.max_steps = 16;
   cfid::decode::FixedLagDecoder d(m, p);
-  cfid::filter::Rng rng(3);
+  cfid::Rng rng(3);
   Eigen::VectorXd b(m.n_cf());
   const cfid::Wrench z = cfid::Wrench::Zero();
   g_allocations = 0;

@@ -5,12 +5,8 @@ foreach(src ${CFID_FILTER_TESTS})
   get_filename_component(name ${src} NAME_WE)
   cfid_test(filter_${name} SOURCES ${src} LIBS cfid_filter cfid_model cfid_simulate TIMEOUT 300)
 endforeach()
-# The bundled-model check needs the model builder; until it lands the test skips with a note.
-if(EXISTS ${CMAKE_SOURCE_DIR}/estimator/model/model_builder.cc)
-  target_compile_definitions(filter_test_bundled_models PRIVATE CFID_HAVE_MODEL_BUILDER=1)
-endif()
 # One test per bundled task (the same binary; CFID_TEST_TASKS picks the task), each with the
-# shipped config/estimator.yaml and the issue's two measurement models at 20,000 particles:
+# shipped config/estimator.yaml and two measurement models (eq. 12, noise-aware) at 20,000 particles:
 # TV within 3 times the Monte Carlo floor, and below 0.02. The 3D ones build their models into the build's
 # cache (build/cache) and set up the fixture the 3D chain test needs, so that it reuses the
 # model instead of building it again.

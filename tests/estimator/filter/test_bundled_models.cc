@@ -1,7 +1,7 @@
 // The particle filter against the exact filter on the bundled models (config/tasks/*.yaml,
 // built with the model builder), at 20,000 particles, over simulated demonstrations (cfid
 // simulate's random walks: B's pose moves continuously, as a demonstrator moves it), with the
-// shipped config/estimator.yaml and the two measurement models: eq. 12 ("paper") and
+// shipped config/estimator.yaml and two measurement models: eq. 12 ("paper") and
 // the noise-aware one without the Occam density ("noise_aware"); CFID_TEST_MEASUREMENT lists
 // them, CFID_TEST_LANDING=uniform replaces the shipped nearest landings.
 //
@@ -12,7 +12,7 @@
 //   here; systematic sampling can go below it); one that samples another kernel or weighs by
 //   another likelihood stays apart however many particles it has, while the floor shrinks as
 //   1 / sqrt(N) (moves to neighbours twice too often: 14 times the floor on rect_corner_2d).
-// - below CFID_TEST_MAX_TV, the 0.02. On the 3D models the posterior spreads over
+// - below CFID_TEST_MAX_TV, 0.02. On the 3D models the posterior spreads over
 //   10-40 CFs of a few percent each, so the floor alone is 0.008-0.012 there.
 //
 // The shipped Occam density is measured, not checked here: with it the exact posterior can
@@ -32,19 +32,15 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "estimator/filter/model_cache.h"
 #include "estimator/filter/pf_vs_exact.h"
+#include "estimator/model/model_cache.h"
 #include "estimator/simulate/simulate.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 namespace fs = std::filesystem;
 using namespace cfid::filter;
 
 TEST_CASE("particle filter vs exact filter on the bundled models") {
-#ifndef CFID_HAVE_MODEL_BUILDER
-  WARN("skipped: the model builder (estimator/model/model_builder.cc) is not in this tree yet");
-  return;
-#else
   std::vector<std::string> tasks;
   const fs::path dir = fs::path(cfid::test::source_dir()) / "config" / "tasks";
   if (fs::is_directory(dir))
@@ -64,14 +60,11 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     REQUIRE_FALSE(tasks.empty());
   }
   std::sort(tasks.begin(), tasks.end());
-  if (tasks.empty()) {
-    WARN("skipped: no bundled tasks in config/tasks yet");
-    return;
-  }
+  REQUIRE_FALSE(tasks.empty());
   for (const auto& task : tasks) {
     cfid::model::Model m;
     try {
-      m = load_or_build_model(task, cfid::test::build_dir() + "/cache", nullptr);
+      m = cfid::model::load_or_build_model(task, cfid::test::build_dir() + "/cache", nullptr);
     } catch (const cfid::Error& e) {
       // The model builder's own failures are its tests' business; say so loudly here.
       WARN(task << ": the model builder failed, filter not checked on it: " << e.what());
@@ -130,5 +123,4 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
       CHECK(tv < max_ratio * floor + 0.003);
     }
   }
-#endif
 }

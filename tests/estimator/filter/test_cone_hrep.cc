@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "common/rng.h"
 #include "estimator/filter/cone_hrep.h"
-#include "estimator/filter/rng.h"
-#include "tests/estimator/filter/small_models.h"
+#include "tests/support/small_models.h"
 
 using cfid::filter::ConeHRep;
 using cfid::filter::exact_cone_distance;
@@ -23,7 +23,7 @@ double hdist(const ConeHRep& h, const Eigen::VectorXd& w) {
 
 void check_against_nnls(const Eigen::MatrixXd& g, uint64_t seed) {
   const ConeHRep h = low_dim_cone_facets(g);
-  cfid::filter::Rng rng(seed);
+  cfid::Rng rng(seed);
   const int n = static_cast<int>(g.rows());
   // Positive combinations are inside.
   for (int t = 0; t < 200; ++t) {

@@ -9,10 +9,10 @@
 #include "common/errors.h"
 #include "estimator/filter/exact_filter.h"
 #include "estimator/filter/filter.h"
-#include "estimator/filter/model_cache.h"
+#include "estimator/model/model_cache.h"
 #include "estimator/filter/particle_filter.h"
 #include "estimator/simulate/simulate.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid;
 using namespace cfid::filter;
@@ -20,7 +20,7 @@ using namespace cfid::filter;
 namespace {
 
 const model::Model& rect_model() {
-  static const model::Model m = load_or_build_model(
+  static const model::Model m = model::load_or_build_model(
       test::source_dir() + "/config/tasks/rect_corner_2d.yaml", test::build_dir() + "/cache", {});
   return m;
 }

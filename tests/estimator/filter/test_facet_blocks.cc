@@ -7,10 +7,11 @@
 #include <limits>
 #include <vector>
 
+#include "common/rng.h"
 #include "estimator/filter/cone_hrep.h"
-#include "estimator/filter/rng.h"
 
 using namespace cfid::filter;
+using cfid::Rng;
 
 TEST_CASE("facet_block_max equals the row-wise maximum for every facet count and dimension") {
   Rng rng(3);

@@ -7,9 +7,9 @@
 
 #include "estimator/filter/exact_filter.h"
 #include "estimator/filter/particle_filter.h"
-#include "tests/estimator/filter/small_models.h"
+#include "tests/support/small_models.h"
 
-#include "tests/alloc_interposer.h"
+#include "tests/support/alloc_interposer.h"
 
 TEST_CASE("the interposer sees allocations") {
   g_counting = true;

@@ -7,12 +7,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/rng.h"
 #include "estimator/filter/cone_hrep.h"
-#include "estimator/filter/rng.h"
 #include "estimator/filter/state_space.h"
-#include "tests/estimator/filter/random_cones.h"
+#include "tests/support/random_cones.h"
 
 using namespace cfid::filter;
+using cfid::Rng;
 
 namespace {
 

@@ -11,13 +11,14 @@
 #include <cmath>
 #include <vector>
 
+#include "common/rng.h"
 #include "estimator/filter/cone_hrep.h"
 #include "estimator/filter/particle_filter.h"
-#include "estimator/filter/rng.h"
 #include "estimator/filter/state_space.h"
-#include "tests/estimator/filter/random_cones.h"
+#include "tests/support/random_cones.h"
 
 using namespace cfid::filter;
+using cfid::Rng;
 
 namespace {
 

@@ -7,13 +7,13 @@
 #include <cmath>
 
 #include "estimator/filter/filter_params.h"
-#include "estimator/filter/model_cache.h"
-#include "estimator/filter/rng.h"
+#include "estimator/model/model_cache.h"
+#include "common/rng.h"
 #include "estimator/filter/state_space.h"
 #include "estimator/model/cone_facets.h"
 #include "estimator/model/geometry.h"
 #include "estimator/model/motion_cone.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid;
 using namespace cfid::filter;
@@ -21,7 +21,7 @@ using namespace cfid::filter;
 namespace {
 
 const model::Model& rect_model() {
-  static const model::Model m = load_or_build_model(
+  static const model::Model m = model::load_or_build_model(
       test::source_dir() + "/config/tasks/rect_corner_2d.yaml", test::build_dir() + "/cache", {});
   return m;
 }

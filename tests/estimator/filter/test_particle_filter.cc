@@ -2,16 +2,17 @@
 // its step semantics (no contact, invalid input, restarts, budget, determinism).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "common/errors.h"
 #include "estimator/filter/exact_filter.h"
-#include "estimator/filter/model_cache.h"
 #include "estimator/filter/particle_filter.h"
-#include "tests/estimator/filter/small_models.h"
-#include "tests/test_paths.h"
+#include "estimator/model/model_cache.h"
+#include "tests/support/small_models.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::filter;
 using cfid::test::corner_model_2d;
@@ -124,9 +125,9 @@ TEST_CASE("the particle filter samples the exact filter's transition kernel") {
   // A flat likelihood: neither filter's update changes anything, so after k steps the
   // particles' histogram over states is k draws of ParticleFilter's transition (predict/move) and the exact
   // belief is k applications of ExactFilter::predict. Every kind of move is exercised, on the
-  // bundled rect_corner_2d model (194 states), whose nearest-pose landings make the result
+  // bundled rect_corner_2d model, whose nearest-pose landings make the result
   // non-uniform.
-  const auto m = load_or_build_model(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml",
+  const auto m = cfid::model::load_or_build_model(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml",
                                      cfid::test::build_dir() + "/cache", nullptr);
   FilterParams p;
   p.particles = 400000;
@@ -142,6 +143,7 @@ TEST_CASE("the particle filter samples the exact filter's transition kernel") {
   p.occam = false;
   cfid::Wrench z = cfid::Wrench::Zero();
   z[1] = 5;
+  double largest_bound = 0;
   for (double relocate : {0.0, 0.1}) {
     for (NeighbourPose landing : {NeighbourPose::kNearest, NeighbourPose::kUniform}) {
       // The onset prior is carried by weights (and so resampling), a uniform onset by neither.
@@ -160,21 +162,33 @@ TEST_CASE("the particle filter samples the exact filter's transition kernel") {
       const auto& ws = pf.workspace();
       for (int i = 0; i < p.particles; ++i) hist[ws.state[i]] += ws.w[i];
       const double tv = 0.5 * (hist - ex.state_belief()).cwiseAbs().sum();
-      // Sampling noise alone: about sqrt(n / (2 pi N)) = 0.009 at 194 states.
+      // Sampling noise alone: N_eff weighted draws from the exact belief q have
+      // E[TV] = 1/2 sum_i E|hist_i - q_i| ~ 1/2 sum_i sqrt(2 q_i (1 - q_i) / (pi N_eff)).
+      // Allow three times that (a TV over hundreds of states concentrates tightly on its mean).
+      double sum_w2 = 0;
+      for (int i = 0; i < p.particles; ++i) sum_w2 += ws.w[i] * ws.w[i];
+      const double n_eff = 1.0 / sum_w2;
+      double expected = 0;
+      for (int s = 0; s < n; ++s) {
+        const double q = ex.state_belief()[s];
+        expected += 0.5 * std::sqrt(2 * q * (1 - q) / (M_PI * n_eff));
+      }
       INFO("relocate " << relocate << ", nearest " << (landing == NeighbourPose::kNearest)
-                       << ", onset_multi_contact " << p.onset_multi_contact
-                       << ": state-level TV " << tv);
-      CHECK(tv < 0.02);
+                       << ", onset_multi_contact " << p.onset_multi_contact << ", " << n
+                       << " states, N_eff " << n_eff << ": state-level TV " << tv
+                       << ", sampling noise alone " << expected);
+      CHECK(tv < 3 * expected);
+      largest_bound = std::max(largest_bound, 3 * expected);
       if (p.onset_multi_contact == 1.0) CHECK(pf.counters().resamples == 0);
     }
   }
-  // The check has teeth: one step apart, the exact beliefs differ by far more than 0.02.
+  // The check has teeth: one step apart, the exact beliefs differ by far more than the noise.
   p.p_relocate = 0;
   p.through_none_pose = p.neighbour_pose = NeighbourPose::kNearest;
   ExactFilter a(m, p), b(m, p);
   for (int k = 0; k < 4; ++k) a.step(z);
   for (int k = 0; k < 5; ++k) b.step(z);
-  CHECK(0.5 * (a.state_belief() - b.state_belief()).cwiseAbs().sum() > 0.05);
+  CHECK(0.5 * (a.state_belief() - b.state_belief()).cwiseAbs().sum() > largest_bound);
 }
 
 TEST_CASE("no contact, invalid input and determinism") {

@@ -9,17 +9,18 @@
 #include <string>
 #include <vector>
 
-#include "estimator/filter/rng.h"
-#include "estimator/filter/model_cache.h"
+#include "common/rng.h"
 #include "estimator/filter/state_space.h"
-#include "tests/test_paths.h"
+#include "estimator/model/model_cache.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::filter;
+using cfid::Rng;
 
 namespace {
 
 cfid::model::Model rect_model() {
-  return load_or_build_model(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml",
+  return cfid::model::load_or_build_model(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml",
                              cfid::test::build_dir() + "/cache", nullptr);
 }
 

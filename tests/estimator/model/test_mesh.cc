@@ -6,7 +6,7 @@
 
 #include "common/errors.h"
 #include "estimator/model/mesh.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::model;
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "estimator/filter/rng.h"
+#include "common/rng.h"
 #include "estimator/model/cone_facets.h"
 #include "estimator/model/geometry.h"
 #include "estimator/model/motion_cone.h"
@@ -108,7 +108,7 @@ TEST_CASE("displacement_between is the motion that takes one pose to the other")
 }
 
 TEST_CASE("every motion generator lies inside the pose's own cone (random moves, 2D and 3D)") {
-  cfid::filter::Rng rng(5);
+  cfid::Rng rng(5);
   auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
   for (int dim : {2, 3}) {
     const Task task = dim == 2 ? planar_task(0.35) : spatial_task(0.35);

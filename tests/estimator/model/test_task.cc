@@ -8,7 +8,7 @@
 #include "common/errors.h"
 #include "estimator/model/geometry.h"
 #include "estimator/model/task.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::model;
 

@@ -14,7 +14,7 @@
 #include "estimator/model/geometry.h"
 #include "estimator/model/task.h"
 #include "estimator/model/voxmap_pointshell.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid::model;
 

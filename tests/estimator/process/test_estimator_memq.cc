@@ -7,13 +7,14 @@
 #include <limits>
 #include <thread>
 
+#include "common/cli/process_main.h"
 #include "common/errors.h"
-#include "common/yaml_params.h"
+#include "estimator/config/estimator_config.h"
 #include "estimator/filter/particle_filter.h"
 #include "estimator/process/estimator.h"
 #include "estimator/process/process_params.h"
 #include "estimator/simulate/simulate.h"
-#include "tests/estimator/process/process_test_support.h"
+#include "tests/support/process_test_support.h"
 
 using namespace cfid;
 using process::Estimator;
@@ -263,7 +264,7 @@ TEST_CASE("the memory budget is checked before anything starts, saying by how mu
 
 TEST_CASE("process params: defaults, every key, refusals with file and line") {
   auto parse = [](const std::string& text) {
-    return process::parse_process_params(yaml::load_string(text, "est.yaml"), "est.yaml");
+    return process::parse_process_params(text, "est.yaml");
   };
   const auto d = parse("filter:\n  particles: 10\n");
   CHECK(d.ring_capacity == 4096);
@@ -283,17 +284,15 @@ TEST_CASE("process params: defaults, every key, refusals with file and line") {
   CHECK_THROWS_AS(parse("process:\n  ring_capacity: 0\n"), InputError);
   CHECK_THROWS_AS(parse("process:\n  stale_timeout_s: -1\n"), InputError);
   CHECK_THROWS_AS(parse("process:\n  status_rate_hz: nan\n"), InputError);
-  CHECK_THROWS_AS(process::check_config_sections(yaml::load_string("filtre: {}\n", "x.yaml"), "x.yaml"),
-                  InputError);
-  CHECK_NOTHROW(process::check_config_sections(
-      yaml::load_string("filter: {}\ndecoder: {}\nprocess: {}\n", "x.yaml"), "x.yaml"));
+  CHECK_THROWS_AS(config::parse_estimator_config("filtre: {}\n", "x.yaml"), InputError);
+  CHECK_NOTHROW(config::parse_estimator_config("filter: {}\ndecoder: {}\nprocess: {}\n", "x.yaml"));
 }
 
 TEST_CASE("the LCM URL: flag, then LCM_DEFAULT_URL, then the default") {
   unsetenv("LCM_DEFAULT_URL");
-  CHECK(process::resolve_lcm_url("") == process::kDefaultLcmUrl);
+  CHECK(cli::resolve_lcm_url("") == cli::kDefaultLcmUrl);
   setenv("LCM_DEFAULT_URL", "memq://", 1);
-  CHECK(process::resolve_lcm_url("") == "memq://");
-  CHECK(process::resolve_lcm_url("udpm://239.255.76.67:7699?ttl=0") == "udpm://239.255.76.67:7699?ttl=0");
+  CHECK(cli::resolve_lcm_url("") == "memq://");
+  CHECK(cli::resolve_lcm_url("udpm://239.255.76.67:7699?ttl=0") == "udpm://239.255.76.67:7699?ttl=0");
   unsetenv("LCM_DEFAULT_URL");
 }

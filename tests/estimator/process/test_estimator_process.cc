@@ -16,8 +16,8 @@
 #include "common/atomic_file.h"
 #include "estimator/model/model_file.h"
 #include "estimator/simulate/simulate.h"
-#include "tests/estimator/process/process_test_support.h"
-#include "tests/test_paths.h"
+#include "tests/support/process_test_support.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid;
 

@@ -6,10 +6,10 @@
 #include <cstdlib>
 #include <thread>
 
-#include "estimator/process/decoder_path.h"
+#include "estimator/decode/fixed_lag.h"
 #include "estimator/process/estimator.h"
 #include "estimator/simulate/simulate.h"
-#include "tests/estimator/process/process_test_support.h"
+#include "tests/support/process_test_support.h"
 
 extern "C" void* __libc_malloc(size_t);
 extern "C" void* __libc_calloc(size_t, size_t);
@@ -70,7 +70,7 @@ TEST_CASE("no allocation on the filter thread over 10,000 steps") {
   dp.lag_s = 0.1;
   lcm::LCM lcm("memq://");
   test::Collector col(lcm);
-  process::Estimator est(m, fp, pp, lcm, std::make_unique<process::FixedLagPath>(m, dp));
+  process::Estimator est(m, fp, pp, lcm, std::make_unique<decode::FixedLagDecoder>(m, dp));
   std::atomic<bool> stop{false};
   process::RunReport report;
   std::thread runner([&] {

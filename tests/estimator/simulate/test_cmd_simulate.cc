@@ -12,8 +12,8 @@
 #include "common/atomic_file.h"
 #include "common/demo_csv.h"
 #include "estimator/model/model_file.h"
-#include "tests/estimator/simulate/sim_test_models.h"
-#include "tests/test_paths.h"
+#include "tests/support/sim_test_models.h"
+#include "tests/support/test_paths.h"
 
 using namespace cfid;
 

@@ -6,7 +6,8 @@
 #include "common/errors.h"
 #include "drivers/compensation/frames.h"
 #include "estimator/simulate/simulate.h"
-#include "tests/estimator/simulate/sim_test_models.h"
+#include "estimator/simulate/truth_file.h"
+#include "tests/support/sim_test_models.h"
 
 using namespace cfid;
 using cfid::simulate::SimParams;
@@ -311,7 +312,7 @@ TEST_CASE("truth.json lists the sequence and the segments") {
 #include "estimator/model/cone_facets.h"
 #include "estimator/model/model_builder.h"
 #include "estimator/model/task.h"
-#include "tests/test_paths.h"
+#include "tests/support/test_paths.h"
 
 TEST_CASE("on the bundled rect_corner_2d model: walks follow the graph, wrenches lie in their cones") {
   const auto task = model::load_task(cfid::test::source_dir() + "/config/tasks/rect_corner_2d.yaml");

@@ -1,0 +1,25 @@
+// A demonstration as the offline commands read it: a demo CSV (docs/formats.md) or an LCM log
+// of cfid.wrench_t events (what lcm-logger records of the chain).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "common/wrench.h"
+
+namespace cfid::offline {
+
+struct DemoReadReport {
+  size_t events = 0;          // LCM log: events on the channel
+  size_t decode_errors = 0;   // LCM log: messages that failed to decode
+  size_t out_of_order = 0;    // LCM log: samples whose time did not increase (skipped)
+};
+
+// `.lcmlog` (or a file starting with LCM's log magic): events of `channel` (cfid.wrench_t),
+// t = utime relative to the first event, in s. Otherwise a demo CSV.
+// Throws cfid::InputError for unreadable or empty input.
+std::vector<WrenchSample> read_demo(const std::string& path, const std::string& channel = "FT_WRENCH",
+                                    DemoReadReport* report = nullptr);
+
+}  // namespace cfid::offline

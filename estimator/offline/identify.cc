@@ -1,0 +1,69 @@
+#include "estimator/offline/identify.h"
+
+#include <cstdio>
+
+#include "common/errors.h"
+#include "estimator/config/estimator_config.h"
+#include "estimator/model/model_cache.h"
+#include "estimator/model/model_file.h"
+
+namespace cfid::offline {
+
+IdentifySetup load_identify_setup(const IdentifyConfig& c,
+                                  const std::function<void(const std::string&)>& progress) {
+  if (c.model_path.empty() == c.task_path.empty())
+    throw InputError("give exactly one of --model M.cfm and --task TASK.yaml");
+  IdentifySetup s;
+  if (!c.config_path.empty() || !c.overrides.empty()) {
+    const config::EstimatorConfig config =
+        c.config_path.empty() ? config::parse_estimator_config("", "--set", c.overrides)
+                              : config::load_estimator_config(c.config_path, c.overrides);
+    s.filter = config.filter;
+    s.decoder = config.decoder;
+  }
+  if (c.particles >= 0) {
+    if (c.particles < 1 || c.particles > 100000000)
+      throw InputError("--particles: must be in 1..100000000, got " + std::to_string(c.particles));
+    s.filter.particles = static_cast<int>(c.particles);
+  }
+  if (c.seed >= 0) s.filter.seed = static_cast<uint64_t>(c.seed);
+  filter::validate(s.filter, c.config_path.empty() ? "filter" : c.config_path);
+  s.model = c.model_path.empty() ? model::load_or_build_model(c.task_path, c.cache_dir, progress)
+                                 : model::load_model(c.model_path);
+  return s;
+}
+
+decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples) {
+  decode::BeliefTrace trace;
+  trace.n_cf = filter.states().n_cf();
+  trace.t.reserve(samples.size());
+  trace.p.reserve(samples.size() * trace.n_cf);
+  for (const auto& s : samples) {
+    const filter::StepStatus st = filter.step(s.w);
+    trace.push(s.t, filter.cf_belief(), filter.p_none(), st.in_contact, s.w);
+  }
+  return trace;
+}
+
+std::string format_beliefs_csv(const decode::BeliefTrace& trace, const model::Model& model) {
+  std::string out;
+  for (int c = 0; c < model.n_cf(); ++c)
+    out += "# p" + std::to_string(c) + " = " + model.cfs[c].name + "\n";
+  out += "t,p_none";
+  for (int c = 0; c < model.n_cf(); ++c) out += ",p" + std::to_string(c);
+  out += "\n";
+  char buf[48];
+  for (size_t k = 0; k < trace.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "%.4f,%.5g", trace.t[k], trace.p_none[k]);
+    out += buf;
+    const double* p = trace.belief(k);
+    for (int c = 0; c < trace.n_cf; ++c) {
+      std::snprintf(buf, sizeof buf, ",%.5g", p[c]);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace cfid::offline

@@ -1,0 +1,47 @@
+// Offline identification, the code path of `cfid identify` and `cfid eval`: the model and the
+// estimator config read and checked up front, then the same filter the cfid-estimator
+// process runs, over a whole demonstration, with the per-sample beliefs for the decoders.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/wrench.h"
+#include "estimator/decode/decoder.h"
+#include "estimator/filter/filter_params.h"
+#include "estimator/filter/filter.h"
+#include "estimator/model/model.h"
+
+namespace cfid::offline {
+
+// What the offline commands need before the filter runs.
+struct IdentifyConfig {
+  std::string model_path;   // a .cfm, or
+  std::string task_path;    // a task file, built with the model builder and cached
+  std::string cache_dir;    // "" : model::default_model_cache_dir()
+  std::string config_path;  // estimator.yaml ("" : built-in defaults)
+  long particles = -1;      // >= 1 overrides the config
+  long long seed = -1;      // >= 0 overrides the config
+  // "section.key=value" over the config's keys (`--set`, config::parse_overrides).
+  std::vector<std::string> overrides;
+};
+struct IdentifySetup {
+  model::Model model;
+  filter::FilterParams filter;
+  decode::DecoderParams decoder;
+};
+// Throws cfid::InputError naming the input (a missing file, a bad key, both or neither of
+// model and task given).
+IdentifySetup load_identify_setup(const IdentifyConfig& config,
+                                  const std::function<void(const std::string&)>& progress = {});
+
+// One filter step per sample, from the filter's current state (call filter.reset() first
+// for a fresh run).
+decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples);
+
+// Beliefs CSV: t,p_none,<one column per CF, named by index: p0,p1,...>, with a comment line
+// per CF naming it ("# p3 = B.e0/A.e2 + B.e3/A.e3").
+std::string format_beliefs_csv(const decode::BeliefTrace& trace, const model::Model& model);
+
+}  // namespace cfid::offline
