@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """K-fold cross-validation of estimator settings over `cfid eval --results` files.
 
-    cv.py [--folds K] [--decoder NAME] POINT=RESULTS.csv[,RESULTS.csv...] ...
+    cv.py [--folds K] [--decoder NAME] POINT::RESULTS.csv[,RESULTS.csv...] ...
 
 Each POINT names one candidate setting (a config of the estimator); its RESULTS files hold one
 row per demonstration and decoder (several files: e.g. one per filter seed, averaged per
@@ -21,9 +21,10 @@ import sys
 def read_points(specs, decoder):
     points = collections.OrderedDict()
     for spec in specs:
-        if "=" not in spec:
-            sys.exit(f"cv.py: '{spec}': expected POINT=RESULTS.csv[,RESULTS.csv...]")
-        name, files = spec.split("=", 1)
+        # "::" because point names hold "KEY=V" and so do the folders named after them.
+        if "::" not in spec:
+            sys.exit(f"cv.py: '{spec}': expected POINT::RESULTS.csv[,RESULTS.csv...]")
+        name, files = spec.split("::", 1)
         found = False
         for path in files.split(","):
             try:

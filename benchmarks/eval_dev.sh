@@ -64,7 +64,7 @@ for kv in $grid; do
   for p in "${points[@]}"; do for v in "${vs[@]}"; do next+=("${p:+$p }$key=$v"); done; done
   points=("${next[@]}")
 done
-point_name() { local n=${1:-config}; n=${n//filter./}; n=${n//decoder./}; echo "${n// /,}"; }
+point_name() { local n=${1:-config}; n=${n//filter./}; n=${n//decoder./}; echo "${n// /+}"; }  # "+": commas separate files
 
 echo "== eval_dev: ${#points[@]} point(s), sets: $sets, seeds: $seeds, $folds folds"
 echo "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?')"
@@ -96,7 +96,7 @@ for set in $sets; do
     for p in "${points[@]}"; do
       name=$(point_name "$p")
       files=$(ls "$out/$set/$name"/dev2_s*.csv | paste -sd, -)
-      specs+=("$name=$files")
+      specs+=("$name::$files")
     done
     python3 "$root/benchmarks/cv.py" --folds "$folds" --decoder "$dec" "${specs[@]}"
     # The point chosen on all of physics-dev-2, scored on physics-dev (untouched).
@@ -110,6 +110,6 @@ for set in $sets; do
     done
     echo "== $set, decoder $dec: physics-dev (untouched), point $best chosen on all of physics-dev-2"
     python3 "$root/benchmarks/cv.py" --folds 2 --decoder "$dec" --summary --only "$best" \
-      "$best_filter=$(ls "$out/$set/$best_filter"/dev1_s*.csv | paste -sd, -)"
+      "$best_filter::$(ls "$out/$set/$best_filter"/dev1_s*.csv | paste -sd, -)"
   done
 done

@@ -25,6 +25,15 @@ namespace cfid::tools {
 
 namespace {
 
+// RFC 4180: a field with a comma, a quote or a line break is quoted, its quotes doubled
+// (decoder variants are named "viterbi|KEY=V,KEY=V").
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 int run_eval(const Args& args) {
   return cli::run_guarded("cfid eval", [&]() {
     cli::ArgParser p("cfid eval",
@@ -166,11 +175,11 @@ int run_eval(const Args& args) {
         const Row& r = rows[i][m];
         const decode::Scores& s = r.scores;
         totals[m].add(s);
-        char line[160];
-        std::snprintf(line, sizeof line, "%s,%s,%.4f,%d,%d,%.1f,", d.name.c_str(),
-                      scored[m].name.c_str(), s.frame_accuracy, s.exact_sequence ? 1 : 0,
-                      s.edit_distance, 1e3 * s.boundary_error_s);
-        csv += line + joined(r.identified) + "," + joined(truths[i].sequence) + "\n";
+        char nums[96];
+        std::snprintf(nums, sizeof nums, "%.4f,%d,%d,%.1f", s.frame_accuracy,
+                      s.exact_sequence ? 1 : 0, s.edit_distance, 1e3 * s.boundary_error_s);
+        csv += csv_field(d.name) + "," + csv_field(scored[m].name) + "," + nums + "," +
+               csv_field(joined(r.identified)) + "," + csv_field(joined(truths[i].sequence)) + "\n";
         if (p.has("verbose")) {
           std::printf("%-10s %-9s frames %.3f  exact %-3s  edit %d  boundary %4.0f ms :",
                       d.name.c_str(), scored[m].name.c_str(), s.frame_accuracy,

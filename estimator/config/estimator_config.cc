@@ -56,6 +56,7 @@ decode::DecoderParams decoder_with(const decode::DecoderParams& base,
   d["transition_penalty"] = base.transition_penalty;
   d["paper_penalty"] = base.paper_penalty;
   d["belief_floor"] = base.belief_floor;
+  d["goal_end_penalty"] = base.goal_end_penalty;
   d["lag_s"] = base.lag_s;
   d["sample_rate_hz"] = base.sample_rate_hz;
   d["max_steps"] = base.max_steps;

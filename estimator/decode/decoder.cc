@@ -37,7 +37,7 @@ DecoderParams parse_decoder_params(const YAML::Node& document, const std::string
   const std::string ctx = "decoder";
   cfid::yaml::check_keys(node, file, ctx,
                          {"method", "min_step_s", "transition_penalty", "paper_penalty", "belief_floor", "lag_s",
-                          "sample_rate_hz", "max_steps"});
+                          "sample_rate_hz", "max_steps", "goal_end_penalty"});
   if (node["method"])
     p.method = parse_method(cfid::yaml::get_string(node, "method", file, ctx),
                             cfid::yaml::where(file, node["method"]) + ": key 'decoder.method'");
@@ -45,6 +45,7 @@ DecoderParams parse_decoder_params(const YAML::Node& document, const std::string
   cfid::yaml::read(node, "transition_penalty", p.transition_penalty, file, ctx);
   cfid::yaml::read(node, "paper_penalty", p.paper_penalty, file, ctx);
   cfid::yaml::read(node, "belief_floor", p.belief_floor, file, ctx);
+  cfid::yaml::read(node, "goal_end_penalty", p.goal_end_penalty, file, ctx);
   cfid::yaml::read(node, "lag_s", p.lag_s, file, ctx);
   cfid::yaml::read(node, "sample_rate_hz", p.sample_rate_hz, file, ctx);
   cfid::yaml::read(node, "max_steps", p.max_steps, file, ctx);
@@ -68,6 +69,8 @@ void validate(const DecoderParams& p, const std::string& where) {
   need(std::isfinite(p.transition_penalty) && p.transition_penalty >= 0,
        "decoder.transition_penalty: must be >= 0");
   need(std::isfinite(p.paper_penalty) && p.paper_penalty >= 0, "decoder.paper_penalty: must be >= 0");
+  need(std::isfinite(p.goal_end_penalty) && p.goal_end_penalty >= 0,
+       "decoder.goal_end_penalty: must be >= 0");
   need(std::isfinite(p.belief_floor) && p.belief_floor > 0 && p.belief_floor < 1,
        "decoder.belief_floor: must be in (0, 1)");
   need(std::isfinite(p.lag_s) && p.lag_s > 0 && p.lag_s <= 60, "decoder.lag_s: must be in (0, 60] s");
@@ -198,16 +201,37 @@ std::vector<PlanStep> decode_viterbi(const BeliefTrace& trace, const model::Mode
   std::vector<double> a(s), b(s);
   std::vector<int32_t> ints(n * trellis.ints_per_slice());
   std::vector<uint8_t> bytes(n * trellis.bytes_per_slice());
+  // The goal-end prior: the path is traced back from the last in-contact sample, its state
+  // chosen with the penalty on every CF but the goal (samples after it are no contact, which
+  // any CF may end in at the same price).
+  const int goal = model.task.goal.empty() ? -1 : model.find_cf(model.task.goal);
+  size_t last_contact = n;
+  if (params.goal_end_penalty > 0 && goal >= 0)
+    for (size_t t = n; t-- > 0;)
+      if (trace.in_contact[t]) {
+        last_contact = t;
+        break;
+      }
+  std::vector<double> at_last;
   trellis.start(trace.belief(0), trace.in_contact[0], a.data());
+  if (last_contact == 0) at_last = a;
   for (size_t t = 1; t < n; ++t) {
     trellis.step(trace.belief(t), trace.in_contact[t], a.data(), b.data(),
                  ints.data() + t * trellis.ints_per_slice(),
                  bytes.data() + t * trellis.bytes_per_slice());
     a.swap(b);
+    if (t == last_contact) at_last = a;
   }
-  std::vector<int> labels(n);
+  std::vector<int> labels(n, -1);
+  size_t end = n;
   int state = trellis.argmax(a.data());
-  for (size_t t = n; t-- > 0;) {
+  if (!at_last.empty()) {
+    for (int st = 1; st < s; ++st)
+      if (trellis.cf_of(st) != goal) at_last[st] -= params.goal_end_penalty;
+    state = trellis.argmax(at_last.data());
+    end = last_contact + 1;
+  }
+  for (size_t t = end; t-- > 0;) {
     labels[t] = trellis.cf_of(state);
     if (t > 0)
       state = trellis.back(state, ints.data() + t * trellis.ints_per_slice(),

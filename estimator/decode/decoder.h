@@ -51,6 +51,10 @@ struct DecoderParams {
   // shrunk (so a much smaller price for a change).
   double paper_penalty = 8;
   double belief_floor = 1e-4;        // probabilities below are taken as this (log domain)
+  // viterbi: nats charged to a plan whose last contact step is not the task's goal (a
+  // demonstration is of the assembly, and a person lets go once the part is home); 0 or a
+  // task without a goal: no such prior. Online decoders do not know where the end is.
+  double goal_end_penalty = 0;
   double lag_s = 1.0;                // fixed-lag: decision delay
   double sample_rate_hz = 1000;      // fixed-lag online: nominal rate (lag and min duration in samples)
   int max_steps = 4096;              // fixed-lag online: steps kept (oldest final ones dropped)

@@ -24,7 +24,8 @@ std::string MemoryReport::describe() const {
 
 MemoryReport memory_report(const model::Model& model, const FilterParams& params) {
   const StateSpace space(model, params);
-  return params.engine == Engine::kExact ? ExactFilter::memory_for(space, params)
+  return resolve_engine(params.engine, model.task.dim) == Engine::kExact
+             ? ExactFilter::memory_for(space, params)
                                          : ParticleFilter::memory_for(space, params);
 }
 
@@ -33,7 +34,7 @@ size_t required_bytes(const model::Model& model, const FilterParams& params) {
 }
 
 std::unique_ptr<Filter> make_filter(const model::Model& model, const FilterParams& params) {
-  if (params.engine == Engine::kExact)
+  if (resolve_engine(params.engine, model.task.dim) == Engine::kExact)
     return std::make_unique<ExactFilter>(model, params, params.exact_prune);
   return std::make_unique<ParticleFilter>(model, params);
 }

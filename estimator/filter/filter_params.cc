@@ -85,7 +85,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
        "memory_budget"});
   using cfid::yaml::read;
   p.engine = parse_choice<Engine>(node, "engine", file,
-                                 {{"particle", Engine::kParticle}, {"exact", Engine::kExact}},
+                                 {{"particle", Engine::kParticle}, {"exact", Engine::kExact}, {"auto", Engine::kAuto}},
                                  p.engine);
   read(node, "exact_prune", p.exact_prune, file, kContext);
   read(node, "particles", p.particles, file, kContext);
@@ -104,7 +104,10 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       node, "through_none_pose", file,
       {{"nearest", NeighbourPose::kNearest}, {"uniform", NeighbourPose::kUniform}},
       p.through_none_pose);
-  read(node, "motion_gate", p.motion_gate, file, kContext);
+  p.motion_gate = parse_choice<MotionGate>(
+      node, "motion_gate", file,
+      {{"false", MotionGate::kOff}, {"true", MotionGate::kOn}, {"auto", MotionGate::kAuto}},
+      p.motion_gate);
   read(node, "motion_gate_floor", p.motion_gate_floor, file, kContext);
   read(node, "landing_distance", p.landing_distance, file, kContext);
   p.measurement = parse_choice<MeasurementModel>(
@@ -228,7 +231,14 @@ double sensor_torque_sigma(const FilterParams& p) {
 const char* to_string(MeasurementModel m) {
   return m == MeasurementModel::kPaper ? "paper" : "noise_aware";
 }
-const char* to_string(Engine e) { return e == Engine::kExact ? "exact" : "particle"; }
+const char* to_string(Engine e) {
+  return e == Engine::kExact ? "exact" : e == Engine::kAuto ? "auto" : "particle";
+}
+
+Engine resolve_engine(Engine engine, int dim) {
+  if (engine != Engine::kAuto) return engine;
+  return dim == 2 ? Engine::kExact : Engine::kParticle;
+}
 const char* to_string(Resampling r) {
   return r == Resampling::kSystematic ? "systematic" : "stratified";
 }

@@ -20,7 +20,12 @@ enum class Resampling { kSystematic, kStratified };
 enum class Engine {
   kParticle,  // particle filter (particle_filter.h): cost set by the particle count
   kExact,     // exact filter over the states that hold mass (exact_filter.h)
+  kAuto,      // exact for 2D tasks (3-wrench: ~40 us a step), particle for 3D ones (whose
+              // 6-wrench likelihoods over every live state take milliseconds a step)
 };
+// The engine `engine` resolves to for a task of this dim (kAuto by dim, the others as named).
+Engine resolve_engine(Engine engine, int dim);
+enum class MotionGate { kOff, kOn, kAuto };
 enum class TorqueScale {
   kNoise,   // torques divided by sigma_torque, forces by sigma_force
   kLength,  // torques divided by sigma_force * characteristic_length
@@ -34,7 +39,7 @@ enum class NeighbourPose {
 };
 
 struct FilterParams {
-  Engine engine = Engine::kParticle;
+  Engine engine = Engine::kParticle;  // the config ships auto
   int particles = 10000;  // particle engine
   uint64_t seed = 1;      // particle engine
   // exact engine: a state whose posterior falls below exact_prune times the largest is
@@ -61,8 +66,10 @@ struct FilterParams {
   // separating ones not at all). A move from state s is taken with probability
   // motion_gate_floor + (1 - motion_gate_floor) exp(-d^2 / 2), d the distance of the last
   // in-contact wrench from the move's motion cone in noise units (as the likelihood's); else
-  // the particle stays. false: every move is taken.
-  bool motion_gate = false;
+  // the particle stays. kOff: every move is taken. kAuto: on with the exact engine only (a
+  // particle filter cannot follow the gated moves: on physics-dev box_corner_3d its frame
+  // accuracy falls from 0.73 to 0.30, docs/results.md).
+  MotionGate motion_gate = MotionGate::kOff;
   double motion_gate_floor = 0.0;
   // Landing distance of CF changes (along graph edges and through "no contact"): a move into
   // CF c' lands on its pose nearest the particle's pose, and is taken with probability

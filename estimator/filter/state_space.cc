@@ -308,7 +308,10 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
 
   // Motion gate: every move's motion cone (motion_cone.h), from the state's pose to the
   // move's target, in the measurement's coordinates.
-  if (params.motion_gate && !params.use_resulting_cone) {
+  const bool gate = params.motion_gate == MotionGate::kOn ||
+                    (params.motion_gate == MotionGate::kAuto &&
+                     resolve_engine(params.engine, model.task.dim) == Engine::kExact);
+  if (gate && !params.use_resulting_cone) {
     move_offset_.push_back(0);
     mf_off_.push_back(0);
     me_off_.push_back(0);

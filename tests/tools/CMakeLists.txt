@@ -3,3 +3,7 @@ cfid_script_test(tools_test_identify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/te
                  TIMEOUT 300 LABELS process)
 cfid_script_test(tools_test_lcm_spy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_lcm_spy.sh
                  TIMEOUT 180 LABELS process)
+# Accuracy in small sets with the shipped config (77: the physics sets are absent, skipped).
+cfid_script_test(tools_test_accuracy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_accuracy.sh
+                 TIMEOUT 600 LABELS chain)
+set_tests_properties(tools_test_accuracy PROPERTIES SKIP_RETURN_CODE 77)

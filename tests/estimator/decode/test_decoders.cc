@@ -107,6 +107,50 @@ TEST_CASE("decoders: a jump between non-neighbours becomes a valid path") {
   }
 }
 
+TEST_CASE("viterbi: the goal-end prior decides an undecided end, and only by its price") {
+  // CF a for 1 s, then 0.3 s where the belief is 0.6 on x and 0.35 on the goal g (both
+  // neighbours of a), then no contact. Ending in g instead of x costs
+  // 300 log(0.6 / 0.35) = 162 nats of emission: a goal-end penalty above that ends the plan
+  // in g, one below it leaves x.
+  auto m = corner_model_2d();
+  int a = -1, x = -1, g = -1;
+  for (int i = 0; i < m.n_cf() && g < 0; ++i)
+    for (int j = 0; j < m.n_cf() && g < 0; ++j)
+      for (int k = j + 1; k < m.n_cf() && g < 0; ++k)
+        if (i != j && i != k && m.are_neighbours(i, j) && m.are_neighbours(i, k)) a = i, x = j, g = k;
+  REQUIRE(g >= 0);
+  m.task.goal = m.cfs[g].name;
+  BeliefTrace tr;
+  tr.n_cf = m.n_cf();
+  cfid::Wrench z = cfid::Wrench::Zero();
+  z[1] = 5;
+  for (int t = 0; t < 1400; ++t) {
+    Eigen::VectorXd b = Eigen::VectorXd::Constant(m.n_cf(), 0.0);
+    const bool contact = t < 1300;
+    if (t < 1000) {
+      b.setConstant(0.1 / (m.n_cf() - 1));
+      b[a] = 0.9;
+    } else if (contact) {
+      b.setConstant(0.05 / (m.n_cf() - 2));
+      b[x] = 0.6;
+      b[g] = 0.35;
+    }
+    tr.push(t * 0.001, b, contact ? 0.0 : 1.0, contact, contact ? z : cfid::Wrench::Zero());
+  }
+  const double price = 300 * std::log(0.6 / 0.35);
+  DecoderParams p;
+  p.method = Method::kViterbi;
+  p.transition_penalty = 300;  // well below the 0.3 s's lead of x over a
+  CHECK(cfs_of(decode(tr, m, p)) == std::vector<int>{a, x});
+  p.goal_end_penalty = 0.8 * price;
+  CHECK(cfs_of(decode(tr, m, p)) == std::vector<int>{a, x});
+  p.goal_end_penalty = 1.2 * price;
+  CHECK(cfs_of(decode(tr, m, p)) == std::vector<int>{a, g});
+  // Without a goal in the task the prior has nothing to favour.
+  m.task.goal.clear();
+  CHECK(cfs_of(decode(tr, m, p)) == std::vector<int>{a, x});
+}
+
 TEST_CASE("decoders keep their properties on random traces; fixed-lag with a long lag = Viterbi") {
   const auto m = corner_model_2d();
   cfid::Rng rng(5);

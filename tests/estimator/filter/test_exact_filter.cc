@@ -28,7 +28,7 @@ const model::Model& rect_model() {
 FilterParams gated_params() {
   FilterParams p;
   p.engine = Engine::kExact;
-  p.motion_gate = true;
+  p.motion_gate = MotionGate::kOn;
   p.landing_distance = 0.002;
   p.p_relocate = 1e-6;
   p.occam_extent_weight = 0.015;
@@ -177,6 +177,15 @@ TEST_CASE("make_filter builds the engine the params name, within the memory budg
   auto particle = make_filter(m, p);
   CHECK(dynamic_cast<ParticleFilter*>(particle.get()) != nullptr);
   CHECK(particle->particles() == 500);
+  // auto: exact in 2D; the choice by dim itself, for both dims.
+  p.engine = Engine::kAuto;
+  auto automatic = make_filter(m, p);
+  CHECK(dynamic_cast<ExactFilter*>(automatic.get()) != nullptr);
+  CHECK(required_bytes(m, p) == exact->memory().total);
+  CHECK(resolve_engine(Engine::kAuto, 2) == Engine::kExact);
+  CHECK(resolve_engine(Engine::kAuto, 3) == Engine::kParticle);
+  CHECK(resolve_engine(Engine::kParticle, 2) == Engine::kParticle);
+  CHECK(resolve_engine(Engine::kExact, 3) == Engine::kExact);
   p.engine = Engine::kExact;
   p.memory_budget = 1024;
   CHECK_THROWS_AS(make_filter(m, p), BudgetError);

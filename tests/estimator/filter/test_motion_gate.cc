@@ -28,7 +28,7 @@ const model::Model& rect_model() {
 
 FilterParams gated_params() {
   FilterParams p;
-  p.motion_gate = true;
+  p.motion_gate = MotionGate::kOn;
   p.landing_distance = 0.002;
   return p;
 }
@@ -118,7 +118,7 @@ TEST_CASE("the gate's floor, and an ungated space") {
     gated.pose_neighbours(s, count);
     for (int k = 0; k < count; ++k) CHECK(gated.gate(s, k, meas) >= 0.25 - 1e-12);
   }
-  p.motion_gate = false;
+  p.motion_gate = MotionGate::kOff;
   const StateSpace plain(m, p);
   CHECK_FALSE(plain.gated());
   CHECK(plain.gate(1, 0, meas) == 1.0);
