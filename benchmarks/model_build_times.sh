@@ -24,6 +24,7 @@ stage_s() {
   local line
   line=$(grep -E "^$1: " "$2" | tail -1 || true)
   [ -n "$line" ] || { echo 0; return; }
+  [[ "$line" != *"not computed"* ]] || { echo 0; return; }  # 3D by default: --similarity off
   if [ "$1" = similarity ]; then
     echo "$line" | sed -E 's/.*\(force ([0-9.]+) s, hulls ([0-9.]+) s, pairs ([0-9.]+) s.*/\1 \2 \3/' |
       awk '{print $1 + $2 + $3}'

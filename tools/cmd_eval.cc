@@ -100,7 +100,8 @@ int run_eval(const Args& args) {
         scored.push_back(x);
       }
     const auto demos = offline::find_demos(p.get("demos"), per_demo);
-    const offline::IdentifyConfig base = identify_config(p);
+    offline::IdentifyConfig base = identify_config(p);
+    for (const auto& s : scored) base.need_similarity |= s.method == decode::Method::kPaper;
 
     const int jobs = p.has("jobs") ? static_cast<int>(p.get_int("jobs")) : 1;
     if (jobs < 1 || jobs > 64) throw InputError("--jobs: must be in 1..64");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "common/atomic_file.h"
@@ -103,9 +104,13 @@ int run_identify(const Args& args) {
     if (!p.has("plan")) throw InputError("cfid identify: --plan is required");
 
     // Everything is read and checked before the filter runs.
+    offline::IdentifyConfig config = identify_config(p);
+    std::optional<decode::Method> method;
+    if (p.has("decoder")) method = decode::parse_method(p.get("decoder"), "--decoder");
+    config.need_similarity = method == decode::Method::kPaper;
     offline::IdentifySetup setup = offline::load_identify_setup(
-        identify_config(p), [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
-    if (p.has("decoder")) setup.decoder.method = decode::parse_method(p.get("decoder"), "--decoder");
+        config, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    if (method) setup.decoder.method = *method;
     offline::DemoReadReport read_report;
     auto samples = offline::read_demo(p.get("demo"), p.get("channel"), &read_report);
     std::vector<LabelSample> labels;

@@ -25,12 +25,14 @@ namespace {
 int model_build(const Args& args) {
   cli::ArgParser p("cfid model build",
               "cfid model build TASK.yaml -o MODEL.cfm [--poses N] [--voxel-size M] [--seed N] "
-              "[--cache-dir DIR] [--quiet]");
+              "[--similarity auto|on|off] [--cache-dir DIR] [--quiet]");
   p.positional("TASK.yaml", "task file (cfid-task/1)");
   p.option("o", "model file to write (.cfm)");
   p.option("poses", "pose samples per CF (n_x; 0: 96 in dim 2, 24 in dim 3)", "0");
   p.option("voxel-size", "voxel edge of A in m (0: the task's, or from the geometry's scale)", "0");
   p.option("seed", "seed of the pose sampling", "1");
+  p.option("similarity", "the similarity index, read by the paper decoder only: auto (2D on, "
+                         "3D off: two thirds of a 3D build), on, off", "auto");
   p.option("cache-dir", "reuse (or fill) the model cache of `cfid identify --task` in DIR; "
                         "default build params only");
   p.flag("quiet", "no progress lines");
@@ -42,6 +44,11 @@ int model_build(const Args& args) {
   bp.poses_per_cf = static_cast<int>(p.get_int("poses"));
   bp.voxel_size = p.get_double("voxel-size");
   bp.seed = static_cast<uint64_t>(p.get_int("seed"));
+  const std::string similarity = p.get("similarity");
+  if (similarity == "auto") bp.similarity = model::SimilarityMode::kAuto;
+  else if (similarity == "on") bp.similarity = model::SimilarityMode::kOn;
+  else if (similarity == "off") bp.similarity = model::SimilarityMode::kOff;
+  else throw InputError("cfid model build: '--similarity " + similarity + "': expected auto, on or off");
   if (bp.poses_per_cf < 0 || bp.poses_per_cf > 10000)
     throw InputError("cfid model build: '--poses' must be in 0..10000");
   if (bp.voxel_size < 0) throw InputError("cfid model build: '--voxel-size' must be >= 0");
@@ -64,7 +71,7 @@ int model_build(const Args& args) {
         bp.seed != defaults.seed)
       throw InputError("cfid model build: '--cache-dir' holds models of the default build params: "
                        "drop --poses, --voxel-size and --seed");
-    m = model::load_or_build_model(task_path, p.get("cache-dir"), progress, stage);
+    m = model::load_or_build_model(task_path, p.get("cache-dir"), progress, stage, bp.similarity);
   } else {
     model::Task task = model::load_task(task_path);
     if (!quiet) std::printf("task: %s (dim %d) from %s\n", task.name.c_str(), task.dim, task_path.c_str());

@@ -76,6 +76,10 @@ void link_pose_neighbours(const Task& task, int k, ContactFormation& cf) {
 
 }  // namespace
 
+bool similarity_on(SimilarityMode mode, int dim) {
+  return mode == SimilarityMode::kOn || (mode == SimilarityMode::kAuto && dim == 2);
+}
+
 Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress,
                   const StageFn& stage) {
   auto say = [&](const std::string& line) {
@@ -220,6 +224,12 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
           process_cpu() - c0));
 
   // 4. Similarity between neighbouring CFs.
+  if (!similarity_on(params.similarity, task.dim)) {
+    say("similarity: not computed (only the paper decoder uses it; build with --similarity on)");
+    say(fmt("model: %d CFs built in %.2f s (cpu %.2f s)", model.n_cf(), seconds_since(t_start),
+            process_cpu() - cpu_start));
+    return model;
+  }
   t0 = Clock::now();
   c0 = process_cpu();
   // 3D graphs reach hundreds of CFs and thousands of edges: the sampled 6-D intersections

@@ -15,6 +15,16 @@ namespace cfid::model {
 // Changes whenever the builder's output for a task changes (model caches key on it).
 constexpr int kModelBuilderVersion = 3;
 
+// The similarity index (similarity.h) serves the paper decoder only. In 2D it is exact and
+// cheap; in 3D its sampled 6-D hulls and intersections are two thirds of a build.
+enum class SimilarityMode {
+  kAuto,  // on in dim 2, off in dim 3
+  kOn,
+  kOff,
+};
+// Whether `mode` computes the similarity for a task of this dim.
+bool similarity_on(SimilarityMode mode, int dim);
+
 struct BuildParams {
   // n_x: pose samples per CF; 0: 96 in dim 2, 24 in dim 3. Dense enough in dim 2 that a CF's
   // poses come within a contact tolerance of its neighbours' (the filter lands CF changes on
@@ -26,6 +36,7 @@ struct BuildParams {
   uint64_t seed = 1;
   int similarity_samples = 2000;  // dim 3: samples per hypervolume intersection (similarity.h)
   int hull_cone_sides = 4;        // dim 3: friction-cone sides of the hypervolumes
+  SimilarityMode similarity = SimilarityMode::kAuto;  // off: the model's gamma matrices empty
 };
 
 // Called once per stage with a short line ("enumerate: 9 CFs, 16 edges (1.2 s)").

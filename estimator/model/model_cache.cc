@@ -22,9 +22,11 @@ std::string default_model_cache_dir() {
 
 Model load_or_build_model(const std::string& task_path, const std::string& cache_dir,
                           const std::function<void(const std::string&)>& progress,
-                          const std::function<void(const std::string&, long, long)>& stage) {
+                          const std::function<void(const std::string&, long, long)>& stage,
+                          SimilarityMode similarity) {
   const Task task = load_task(task_path);  // validates, names the errors
   BuildParams params;
+  params.similarity = similarity;
   std::string key_text = "cfid-model-cache/1\nformat " + std::to_string(kModelFormatVersion) +
                          "\nbuilder " + std::to_string(kModelBuilderVersion) +
                          "\ntask " + sha256_hex(read_file(task_path));
@@ -35,6 +37,8 @@ Model load_or_build_model(const std::string& task_path, const std::string& cache
   key_text += "\nparams " + std::to_string(params.poses_per_cf) + " " +
               std::to_string(params.search_samples) + " " + std::to_string(params.voxel_size) +
               " " + std::to_string(params.pose_neighbours) + " " + std::to_string(params.seed);
+  // (Only a model without the index adds to the key: models with it keep their cache names.)
+  if (!similarity_on(similarity, task.dim)) key_text += "\nno similarity";
   const std::string dir = cache_dir.empty() ? default_model_cache_dir() : cache_dir;
   const std::string path = dir + "/" + task.name + "-" + sha256_hex(key_text).substr(0, 16) + ".cfm";
   auto say = [&](const std::string& line) {

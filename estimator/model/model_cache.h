@@ -8,6 +8,7 @@
 #include <string>
 
 #include "estimator/model/model.h"
+#include "estimator/model/model_builder.h"
 
 namespace cfid::model {
 
@@ -18,8 +19,11 @@ std::string default_model_cache_dir();
 // and stores it there. Throws cfid::InputError for a bad task file. `progress` gets the
 // builder's stage lines and "model cache: ..." lines.
 // `stage` gets the builder's progress within its stages (model_builder.h StageFn).
+// `similarity`: whether the model carries the similarity index (model_builder.h); models
+// with and without it are cached apart.
 Model load_or_build_model(const std::string& task_path, const std::string& cache_dir,
                           const std::function<void(const std::string&)>& progress,
-                          const std::function<void(const std::string&, long, long)>& stage = {});
+                          const std::function<void(const std::string&, long, long)>& stage = {},
+                          SimilarityMode similarity = SimilarityMode::kAuto);
 
 }  // namespace cfid::model

@@ -28,8 +28,15 @@ IdentifySetup load_identify_setup(const IdentifyConfig& c,
   }
   if (c.seed >= 0) s.filter.seed = static_cast<uint64_t>(c.seed);
   filter::validate(s.filter, c.config_path.empty() ? "filter" : c.config_path);
-  s.model = c.model_path.empty() ? model::load_or_build_model(c.task_path, c.cache_dir, progress)
-                                 : model::load_model(c.model_path);
+  const bool similarity = c.need_similarity || s.decoder.method == decode::Method::kPaper;
+  s.model = c.model_path.empty()
+                ? model::load_or_build_model(c.task_path, c.cache_dir, progress, {},
+                                             similarity ? model::SimilarityMode::kOn
+                                                        : model::SimilarityMode::kAuto)
+                : model::load_model(c.model_path);
+  if (similarity && s.model.gamma.size() == 0 && progress)
+    progress("note: the model has no similarity index (cfid model build --similarity on); the "
+             "paper decoder runs without its similarity reduction");
   return s;
 }
 

@@ -25,6 +25,9 @@ struct IdentifyConfig {
   long long seed = -1;      // >= 0 overrides the config
   // "section.key=value" over the config's keys (`--set`, config::parse_overrides).
   std::vector<std::string> overrides;
+  // A task's model is built with the similarity index when this is set or the config's
+  // decoder is the paper's (the only one that reads it; model_builder.h SimilarityMode).
+  bool need_similarity = false;
 };
 struct IdentifySetup {
   model::Model model;
