@@ -21,14 +21,20 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 exact() { awk -F, 'NR > 1 && $2 == "viterbi" && $4 == 1 { n++ } END { print n + 0 }' "$1"; }
 skipped=()
 
+# check_set ID LABEL DIR MIN: the shipped config over the 10 demos of DIR, at least MIN exact.
+check_set() {
+  "$BIN/cfid" eval --task-per-demo --demos "$3" --config config/estimator.yaml --decoders viterbi \
+    --cache-dir "$tmp/cache" --jobs 2 --results "$tmp/$1.csv" > "$tmp/$1.txt" 2>&1 ||
+    { cat "$tmp/$1.txt"; fail "cfid eval on $3"; }
+  local n
+  n=$(exact "$tmp/$1.csv")
+  echo "$2: $n/10 exact"
+  [ "$n" -ge "$4" ] || { cat "$tmp/$1.txt"; fail "$2: $n/10 exact < $4"; }
+}
+
 dev=$SHARED/data/physics-dev/rect_corner_2d
 if [ -d "$dev" ]; then
-  "$BIN/cfid" eval --task-per-demo --demos "$dev" --config config/estimator.yaml --decoders viterbi \
-    --cache-dir "$tmp/cache" --jobs 2 --results "$tmp/dev.csv" > "$tmp/dev.txt" 2>&1 ||
-    { cat "$tmp/dev.txt"; fail "cfid eval on $dev"; }
-  n=$(exact "$tmp/dev.csv")
-  echo "physics-dev rect_corner_2d: $n/10 exact"
-  [ "$n" -ge "${CFID_MIN_DEV:-9}" ] || { cat "$tmp/dev.txt"; fail "physics-dev: $n/10 exact < ${CFID_MIN_DEV:-9}"; }
+  check_set dev "physics-dev rect_corner_2d" "$dev" "${CFID_MIN_DEV:-9}"
 else
   skipped+=("physics-dev (no $dev)")
 fi
@@ -39,12 +45,7 @@ if [ -d "$dev2" ]; then
   for i in 000 008 016 024 032 040 048 056 064 072; do
     for f in "$(cd "$dev2" && pwd)/demo_$i".*; do ln -s "$f" "$tmp/dev2/"; done
   done
-  "$BIN/cfid" eval --task-per-demo --demos "$tmp/dev2" --config config/estimator.yaml --decoders viterbi \
-    --cache-dir "$tmp/cache" --jobs 2 --results "$tmp/dev2.csv" > "$tmp/dev2.txt" 2>&1 ||
-    { cat "$tmp/dev2.txt"; fail "cfid eval on $dev2"; }
-  n=$(exact "$tmp/dev2.csv")
-  echo "physics-dev-2 rect_corner_2d, every 8th demo: $n/10 exact"
-  [ "$n" -ge "${CFID_MIN_DEV2:-7}" ] || { cat "$tmp/dev2.txt"; fail "physics-dev-2: $n/10 exact < ${CFID_MIN_DEV2:-7}"; }
+  check_set dev2 "physics-dev-2 rect_corner_2d, every 8th demo" "$tmp/dev2" "${CFID_MIN_DEV2:-7}"
 else
   skipped+=("physics-dev-2 (no $dev2)")
 fi
