@@ -5,6 +5,8 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/yaml_params.h"
+#include "estimator/decode/decoder_yaml.h"
+#include "estimator/filter/filter_params_yaml.h"
 
 namespace cfid::config {
 

@@ -1,4 +1,5 @@
 #include "estimator/decode/decoder.h"
+#include "estimator/decode/decoder_yaml.h"
 
 #include <algorithm>
 #include <cmath>

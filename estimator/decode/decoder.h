@@ -29,8 +29,6 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "common/wrench.h"
 #include "estimator/model/model.h"
 
@@ -60,9 +58,8 @@ struct DecoderParams {
   int max_steps = 4096;              // fixed-lag online: steps kept (oldest final ones dropped)
 };
 
-// Reads `decoder:` (or the whole map when it has no such key); unknown keys refused.
-DecoderParams parse_decoder_params(const YAML::Node& node, const std::string& file);
-// `decoder:` of a file; the defaults when the file has none.
+// `decoder:` of a file; the defaults when the file has none. (The reader of a parsed YAML
+// document, parse_decoder_params, is in decoder_yaml.h.)
 DecoderParams load_decoder_params(const std::string& path);
 void validate(const DecoderParams& params, const std::string& where = "decoder");
 

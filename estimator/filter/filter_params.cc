@@ -1,4 +1,5 @@
 #include "estimator/filter/filter_params.h"
+#include "estimator/filter/filter_params_yaml.h"
 
 #include <cmath>
 #include <cstdlib>

@@ -8,8 +8,6 @@
 #include <cstdint>
 #include <string>
 
-#include <yaml-cpp/yaml.h>
-
 namespace cfid::filter {
 
 enum class MeasurementModel {
@@ -139,11 +137,9 @@ struct FilterParams {
   size_t memory_budget = 256u << 20;  // bytes: the process plans model + tables + workspace
 };
 
-// Reads the `filter:` map of a YAML document (or the whole document when it has no `filter:`
-// key); `file` names the source in messages. Unknown keys are InputError.
-FilterParams parse_filter_params(const YAML::Node& node, const std::string& file);
 // Loads `filter:` from a file (config/estimator.yaml); other top-level keys are left to
-// their owners (e.g. `process:`), unknown keys inside `filter:` are refused.
+// their owners (e.g. `process:`), unknown keys inside `filter:` are refused. (The reader of a
+// parsed YAML document, parse_filter_params, is in filter_params_yaml.h.)
 FilterParams load_filter_params(const std::string& path);
 
 // Throws cfid::InputError listing every inconsistent or out-of-range value ("filter.particles:

@@ -7,6 +7,7 @@
 #include "common/errors.h"
 #include "common/yaml_params.h"
 #include "estimator/filter/filter_params.h"
+#include "estimator/filter/filter_params_yaml.h"
 #include "tests/support/test_paths.h"
 
 using namespace cfid::filter;

@@ -17,7 +17,9 @@
 #include "common/errors.h"
 #include "estimator/config/estimator_config.h"
 #include "estimator/decode/decoder.h"
+#include "estimator/decode/decoder_yaml.h"
 #include "estimator/filter/filter_params.h"
+#include "estimator/filter/filter_params_yaml.h"
 #include "estimator/offline/demo_input.h"
 
 TEST_CASE("read_demo reads FT_WRENCH events of an LCM log") {
