@@ -1,7 +1,7 @@
 // Scores of an identified plan against the truth of a demonstration (`cfid eval`):
 //   frame accuracy   over in-contact samples (label not "none"): the CF of the plan step whose
 //                    [t_start, t_end] contains t, else "none", against the label
-//                    (as ../shared/data/physics-dev/README.md defines it);
+//                    (the per-sample labels of docs/formats.md, "Demonstrations");
 //   exact sequence   the plan's step CFs in order equal the demonstrated sequence;
 //   edit distance    Levenshtein distance between the two sequences (CF names as symbols);
 //   boundary error   for each true segment's start and end, the distance to the nearest plan

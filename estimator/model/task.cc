@@ -1,4 +1,4 @@
-// Parsing and validation of cfid-task/1 files (../shared/spec/task-format.md).
+// Parsing and validation of cfid-task/1 files (docs/formats.md, "Task files").
 //
 // Required keys: format, dim, static, moving, friction, pose_limits.
 // Optional keys and their defaults: name (the file's stem), cone_sides 60,

@@ -1,4 +1,4 @@
-// Task files (`cfid-task/1`, ../shared/spec/task-format.md): geometry of A and B, contact
+// Task files (`cfid-task/1`, docs/formats.md "Task files"): geometry of A and B, contact
 // physics, and the region of poses a demonstration may visit.
 #pragma once
 

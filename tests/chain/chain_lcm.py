@@ -38,7 +38,7 @@ import tempfile
 import time
 import urllib.parse
 
-# The channel table of ../shared/spec/lcm-channels.md: channel -> type name.
+# The channel table of docs/formats.md ("LCM channels"): channel -> type name.
 CHANNEL_TYPES = {
     "FT_RAW": "ft_raw_t",
     "FT_WRENCH": "wrench_t",
