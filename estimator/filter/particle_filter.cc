@@ -23,10 +23,10 @@ void FilterWorkspace::allocate(int particles, const StateSpace& space) {
   state.assign(n, 0);
   state_next.assign(n, 0);
   w.assign(n, 1.0 / particles);
-  main_cache.assign(n_states, 0.0);
+  state_ll_main.assign(n_states, 0.0);
   state_w.assign(n_states, 0.0);
-  ll_stamp.assign(n_states, 0);
-  lik_cache.assign(n_states, 0.0);
+  state_step_stamp.assign(n_states, 0);
+  state_scaled_lik.assign(n_states, 0.0);
   touched.assign(n_states, 0);
   touched_bits.assign((static_cast<size_t>(n_states) + 63) / 64, 0);
   state_mass.assign(n_states, 0.0);
@@ -50,9 +50,9 @@ size_t FilterWorkspace::bytes_for(int particles, const StateSpace& space) {
 size_t FilterWorkspace::bytes() const {
   return sizeof(FilterWorkspace) + memo.bytes() + state.capacity() * sizeof(int32_t) +
          state_next.capacity() * sizeof(int32_t) + w.capacity() * sizeof(double) +
-         main_cache.capacity() * sizeof(double) + ll_stamp.capacity() * sizeof(uint32_t) +
-         state_w.capacity() * sizeof(double) +
-         lik_cache.capacity() * sizeof(double) + touched.capacity() * sizeof(int32_t) +
+         state_ll_main.capacity() * sizeof(double) +
+         state_step_stamp.capacity() * sizeof(uint32_t) + state_w.capacity() * sizeof(double) +
+         state_scaled_lik.capacity() * sizeof(double) + touched.capacity() * sizeof(int32_t) +
          state_mass.capacity() * sizeof(double) + cf_partial.capacity() * sizeof(double) +
          touched_bits.capacity() * sizeof(uint64_t) +
          static_cast<size_t>(cf_belief.size()) * sizeof(double);
@@ -271,7 +271,7 @@ void ParticleFilter::resample() {
   int n_states = n_touched_;
   if (state_sums_valid_) {
     const double* state_w = ws_.state_w.data();
-    const double* lik = ws_.lik_cache.data();
+    const double* lik = ws_.state_scaled_lik.data();
     for (int t = 0; t < n_touched_; ++t) mass[touched[t]] = state_w[touched[t]] * lik[touched[t]];
   } else {
     n_states = space_.n_states();
@@ -309,13 +309,13 @@ void ParticleFilter::resample() {
 void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& status) {
   const int n_states = space_.n_states();
   double best = kNegInf;
-  // main_cache holds this step's main terms of the states evaluated already: turned into
+  // state_ll_main holds this step's main terms of the states evaluated already: turned into
   // log-likelihoods in place (the same values log_likelihood gives), the others evaluated.
-  double* ll = ws_.main_cache.data();
+  double* ll = ws_.state_ll_main.data();
   for (int s = 1; s < n_states; ++s) {
-    if (ws_.ll_stamp[s] != ws_.stamp) {
+    if (ws_.state_step_stamp[s] != ws_.stamp) {
       ll[s] = space_.log_likelihood(s, m);
-      ws_.ll_stamp[s] = ws_.stamp;
+      ws_.state_step_stamp[s] = ws_.stamp;
     } else {
       ll[s] = StateSpace::with_floor(ll[s], m);
     }
@@ -372,9 +372,10 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   Measurement m;
   space_.prepare(z, m);
 
-  // A new cache generation; on wrap-around clear the stamps.
+  // A new step stamp (state_ll_main and state_w of older stamps are stale); on wrap-around
+  // clear the stamps.
   if (++ws_.stamp == 0) {
-    std::fill(ws_.ll_stamp.begin(), ws_.ll_stamp.end(), 0);
+    std::fill(ws_.state_step_stamp.begin(), ws_.state_step_stamp.end(), 0);
     ws_.stamp = 1;
   }
   predict();
@@ -384,9 +385,9 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   // once more to write their weights (and the ESS).
   const int32_t* state = ws_.state.data();
   double* w = ws_.w.data();
-  double* main = ws_.main_cache.data();
+  double* main = ws_.state_ll_main.data();
   double* state_w = ws_.state_w.data();
-  uint32_t* ll_stamp = ws_.ll_stamp.data();
+  uint32_t* state_step_stamp = ws_.state_step_stamp.data();
   int32_t* touched = ws_.touched.data();
   const uint32_t stamp = ws_.stamp;
   const int n = n_;
@@ -394,8 +395,8 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   {
     for (int i = 0; i < n; ++i) {
       const int s = state[i];
-      if (ll_stamp[s] != stamp) {
-        ll_stamp[s] = stamp;
+      if (state_step_stamp[s] != stamp) {
+        state_step_stamp[s] = stamp;
         touched[n_touched++] = s;
         state_w[s] = 0;
       }
@@ -429,7 +430,7 @@ StepStatus ParticleFilter::step(const Wrench& z) {
   }
   // Weights times exp(main - top) + exp(floor - top) (the likelihood over e^top: one exp per
   // state; top is within log 2 of the best log-likelihood, so nothing under- or overflows).
-  double* lik = ws_.lik_cache.data();
+  double* lik = ws_.state_scaled_lik.data();
   double sum = 0, sum_sq = 0;
   double* cf_sum = ws_.cf_partial.data();  // n_cf + 1 slots: "no contact", then the CFs
   const int slots = space_.n_cf() + 1;

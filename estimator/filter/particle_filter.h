@@ -41,12 +41,13 @@ namespace cfid::filter {
 struct FilterWorkspace {
   std::vector<int32_t> state, state_next;  // per particle
   std::vector<double> w;                   // per particle: normalised weight
-  std::vector<double> main_cache;          // per state: this step's likelihood term above the
-                                           // floor (StateSpace::log_likelihood_main)
-  std::vector<uint32_t> ll_stamp;          // per state: step stamp of main_cache, state_w
+  std::vector<double> state_ll_main;       // per state: this step's log-likelihood term above
+                                           // the floor (StateSpace::log_likelihood_main)
+  std::vector<uint32_t> state_step_stamp;  // per state: the step (`stamp`) that last set its
+                                           // state_ll_main and state_w
   std::vector<double> state_w;             // per state: its particles' weights summed
-  std::vector<double> lik_cache;           // per state: the likelihood over its sum, the factor
-                                           // of its particles' weights
+  std::vector<double> state_scaled_lik;    // per state: this step's likelihood over the weights'
+                                           // scale e^top, the factor of its particles' weights
   std::vector<int32_t> touched;            // the distinct states occupied this step
   std::vector<uint64_t> touched_bits;      // the same as a bit set: visits them in order
   std::vector<double> state_mass;          // per state: resampling's weights, restarts' masses
@@ -109,7 +110,8 @@ class ParticleFilter final : public Filter {
   FilterCounters counters_;
   double last_ess_ = 0;
   int n_touched_ = 0;  // this step's distinct states, ascending in ws_.touched (resample())
-  // ws_.state_w and ws_.lik_cache give this step's weight per state (false after a restart).
+  // ws_.state_w and ws_.state_scaled_lik give this step's weight per state (false after a
+  // restart).
   bool state_sums_valid_ = false;
   // Every particle is in "no contact" (after reset() and below the force threshold); otherwise
   // none is, as every move from a CF state lands on a CF state.
