@@ -1,5 +1,7 @@
 # cfid_model: task files, geometry, CF graph (FCL), voxmap-pointshell (OctoMap), wrench
-# spaces and similarity (qhull), the model file. Offline only; produces one immutable Model.
+# spaces, cone facets, convex hulls and similarity (qhull; qhull_run.h is private to this
+# library), NNLS, the Chebyshev-centre LP, the model file. Offline only; produces one immutable
+# Model. Sources: every .cc here.
 file(GLOB CFID_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(cfid_model ${CFID_MODEL_SOURCES})
 target_link_libraries(cfid_model

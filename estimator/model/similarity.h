@@ -48,7 +48,7 @@
 #include <string>
 #include <vector>
 
-#include "estimator/model/cone_facets.h"
+#include "estimator/model/convex_hull.h"
 #include "estimator/model/model.h"
 #include "estimator/model/progress.h"
 #include "estimator/model/task.h"

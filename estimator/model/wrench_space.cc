@@ -10,6 +10,7 @@
 #include <map>
 
 #include "common/errors.h"
+#include "estimator/model/chebyshev_centre.h"
 #include "estimator/model/cone_facets.h"
 
 namespace cfid::model {

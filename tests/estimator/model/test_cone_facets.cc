@@ -10,7 +10,10 @@
 #include <random>
 
 #include "common/errors.h"
+#include "estimator/model/chebyshev_centre.h"
 #include "estimator/model/cone_facets.h"
+#include "estimator/model/convex_hull.h"
+#include "estimator/model/nnls.h"
 
 using namespace cfid::model;
 
