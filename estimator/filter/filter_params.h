@@ -66,7 +66,7 @@ struct FilterParams {
   // in-contact wrench from the move's motion cone in noise units (as the likelihood's); else
   // the particle stays. kOff: every move is taken. kAuto: on with the exact engine only (a
   // particle filter cannot follow the gated moves: on physics-dev box_corner_3d its frame
-  // accuracy falls from 0.73 to 0.30, docs/results.md).
+  // accuracy falls from 0.57 to 0.30, docs/results.md).
   MotionGate motion_gate = MotionGate::kOff;
   double motion_gate_floor = 0.0;
   // Landing distance of CF changes (along graph edges and through "no contact"): a move into
