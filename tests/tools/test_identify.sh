@@ -5,6 +5,8 @@
 set -euo pipefail
 BIN=${CFID_BIN:-build/bin}
 DATA=${CFID_SHARED_DIR:-../shared}/data/physics-dev/rect_corner_2d
+# The physics demonstrations live outside the repository: without them, skipped by name (77).
+[ -d "$DATA" ] || { echo "SKIPPED: tools_test_identify needs $DATA (physics-dev, not in the repository)"; exit 77; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }

@@ -225,6 +225,10 @@ TEST_CASE("peg_hole_3d: a manageable graph at the hole's entrance") {
 TEST_CASE("physics demonstrations: every demonstrated transition is a graph edge") {
   for (const char* set : {"rect_corner_2d", "box_corner_3d"}) {
     const std::string dir = cfid::test::shared_dir() + "/data/physics-dev/" + set;
+    if (!std::ifstream(dir + "/demo_000.task.yaml")) {
+      WARN("SKIPPED: " << dir << " (physics-dev, not in the repository) is absent");
+      continue;
+    }
     for (int d = 0; d < 10; ++d) {
       char stem[32];
       std::snprintf(stem, sizeof stem, "/demo_%03d", d);
