@@ -17,7 +17,7 @@ SHARED=${CFID_SHARED_DIR:-../shared}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-# exact NAME RESULTS.csv: the number of exact viterbi sequences in a `cfid eval --results` file.
+# exact RESULTS.csv: the number of exact viterbi sequences in a `cfid eval --results` file.
 exact() { awk -F, 'NR > 1 && $2 == "viterbi" && $4 == 1 { n++ } END { print n + 0 }' "$1"; }
 skipped=()
 

@@ -13,18 +13,14 @@
 #include "estimator/model/cone_facets.h"
 #include "estimator/model/geometry.h"
 #include "estimator/model/motion_cone.h"
-#include "tests/support/test_paths.h"
+#include "tests/support/bundled_models.h"
 
 using namespace cfid;
 using namespace cfid::filter;
 
 namespace {
 
-const model::Model& rect_model() {
-  static const model::Model m = model::load_or_build_model(
-      test::source_dir() + "/config/tasks/rect_corner_2d.yaml", test::build_dir() + "/cache", {});
-  return m;
-}
+const model::Model& rect_model() { return test::bundled_model("rect_corner_2d.yaml"); }
 
 FilterParams gated_params() {
   FilterParams p;
