@@ -4,6 +4,7 @@
 #   benchmarks/eval_dev.sh --data DIR [--grid "KEY=V1,V2 KEY=V1,V2 ..."] [--seeds "1 2 3 4 5"]
 #                          [--sets "rect_corner_2d box_corner_3d"] [--decoders viterbi,...]
 #                          [--folds 5] [--jobs 2] [--config estimator.yaml] [--out DIR]
+#                          [--motion]
 #
 #   --data DIR    holds physics-dev-2/ (the cross-validation set) and physics-dev/ (the
 #                 untouched second check), each with one folder per set
@@ -12,6 +13,9 @@
 #                 grid the config alone is scored. Decoder keys are scored on the same
 #                 filter run (`cfid eval --decoder-grid`).
 #   --seeds       filter seeds; each point's figure per demonstration is the mean over them
+#   --motion      the robot's motion as a second witness (`cfid eval --motion`) on
+#                 physics-dev-2, which has a motion file per demonstration; physics-dev has
+#                 none, so its check runs on the wrench alone
 #
 # For every point, set and seed: `cfid eval --results` over physics-dev-2 (and physics-dev).
 # Then, per set and decoder: benchmarks/cv.py picks the point on K-1 folds of physics-dev-2
@@ -22,10 +26,10 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${CFID_BIN:-$root/build/bin}
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 data="" grid="" seeds="1 2 3 4 5" sets="rect_corner_2d box_corner_3d" decoders="viterbi"
-folds=5 jobs=2 config=$root/config/estimator.yaml out=$root/build/eval_dev
+folds=5 jobs=2 config=$root/config/estimator.yaml out=$root/build/eval_dev motion=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --data) data=${2:?--data needs a value}; shift 2 ;;
@@ -37,6 +41,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs=${2:?--jobs needs a value}; shift 2 ;;
     --config) config=${2:?--config needs a value}; shift 2 ;;
     --out) out=${2:?--out needs a value}; shift 2 ;;
+    --motion) motion=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "eval_dev: unknown argument $1" >&2; usage >&2; exit 2 ;;
   esac
@@ -68,10 +73,11 @@ point_name() { local n=${1:-config}; n=${n//filter./}; n=${n//decoder./}; echo "
 
 echo "== eval_dev: ${#points[@]} point(s), sets: $sets, seeds: $seeds, $folds folds"
 echo "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?')"
-run_set() {  # run_set SETDIR POINT SEED CSV
+run_set() {  # run_set SETDIR POINT SEED CSV [motion]
   local args=(eval --task-per-demo --demos "$1" --config "$config" --decoders "$decoders"
               --seed "$3" --jobs "$jobs" --results "$4")
   [ -z "$2" ] || args+=(--set "$2")
+  [ "${5:-0}" = 0 ] || args+=(--motion)
   [ -z "$decoder_grid" ] || args+=(--decoder-grid "$decoder_grid")
   "$bin/cfid" "${args[@]}" > "${4%.csv}.log" 2>&1 ||
     { echo "eval_dev: cfid eval failed, see ${4%.csv}.log" >&2; tail -3 "${4%.csv}.log" >&2; exit 1; }
@@ -82,7 +88,7 @@ for set in $sets; do
     for s in $seeds; do
       csv=$out/$set/$name/dev2_s$s.csv
       mkdir -p "$(dirname "$csv")"
-      [ -f "$csv" ] || run_set "$data/physics-dev-2/$set" "$p" "$s" "$csv"
+      [ -f "$csv" ] || run_set "$data/physics-dev-2/$set" "$p" "$s" "$csv" "$motion"
     done
   done
 done

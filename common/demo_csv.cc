@@ -62,25 +62,32 @@ double parse_number(const std::string& cell, const std::string& where, const std
 
 }  // namespace
 
-std::vector<WrenchSample> parse_demo_csv(const std::string& text, const std::string& name) {
-  static const char* kColumns[7] = {"t", "fx", "fy", "fz", "tx", "ty", "tz"};
-  std::vector<WrenchSample> out;
-  int index[7] = {-1, -1, -1, -1, -1, -1, -1};
+namespace {
+
+// The rows of a CSV file with a header naming (at least) `columns`, in any order: per row the
+// values of those columns, in that order. The first column is the time and must increase.
+std::vector<std::vector<double>> parse_columns(const std::string& text, const std::string& name,
+                                               const std::vector<std::string>& columns,
+                                               std::vector<int>* line_numbers = nullptr) {
+  std::vector<std::vector<double>> out;
+  std::vector<int> index(columns.size(), -1);
   bool have_header = false;
   size_t n_header = 0;
+  std::string previous_t;
   for_each_line(text, [&](const std::string& line, int number) {
     const std::string where = name + ":" + std::to_string(number);
     auto cells = split(line, ',');
     if (!have_header) {
       for (size_t i = 0; i < cells.size(); ++i) {
         std::string c = trim(cells[i]);
-        for (int k = 0; k < 7; ++k)
-          if (c == kColumns[k] && index[k] < 0) index[k] = static_cast<int>(i);
+        for (size_t k = 0; k < columns.size(); ++k)
+          if (c == columns[k] && index[k] < 0) index[k] = static_cast<int>(i);
       }
-      for (int k = 0; k < 7; ++k) {
+      std::string all;
+      for (const auto& c : columns) all += (all.empty() ? "" : ",") + c;
+      for (size_t k = 0; k < columns.size(); ++k) {
         if (index[k] < 0) {
-          throw InputError(where + ": header lacks column '" + kColumns[k] +
-                           "' (needs t,fx,fy,fz,tx,ty,tz)");
+          throw InputError(where + ": header lacks column '" + columns[k] + "' (needs " + all + ")");
         }
       }
       n_header = cells.size();
@@ -91,17 +98,70 @@ std::vector<WrenchSample> parse_demo_csv(const std::string& text, const std::str
       throw InputError(where + ": " + std::to_string(cells.size()) + " cells, header has " +
                        std::to_string(n_header));
     }
-    WrenchSample s;
-    s.t = parse_number(cells[index[0]], where, "t");
-    for (int k = 0; k < 6; ++k) s.w[k] = parse_number(cells[index[k + 1]], where, kColumns[k + 1]);
-    if (!out.empty() && !(s.t > out.back().t)) {
-      throw InputError(where + ": time " + trim(cells[index[0]]) +
-                       " does not increase (previous " + std::to_string(out.back().t) + ")");
+    std::vector<double> row(columns.size());
+    for (size_t k = 0; k < columns.size(); ++k) row[k] = parse_number(cells[index[k]], where, columns[k]);
+    if (!out.empty() && !(row[0] > out.back()[0])) {
+      throw InputError(where + ": time " + trim(cells[index[0]]) + " does not increase (previous " +
+                       previous_t + ")");
     }
-    out.push_back(s);
+    previous_t = trim(cells[index[0]]);
+    out.push_back(std::move(row));
+    if (line_numbers) line_numbers->push_back(number);
   });
   if (!have_header) throw InputError(name + ": empty file (no header row)");
   if (out.empty()) throw InputError(name + ": no samples after the header");
+  return out;
+}
+
+}  // namespace
+
+std::vector<WrenchSample> parse_demo_csv(const std::string& text, const std::string& name) {
+  const auto rows = parse_columns(text, name, {"t", "fx", "fy", "fz", "tx", "ty", "tz"});
+  std::vector<WrenchSample> out(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    out[i].t = rows[i][0];
+    for (int k = 0; k < 6; ++k) out[i].w[k] = rows[i][k + 1];
+  }
+  return out;
+}
+
+std::vector<MotionSample> parse_motion_csv(const std::string& text, const std::string& name) {
+  std::vector<int> lines;
+  const auto rows =
+      parse_columns(text, name, {"t", "px", "py", "pz", "qw", "qx", "qy", "qz"}, &lines);
+  std::vector<MotionSample> out(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    Eigen::Quaterniond q(r[4], r[5], r[6], r[7]);
+    const double norm = q.norm();
+    // A unit quaternion as a file prints it (7 digits) is unit to ~1e-6; far from it, the
+    // columns are not a rotation.
+    if (!(std::abs(norm - 1) < 1e-3)) {
+      throw InputError(name + ":" + std::to_string(lines[i]) +
+                       ": the quaternion (qw, qx, qy, qz) has norm " + std::to_string(norm) +
+                       ", not 1");
+    }
+    out[i].t = r[0];
+    out[i].p = Eigen::Vector3d(r[1], r[2], r[3]);
+    out[i].q = q.normalized();
+  }
+  return out;
+}
+
+std::vector<MotionSample> read_motion_csv(const std::string& path) {
+  return parse_motion_csv(read_file(path), path);
+}
+
+std::string format_motion_csv(const std::vector<MotionSample>& samples) {
+  std::string out;
+  out.reserve(samples.size() * 96 + 32);
+  out += "t,px,py,pz,qw,qx,qy,qz\n";
+  char buf[256];
+  for (const auto& s : samples) {
+    std::snprintf(buf, sizeof buf, "%.4f,%.7f,%.7f,%.7f,%.8f,%.8f,%.8f,%.8f\n", s.t, s.p[0],
+                  s.p[1], s.p[2], s.q.w(), s.q.x(), s.q.y(), s.q.z());
+    out += buf;
+  }
   return out;
 }
 

@@ -26,6 +26,14 @@ filter:
   motion_gate: auto         # a move (pose step, CF change) only where the last wrench lies in
                             # its motion cone: B slides or lifts off the way its contacts let it
                             # (true | false | auto: with the exact engine, which can follow it)
+  motion_witness: rotation  # with the robot's motion (a motion file; off without one): score
+                            # B's orientation against each state's (pose_witness.h) | pose: its
+                            # position too | off (CV: rotation 0.900 exact vs pose 0.775)
+  motion_every: 20          # one pose measurement per 20 in-contact samples (the pose's errors
+                            # hold for tens of ms, as the wrench's do)
+  motion_position_sigma: 0.0005  # m per axis: arm, grip, contact compliance (motion_witness: pose)
+  motion_rotation_sigma: 0.005   # rad per axis (CV: 0.005 over 0.015)
+  motion_outlier: 1.0e-6    # floor of one pose measurement's likelihood
   onset_multi_contact: 1.0  # contact onset (from "no contact"): a CF of k principal contacts
                             # weighs this^(k-1); 1: uniform. < 1 (first touch is one contact)
                             # costs the PF its match to the exact filter (docs/design.md, "The filter")

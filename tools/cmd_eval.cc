@@ -39,12 +39,14 @@ int run_eval(const Args& args) {
     cli::ArgParser p("cfid eval",
                 "cfid eval (--model M.cfm | --task-per-demo) --demos DIR [--decoders paper,viterbi,fixed-lag] "
                 "[--config estimator.yaml] [--particles N] [--seed N] [--set KEYS] [--estimate-grip] "
-                "[--jobs N] [--results R.csv]");
+                "[--motion] [--jobs N] [--results R.csv]");
     add_identify_options(p);
     p.flag("task-per-demo", "each demo_XXX has its own demo_XXX.task.yaml (built and cached)");
     p.option("demos", "folder of demo_XXX.csv (or .lcmlog) + demo_XXX.labels.csv [+ .truth.json]");
     p.option("decoders", "decoders to score, comma-separated", "paper,viterbi,fixed-lag");
     p.flag("verbose", "one line per demonstration and decoder");
+    p.flag("motion", "the robot's motion as a second witness: each demo_XXX.motion.csv (every "
+                     "demonstration needs one)");
     p.option("results", "CSV to write: one row per demonstration and decoder (scores, sequences)");
     p.option("jobs", "demonstrations identified in parallel (default: 1)");
     p.option("decoder-grid",
@@ -100,6 +102,11 @@ int run_eval(const Args& args) {
         scored.push_back(x);
       }
     const auto demos = offline::find_demos(p.get("demos"), per_demo);
+    const bool use_motion = p.has("motion");
+    if (use_motion)
+      for (const auto& d : demos)
+        if (d.motion.empty())
+          throw InputError("--motion: " + d.demo + " has no " + d.name + ".motion.csv beside it");
     offline::IdentifyConfig base = identify_config(p);
     for (const auto& s : scored) base.need_similarity |= s.method == decode::Method::kPaper;
 
@@ -132,6 +139,8 @@ int run_eval(const Args& args) {
       const offline::IdentifySetup& setup = per_demo ? own : shared;
       const auto samples = offline::read_demo(d.demo);
       const auto labels = read_labels_csv(d.labels);
+      std::vector<MotionSample> motion;
+      if (use_motion) motion = read_motion_csv(d.motion);
       decode::Truth& truth = truths[static_cast<size_t>(i)];
       truth = d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
       // --estimate-grip: the filter runs on g's corrected samples with g's params.
@@ -152,7 +161,8 @@ int run_eval(const Args& args) {
         fp = g.params;
       }
       const auto filter = filter::make_filter(setup.model, fp);
-      const decode::BeliefTrace trace = offline::run_filter(*filter, *input);
+      const decode::BeliefTrace trace =
+          offline::run_filter(*filter, *input, use_motion ? &motion : nullptr);
       for (size_t m = 0; m < scored.size(); ++m) {
         decode::DecoderParams dp = config::decoder_with(setup.decoder, scored[m].overrides);
         dp.method = scored[m].method;

@@ -12,6 +12,7 @@
 #include "common/atomic_file.h"
 #include "common/cli/args.h"
 #include "common/cli/run_guarded.h"
+#include "common/demo_csv.h"
 #include "common/errors.h"
 #include "estimator/decode/decoder.h"
 #include "estimator/decode/metrics.h"
@@ -85,10 +86,13 @@ int run_identify(const Args& args) {
     cli::ArgParser p("cfid identify",
                 "cfid identify (--model M.cfm | --task TASK.yaml) --demo D.csv|D.lcmlog --plan P.yaml "
                 "[--beliefs B.csv] [--plot P.png] [--labels L.csv] [--decoder paper|viterbi|fixed-lag] "
-                "[--config estimator.yaml] [--particles N] [--seed N] [--estimate-grip]");
+                "[--motion D.motion.csv] [--config estimator.yaml] [--particles N] [--seed N] "
+                "[--estimate-grip]");
     add_identify_options(p);
     p.option("demo", "demonstration: demo CSV or LCM log (channel --channel, cfid.wrench_t)");
     p.option("channel", "LCM log channel of the wrenches", "FT_WRENCH");
+    p.option("motion", "B's pose in the robot's base frame on the wrench's clock "
+                       "(t,px,py,pz,qw,qx,qy,qz): the motion as a second witness");
     p.option("plan", "plan file to write (cfid-plan/1, atomic)");
     p.option("beliefs", "per-sample beliefs CSV to write: t, p_none, p per CF");
     p.option("plot", "PNG to draw: wrench, beliefs, identified sequence (and labels)");
@@ -113,6 +117,8 @@ int run_identify(const Args& args) {
     if (method) setup.decoder.method = *method;
     offline::DemoReadReport read_report;
     auto samples = offline::read_demo(p.get("demo"), p.get("channel"), &read_report);
+    std::vector<MotionSample> motion;
+    if (p.has("motion")) motion = read_motion_csv(p.get("motion"));
     std::vector<LabelSample> labels;
     if (p.has("labels")) labels = read_labels_csv(p.get("labels"));
     const double label_shift = p.get_double("label-shift");
@@ -149,7 +155,8 @@ int run_identify(const Args& args) {
     }
     const auto filter = filter::make_filter(setup.model, setup.filter);
     std::fprintf(stderr, "%s\n", filter->memory().describe().c_str());
-    const decode::BeliefTrace trace = offline::run_filter(*filter, samples);
+    const decode::BeliefTrace trace =
+        offline::run_filter(*filter, samples, p.has("motion") ? &motion : nullptr);
     const auto steps = decode::decode(trace, setup.model, setup.decoder);
     const plan::Plan plan = planner_export::make_plan(
         setup.model, steps, std::filesystem::path(p.get("demo")).filename().string(),

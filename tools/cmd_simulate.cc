@@ -11,6 +11,7 @@
 #include "common/errors.h"
 #include "estimator/model/model_file.h"
 #include "estimator/simulate/simulate.h"
+#include "estimator/simulate/motion.h"
 #include "estimator/simulate/truth_file.h"
 #include "tools/command.h"
 
@@ -43,7 +44,7 @@ std::string indexed(const std::string& path, int index) {
 }
 
 struct Output {
-  std::string csv, labels, truth;
+  std::string csv, labels, truth, motion;
   std::vector<std::string> sequence;
   uint64_t seed = 0;
 };
@@ -51,7 +52,8 @@ struct Output {
 int run(const Args& args) {
   cli::ArgParser parser(kProgram,
                    "cfid simulate --model M.cfm (--sequence \"CF;CF;...\" | --random N) --out demo.csv "
-                   "[--labels labels.csv] [--truth demo.truth.json] [--seed N] [--params sim.yaml]\n\n"
+                   "[--labels labels.csv] [--truth demo.truth.json] [--motion-out demo.motion.csv] "
+                   "[--seed N] [--params sim.yaml]\n\n"
                    "A demonstration at 1 kHz through the given contact formations (canonical names;\n"
                    "\"none\" for a no-contact gap): wrenches from each CF's wrench space along its pose\n"
                    "samples, smooth force build-up and transitions, dwell times, gaps at the start and\n"
@@ -65,6 +67,9 @@ int run(const Args& args) {
   parser.option("out", "demonstration CSV to write");
   parser.option("labels", "labels CSV to write (t,cf); default: OUT without .csv + .labels.csv");
   parser.option("truth", "truth.json to write; default: OUT without .csv + .truth.json");
+  parser.option("motion-out",
+                "B's pose in a robot's base frame per sample to write (t,px,py,pz,qw,qx,qy,qz): "
+                "A at a random pose, the arm's noise 0.05 mm and 0.0005 rad per axis");
   parser.option("seed", "random seed (walk i of --random uses seed + i)", "1");
   parser.option("params", "simulator parameters (YAML, keys of SimParams)");
   if (!parser.parse(args)) return kExitOk;
@@ -87,12 +92,16 @@ int run(const Args& args) {
   const std::string stem = strip_suffix(out, ".csv");
   const std::string labels = parser.has("labels") ? parser.get("labels") : stem + ".labels.csv";
   const std::string truth = parser.has("truth") ? parser.get("truth") : stem + ".truth.json";
-  if (labels == out || truth == out || truth == labels)
-    throw InputError(std::string(kProgram) + ": --out, --labels and --truth must be different files");
+  const std::string motion = parser.has("motion-out") ? parser.get("motion-out") : "";
+  if (labels == out || truth == out || truth == labels || motion == out || motion == labels ||
+      motion == truth)
+    throw InputError(std::string(kProgram) +
+                     ": --out, --labels, --truth and --motion-out must be different files");
 
   std::vector<Output> outputs;
   if (parser.has("sequence")) {
-    Output o{out, labels, truth, simulate::parse_sequence(parser.get("sequence")), params.seed};
+    Output o{out, labels, truth, motion, simulate::parse_sequence(parser.get("sequence")),
+             params.seed};
     simulate::check_sequence(model, o.sequence);
     outputs.push_back(o);
   } else {
@@ -103,6 +112,7 @@ int run(const Args& args) {
     for (int i = 0; i < n; ++i) {
       const uint64_t s = params.seed + static_cast<uint64_t>(i);
       outputs.push_back({indexed(out, i), indexed(labels, i), indexed(truth, i),
+                         motion.empty() ? "" : indexed(motion, i),
                          simulate::random_walk(model, params, s), s});
     }
   }
@@ -121,6 +131,11 @@ int run(const Args& args) {
     std::string name = base_name(strip_suffix(o.csv, ".csv"));
     write_file_atomically(o.truth, simulate::format_truth_json(demo, model, name, base_name(o.csv),
                                                                 base_name(o.labels)));
+    if (!o.motion.empty()) {
+      simulate::MotionParams mp;
+      mp.seed = o.seed;
+      write_file_atomically(o.motion, format_motion_csv(simulate::simulate_motion(model, demo, mp)));
+    }
     std::printf("%s: %.3f s, %zu samples, %zu segments (%s)\n", o.csv.c_str(), demo.duration_s,
                 demo.samples.size(), demo.segments.size(), seq_text.c_str());
   }

@@ -15,13 +15,17 @@ MemoryReport ExactFilter::memory_for(const StateSpace& space, const FilterParams
   r.state_tables = space.bytes();
   r.workspace = sizeof(ExactFilter) + n * (3 * sizeof(double) + 2 * sizeof(int) + sizeof(uint32_t)) +
                 2 * n_cf * sizeof(double);
+  if (params.motion_witness != MotionWitness::kOff) {
+    r.state_tables += PoseWitness::bytes_for(space.n_states());
+    r.workspace += n * (2 * sizeof(AnchorBelief) + sizeof(int) + sizeof(double));
+  }
   r.total = r.state_tables + r.workspace;
   r.budget = params.memory_budget;
   return r;
 }
 
 ExactFilter::ExactFilter(const model::Model& model, const FilterParams& params, double prune)
-    : space_(model, params), prune_(prune) {
+    : space_(model, params), prune_(prune), witness_(model, params) {
   memory_ = memory_for(space_, params);
   if (memory_.total > memory_.budget)
     throw BudgetError(memory_.describe() + ": over budget by " +
@@ -36,6 +40,12 @@ ExactFilter::ExactFilter(const model::Model& model, const FilterParams& params, 
   stamp_.assign(static_cast<size_t>(n), 0);
   active_.reserve(static_cast<size_t>(n));
   touched_.reserve(static_cast<size_t>(n));
+  if (witness_.enabled()) {
+    anchor_.assign(static_cast<size_t>(n), AnchorBelief{});
+    anchor_next_.assign(static_cast<size_t>(n), AnchorBelief{});
+    from_.assign(static_cast<size_t>(n), 0);
+    from_mass_.assign(static_cast<size_t>(n), 0);
+  }
   reset();
 }
 
@@ -49,13 +59,24 @@ void ExactFilter::reset() {
   p_none_ = 1;
   have_last_ = false;
   counters_ = FilterCounters{};
+  motion_seen_ = false;
+  pose_countdown_ = 0;
+  have_pose_ = false;
+  for (auto& a : anchor_) a.known = false;
 }
 
-void ExactFilter::add(int s, double mass) {
+void ExactFilter::add(int s, double mass, int from) {
   if (stamp_[s] != generation_) {
     stamp_[s] = generation_;
     predicted_[s] = 0;
     touched_.push_back(s);
+    if (motion_seen_) {
+      from_[s] = from;
+      from_mass_[s] = mass;
+    }
+  } else if (motion_seen_ && mass > from_mass_[s]) {
+    from_[s] = from;
+    from_mass_[s] = mass;
   }
   predicted_[s] += mass;
 }
@@ -82,15 +103,15 @@ void ExactFilter::predict() {
     const int* nb = space_.pose_neighbours(s, count);
     const double stay = m * p.p_stay;
     if (count > 0 && p.pose_move > 0) {
-      add(s, stay * (1 - p.pose_move));
+      add(s, stay * (1 - p.pose_move), s);
       const double each = stay * p.pose_move / count;
       for (int k = 0; k < count; ++k) {
         const double g = gated ? space_.gate(s, k, last_) : 1.0;
-        if (g > 0) add(nb[k], each * g);
-        add(s, each * (1 - g));
+        if (g > 0) add(nb[k], each * g, s);
+        add(s, each * (1 - g), s);
       }
     } else {
-      add(s, stay);
+      add(s, stay, s);
     }
     int cf_count = 0;
     const int* cf_nb = space_.cf_neighbours(space_.cf_of(s), cf_count);
@@ -104,18 +125,18 @@ void ExactFilter::predict() {
         }
         double accept = space_.landing_accept(s, cf_nb[k]);
         if (gated && accept > 0) accept *= space_.gate(s, count + k, last_);
-        if (accept > 0) add(entry, each * accept);
-        add(s, each * (1 - accept));
+        if (accept > 0) add(entry, each * accept, s);
+        add(s, each * (1 - accept), s);
       }
     } else {
-      add(s, m * p.p_neighbour);
+      add(s, m * p.p_neighbour, s);
     }
     if (space_.through_none_state(s, 0) >= 0) {
       const double each = m * (p.p_through_none - p.p_relocate) / n_cf;
       for (int c = 0; c < n_cf; ++c) {
         const double accept = space_.landing_accept(s, c);
-        if (accept > 0) add(space_.through_none_state(s, c), each * accept);
-        add(s, each * (1 - accept));
+        if (accept > 0) add(space_.through_none_state(s, c), each * accept, s);
+        add(s, each * (1 - accept), s);
       }
       jump += m * p.p_relocate;
     } else {
@@ -126,7 +147,8 @@ void ExactFilter::predict() {
     const double mass = cf_mass_[c] + jump / n_cf + onset * space_.onset_probability(c);
     if (!(mass > 0)) continue;
     const int first = space_.first_state(c), count = space_.n_poses(c);
-    for (int k = 0; k < count; ++k) add(first + k, mass / count);
+    // Mass from anywhere (the onset, uniform jumps) carries what the last contact knew of A.
+    for (int k = 0; k < count; ++k) add(first + k, mass / count, 0);
   }
 }
 
@@ -144,14 +166,25 @@ void ExactFilter::marginals(StepStatus& status) {
 }
 
 void ExactFilter::to_none() {
+  if (motion_seen_ && !active_.empty()) {
+    // What the contact that ended knew of A's pose, for the next one.
+    witness_.leave(active_, belief_, anchor_, anchor_[0]);
+    have_pose_ = false;
+  }
+  pose_countdown_ = 0;
   for (const int s : active_) belief_[s] = 0;
   active_.clear();
   belief_[0] = 1;
 }
 
-StepStatus ExactFilter::step(const Wrench& z) {
+StepStatus ExactFilter::step(const Wrench& z, const MotionSample* motion) {
   StepStatus status;
   status.step = ++counters_.steps;
+  if (motion != nullptr && witness_.enabled() && !motion_seen_) {
+    // From the first motion sample on, every state carries its belief over A's pose.
+    motion_seen_ = true;
+    anchor_[0].known = false;
+  }
   if (!StateSpace::valid(z)) {
     status.invalid_input = true;
     ++counters_.invalid;
@@ -169,10 +202,27 @@ StepStatus ExactFilter::step(const Wrench& z) {
   Measurement m;
   space_.prepare(z, m);
   predict();
+  bool measure_pose = false;
+  if (motion_seen_) {
+    for (const int s : touched_) {
+      anchor_next_[s] = anchor_[from_[s]];
+      witness_.enter(from_[s], s, anchor_next_[s]);
+    }
+    anchor_next_[0] = anchor_[0];
+    if (motion != nullptr && --pose_countdown_ <= 0) {
+      const PoseMeasurement previous = pose_;
+      witness_.prepare(*motion, have_pose_ ? &previous : nullptr, pose_);
+      have_pose_ = true;
+      measure_pose = true;
+      pose_countdown_ = space_.params().motion_every;
+    }
+  }
   constexpr double kNegInf = -std::numeric_limits<double>::infinity();
   double best = kNegInf;
   for (const int s : touched_) {
     ll_[s] = predicted_[s] > 0 ? space_.log_likelihood(s, m) : kNegInf;
+    if (measure_pose && predicted_[s] > 0)
+      ll_[s] += witness_.update(s, pose_, anchor_next_[s], anchor_next_[s]);
     if (predicted_[s] > 0) best = std::max(best, ll_[s] + std::log(predicted_[s]));
   }
   counters_.states_evaluated += touched_.size();
@@ -194,6 +244,11 @@ StepStatus ExactFilter::step(const Wrench& z) {
       for (int s = 1; s < n; ++s) belief_[s] = std::exp(ll_[s] - top);
       touched_.clear();
       for (int s = 1; s < n; ++s) touched_.push_back(s);
+      if (motion_seen_)
+        for (int s = 1; s < n; ++s) {
+          anchor_next_[s] = anchor_[0];
+          witness_.enter(0, s, anchor_next_[s]);
+        }
     }
   } else {
     for (const int s : touched_)
@@ -220,6 +275,7 @@ StepStatus ExactFilter::step(const Wrench& z) {
   const double scale = kept > 0 ? 1.0 / kept : 0;
   for (const int s : active_) belief_[s] *= scale;
   std::sort(active_.begin(), active_.end());
+  if (motion_seen_) anchor_.swap(anchor_next_);
   marginals(status);
   last_ = m;
   have_last_ = true;

@@ -13,6 +13,7 @@
 
 #include "common/wrench.h"
 #include "estimator/filter/filter.h"
+#include "estimator/filter/pose_witness.h"
 #include "estimator/filter/state_space.h"
 
 namespace cfid::filter {
@@ -25,7 +26,8 @@ class ExactFilter final : public Filter {
   void reset() override;
   // Same status semantics as ParticleFilter::step (ess is n_states-free: 1 / sum p^2 over
   // states; resampled is always false).
-  StepStatus step(const Wrench& z) override;
+  StepStatus step(const Wrench& z, const MotionSample* motion) override;
+  using Filter::step;
 
   const Eigen::VectorXd& cf_belief() const override { return cf_belief_; }
   double p_none() const override { return p_none_; }
@@ -39,7 +41,9 @@ class ExactFilter final : public Filter {
  private:
   void predict();
   void marginals(StepStatus& status);
-  void add(int s, double mass);  // predicted_[s] += mass, s touched this step
+  // predicted_[s] += mass from state `from`, s touched this step (with motion: s's belief over
+  // A's pose comes from its largest contribution)
+  void add(int s, double mass, int from);
   void to_none();                // every mass to "no contact"
 
   StateSpace space_;
@@ -56,6 +60,16 @@ class ExactFilter final : public Filter {
   MemoryReport memory_;
   Measurement last_;  // the last in-contact measurement (the motion gate's)
   bool have_last_ = false;
+  // Motion (pose_witness.h): per state its belief over A's pose; anchor_[0] is what the last
+  // contact left (A does not move while B is free). Untouched until a motion sample arrives.
+  PoseWitness witness_;
+  std::vector<AnchorBelief> anchor_, anchor_next_;
+  std::vector<int> from_;          // per touched state: the source of its largest contribution
+  std::vector<double> from_mass_;  // ... and its mass
+  bool motion_seen_ = false;
+  int pose_countdown_ = 0;  // in-contact samples until the next pose measurement
+  PoseMeasurement pose_;  // the last pose measurement of this contact
+  bool have_pose_ = false;
 };
 
 }  // namespace cfid::filter

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "common/motion.h"
 #include "common/wrench.h"
 #include "estimator/filter/filter_params.h"
 #include "estimator/filter/state_space.h"
@@ -69,7 +70,11 @@ class Filter {
   virtual ~Filter() = default;
   // Back to "no contact" (and the particle filter's RNG to its seed).
   virtual void reset() = 0;
-  virtual StepStatus step(const Wrench& z) = 0;
+  // One wrench sample, with B's pose in the robot's base frame at the same time when the input
+  // has one (pose_witness.h; nullptr: none, late or dropped: the wrench alone decides, as
+  // without motion).
+  virtual StepStatus step(const Wrench& z, const MotionSample* motion) = 0;
+  StepStatus step(const Wrench& z) { return step(z, nullptr); }
   virtual const Eigen::VectorXd& cf_belief() const = 0;  // n_cf marginals after the last step
   virtual double p_none() const = 0;
   virtual const FilterCounters& counters() const = 0;

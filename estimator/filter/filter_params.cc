@@ -78,6 +78,8 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       node, file, kContext,
       {"engine", "exact_prune", "particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
        "through_none_pose", "motion_gate", "motion_gate_floor", "landing_distance",
+       "motion_witness", "motion_every", "motion_position_sigma", "motion_rotation_sigma",
+       "motion_outlier",
        "onset_multi_contact",
        "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
@@ -111,6 +113,14 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       p.motion_gate);
   read(node, "motion_gate_floor", p.motion_gate_floor, file, kContext);
   read(node, "landing_distance", p.landing_distance, file, kContext);
+  p.motion_witness = parse_choice<MotionWitness>(
+      node, "motion_witness", file,
+      {{"off", MotionWitness::kOff}, {"rotation", MotionWitness::kRotation}, {"pose", MotionWitness::kPose}},
+      p.motion_witness);
+  read(node, "motion_every", p.motion_every, file, kContext);
+  read(node, "motion_position_sigma", p.motion_position_sigma, file, kContext);
+  read(node, "motion_rotation_sigma", p.motion_rotation_sigma, file, kContext);
+  read(node, "motion_outlier", p.motion_outlier, file, kContext);
   p.measurement = parse_choice<MeasurementModel>(
       node, "measurement", file,
       {{"paper", MeasurementModel::kPaper}, {"noise_aware", MeasurementModel::kNoiseAware}},
@@ -216,6 +226,16 @@ void validate(const FilterParams& p, const std::string& where) {
   probability(p.motion_gate_floor, "motion_gate_floor");
   need(std::isfinite(p.landing_distance) && p.landing_distance >= 0 && p.landing_distance <= 1,
        "filter.landing_distance: must be in [0, 1] m, got " + num(p.landing_distance));
+  need(p.motion_every >= 1 && p.motion_every <= 100000,
+       "filter.motion_every: must be in 1..100000 samples, got " + std::to_string(p.motion_every));
+  need(std::isfinite(p.motion_position_sigma) && p.motion_position_sigma > 0 &&
+           p.motion_position_sigma <= 0.1,
+       "filter.motion_position_sigma: must be in (0, 0.1] m, got " + num(p.motion_position_sigma));
+  need(std::isfinite(p.motion_rotation_sigma) && p.motion_rotation_sigma > 0 &&
+           p.motion_rotation_sigma <= 1,
+       "filter.motion_rotation_sigma: must be in (0, 1] rad, got " + num(p.motion_rotation_sigma));
+  need(std::isfinite(p.motion_outlier) && p.motion_outlier > 0 && p.motion_outlier < 1,
+       "filter.motion_outlier: must be in (0, 1), got " + num(p.motion_outlier));
   need(p.occam_samples >= 10 && p.occam_samples <= 1000000,
        "filter.occam_samples: must be in 10..1000000, got " + std::to_string(p.occam_samples));
   probability(p.resample_threshold, "resample_threshold");

@@ -24,6 +24,7 @@ enum class Engine {
 // The engine `engine` resolves to for a task of this dim (kAuto by dim, the others as named).
 Engine resolve_engine(Engine engine, int dim);
 enum class MotionGate { kOff, kOn, kAuto };
+enum class MotionWitness { kOff, kRotation, kPose };
 enum class TorqueScale {
   kNoise,   // torques divided by sigma_torque, forces by sigma_force
   kLength,  // torques divided by sigma_force * characteristic_length
@@ -69,6 +70,18 @@ struct FilterParams {
   // accuracy falls from 0.57 to 0.30, docs/results.md).
   MotionGate motion_gate = MotionGate::kOff;
   double motion_gate_floor = 0.0;
+  // The robot's motion as a second witness (pose_witness.h), used when the input carries B's
+  // pose in the base frame (a motion file, OBJECT_POSE); without it nothing changes. One pose
+  // measurement every motion_every in-contact samples: the pose's errors (a pose sample's
+  // spacing, the contacts' compliance) hold for tens of milliseconds, as the wrench's do
+  // (occam_weight), so one 1 kHz stream is not 1000 independent looks a second.
+  // kPose: B's whole pose; kRotation: its orientation alone (A's orientation is pinned by
+  // any flush contact, its position along a face only by a corner); kOff: the wrench alone.
+  MotionWitness motion_witness = MotionWitness::kRotation;
+  int motion_every = 20;
+  double motion_position_sigma = 0.0005;  // m per axis: arm, grip and contact compliance
+  double motion_rotation_sigma = 0.005;   // rad per axis
+  double motion_outlier = 1e-6;           // likelihood floor of one pose measurement
   // Landing distance of CF changes (along graph edges and through "no contact"): a move into
   // CF c' lands on its pose nearest the particle's pose, and is taken with probability
   // exp(-(d / landing_distance)^2 / 2), d the pose distance (task.h pose_distance, m): B's pose

@@ -347,7 +347,9 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
   std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
 }
 
-StepStatus ParticleFilter::step(const Wrench& z) {
+StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* /*motion*/) {
+  // The robot's motion is the exact engine's (pose_witness.h); the offline commands refuse it
+  // with this engine (offline::run_filter) rather than let it pass unread.
   StepStatus status;
   status.step = ++counters_.steps;
   if (!StateSpace::valid(z)) {

@@ -74,7 +74,9 @@ class ParticleFilter final : public Filter {
 
   // All particles to "no contact", the RNG to params.seed.
   void reset() override;
-  StepStatus step(const Wrench& z) override;
+  // `motion` is not read: the motion witness is the exact engine's (pose_witness.h).
+  StepStatus step(const Wrench& z, const MotionSample* motion) override;
+  using Filter::step;
 
   const Eigen::VectorXd& cf_belief() const override { return ws_.cf_belief; }  // n_cf
   double p_none() const override { return ws_.p_none; }

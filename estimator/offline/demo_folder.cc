@@ -28,6 +28,8 @@ std::vector<DemoFiles> find_demos(const std::string& dir, bool task_per_demo) {
     }
     const fs::path truth = fs::path(dir) / (d.name + ".truth.json");
     if (fs::exists(truth)) d.truth = truth.string();
+    const fs::path motion = fs::path(dir) / (d.name + ".motion.csv");
+    if (fs::exists(motion)) d.motion = motion.string();
     d.task = (fs::path(dir) / (d.name + ".task.yaml")).string();
     if (task_per_demo && !fs::exists(d.task)) throw InputError(d.labels + ": --task-per-demo: no " + d.task);
     out.push_back(d);

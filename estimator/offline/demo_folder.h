@@ -1,6 +1,6 @@
 // A folder of labelled demonstrations, as `cfid eval --demos DIR` scores them: each
 // demo_XXX.labels.csv beside its demo_XXX.csv (or .lcmlog), with an optional
-// demo_XXX.truth.json and demo_XXX.task.yaml (docs/formats.md); and a decoder's scores summed
+// demo_XXX.truth.json, demo_XXX.motion.csv and demo_XXX.task.yaml (docs/formats.md); and a decoder's scores summed
 // over the folder.
 #pragma once
 
@@ -16,6 +16,7 @@ struct DemoFiles {
   std::string demo;    // demo_XXX.csv, else demo_XXX.lcmlog
   std::string labels;  // demo_XXX.labels.csv
   std::string truth;   // demo_XXX.truth.json, "" when there is none
+  std::string motion;  // demo_XXX.motion.csv, "" when there is none
   std::string task;    // demo_XXX.task.yaml (it need not exist unless task_per_demo)
 };
 

@@ -40,13 +40,23 @@ IdentifySetup load_identify_setup(const IdentifyConfig& c,
   return s;
 }
 
-decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples) {
+decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples,
+                               const std::vector<MotionSample>* motion) {
+  if (motion != nullptr && filter.particles() > 0)
+    throw InputError("motion: the particle engine does not take the robot's motion; use "
+                     "filter.engine: exact (or run without the motion file)");
   decode::BeliefTrace trace;
   trace.n_cf = filter.states().n_cf();
   trace.t.reserve(samples.size());
   trace.p.reserve(samples.size() * trace.n_cf);
+  size_t next = 0;  // the first motion sample not yet passed
   for (const auto& s : samples) {
-    const filter::StepStatus st = filter.step(s.w);
+    const MotionSample* pose = nullptr;
+    if (motion != nullptr) {
+      while (next < motion->size() && (*motion)[next].t <= s.t + kMotionClockSlack) ++next;
+      if (next > 0 && s.t - (*motion)[next - 1].t <= kMotionMaxAge) pose = &(*motion)[next - 1];
+    }
+    const filter::StepStatus st = filter.step(s.w, pose);
     trace.push(s.t, filter.cf_belief(), filter.p_none(), st.in_contact, s.w);
   }
   return trace;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/motion.h"
 #include "common/wrench.h"
 #include "estimator/decode/decoder.h"
 #include "estimator/filter/filter_params.h"
@@ -40,8 +41,14 @@ IdentifySetup load_identify_setup(const IdentifyConfig& config,
                                   const std::function<void(const std::string&)>& progress = {});
 
 // One filter step per sample, from the filter's current state (call filter.reset() first
-// for a fresh run).
-decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples);
+// for a fresh run). With `motion` (B's pose in the base frame on the wrench's clock), each
+// step gets the latest pose at its time (within kMotionClockSlack after it), unless that pose
+// is older than kMotionMaxAge: a stream that stops or lags leaves the wrench alone. Throws
+// cfid::InputError for motion with the particle engine, which does not take it.
+constexpr double kMotionClockSlack = 0.0005;  // s: the files' times are rounded to 1 ms
+constexpr double kMotionMaxAge = 0.01;        // s
+decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples,
+                               const std::vector<MotionSample>* motion = nullptr);
 
 // Beliefs CSV: t,p_none,<one column per CF, named by index: p0,p1,...>, with a comment line
 // per CF naming it ("# p3 = B.e0/A.e2 + B.e3/A.e3").

@@ -3,7 +3,7 @@
 file(GLOB CFID_FILTER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
 foreach(src ${CFID_FILTER_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  cfid_test(filter_${name} SOURCES ${src} LIBS cfid_filter cfid_model cfid_simulate TIMEOUT 300)
+  cfid_test(filter_${name} SOURCES ${src} LIBS cfid_filter cfid_model cfid_simulate cfid_offline TIMEOUT 300)
 endforeach()
 # One test per bundled task (the same binary; CFID_TEST_TASKS picks the task), each with the
 # shipped config/estimator.yaml and two measurement models (eq. 12, noise-aware) at 20,000 particles:
