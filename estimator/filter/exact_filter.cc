@@ -168,7 +168,10 @@ void ExactFilter::marginals(StepStatus& status) {
 void ExactFilter::to_none() {
   if (motion_seen_ && !active_.empty()) {
     // What the contact that ended knew of A's pose, for the next one.
-    witness_.leave(active_, belief_, anchor_, anchor_[0]);
+    AnchorBelief left;
+    witness_.leave(active_.data(), static_cast<int>(active_.size()), belief_.data(), anchor_.data(),
+                   left);
+    anchor_[0] = left;
     have_pose_ = false;
   }
   pose_countdown_ = 0;

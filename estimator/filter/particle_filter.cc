@@ -62,13 +62,19 @@ MemoryReport ParticleFilter::memory_for(const StateSpace& space, const FilterPar
   MemoryReport r;
   r.state_tables = space.bytes();
   r.workspace = FilterWorkspace::bytes_for(params.particles, space);
+  if (params.motion_witness != MotionWitness::kOff) {
+    const size_t n = static_cast<size_t>(space.n_states());
+    r.state_tables += PoseWitness::bytes_for(space.n_states());
+    r.workspace += n * (sizeof(AnchorBelief) + sizeof(uint32_t) + sizeof(double));
+  }
   r.total = r.state_tables + r.workspace;
   r.budget = params.memory_budget;
   return r;
 }
 
 ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& params)
-    : model_(model), space_(model, params), n_(params.particles), rng_(params.seed) {
+    : model_(model), space_(model, params), n_(params.particles), rng_(params.seed),
+      witness_(model, params) {
   memory_ = memory_for(space_, params);
   if (memory_.total > memory_.budget) {
     throw BudgetError(memory_.describe() + ": over budget by " +
@@ -81,6 +87,12 @@ ParticleFilter::ParticleFilter(const model::Model& model, const FilterParams& pa
   // The movers' share as a sum of the parts it is split into (1 - stay_mass_ differs from it
   // by rounding, which would send a few movers past the last interval).
   move_mass_ = pose_mass_ + p.p_neighbour + p.p_through_none;
+  if (witness_.enabled()) {
+    const size_t n_states = static_cast<size_t>(space_.n_states());
+    anchor_.assign(n_states, AnchorBelief{});
+    anchor_stamp_.assign(n_states, 0);
+    pose_ll_.assign(n_states, 0.0);
+  }
   reset();
 }
 
@@ -94,6 +106,10 @@ void ParticleFilter::reset() {
   ws_.have_last = false;
   all_none_ = true;
   counters_ = FilterCounters{};
+  motion_seen_ = false;
+  pose_countdown_ = 0;
+  have_pose_ = false;
+  for (auto& a : anchor_) a.known = false;
 }
 
 void ParticleFilter::pose_step(int32_t& s) {
@@ -181,6 +197,7 @@ void ParticleFilter::predict() {
       double r = (i + u) / n_;
       const int c = split(r, space_.n_cf());
       state[i] = space_.first_state(c) + split(r, space_.n_poses(c));
+      if (motion_seen_) inherit_anchor(0, state[i], ws_.stamp - 1);
     }
     if (!space_.uniform_onset()) {  // else the weights stay 1 / N
       double* w = ws_.w.data();
@@ -218,8 +235,41 @@ void ParticleFilter::predict() {
       v += kGolden;
       if (v >= 1) v -= 1;
     }
-    state[i] = move(state[i], v);
+    const int from = state[i];
+    state[i] = move(from, v);
+    if (motion_seen_ && state[i] != from) inherit_anchor(from, state[i], ws_.stamp - 1);
   }
+}
+
+void ParticleFilter::inherit_anchor(int from, int to, uint32_t occupied) {
+  const uint32_t stamp = ws_.stamp;
+  if (ws_.state_step_stamp[to] == occupied || anchor_stamp_[to] == stamp) return;
+  anchor_[to] = anchor_[from];
+  witness_.enter(from, to, anchor_[to]);
+  anchor_stamp_[to] = stamp;
+}
+
+void ParticleFilter::leave_contact() {
+  double* mass = ws_.state_mass.data();
+  int32_t* states = ws_.touched.data();
+  uint64_t* seen = ws_.touched_bits.data();  // all clear between uses
+  int count = 0;
+  for (int i = 0; i < n_; ++i) {
+    const int s = ws_.state[i];
+    const uint64_t bit = uint64_t(1) << (s & 63);
+    if (!(seen[s >> 6] & bit)) {
+      seen[s >> 6] |= bit;
+      states[count++] = s;
+      mass[s] = 0;
+    }
+    mass[s] += ws_.w[i];
+  }
+  for (int k = 0; k < count; ++k) seen[states[k] >> 6] = 0;
+  AnchorBelief left;
+  witness_.leave(states, count, mass, anchor_.data(), left);
+  anchor_[0] = left;
+  have_pose_ = false;
+  pose_countdown_ = 0;
 }
 
 void ParticleFilter::marginals(StepStatus& status) {
@@ -301,8 +351,14 @@ void ParticleFilter::resample() {
   std::fill(ws_.w.begin(), ws_.w.end(), step);
   const double rough = space_.params().roughening;
   if (rough > 0) {
-    for (int k = 0; k < n_; ++k)
-      if (ws_.state[k] != 0 && rng_.uniform() < rough) pose_step(ws_.state[k]);
+    for (int k = 0; k < n_; ++k) {
+      if (ws_.state[k] != 0 && rng_.uniform() < rough) {
+        const int from = ws_.state[k];
+        pose_step(ws_.state[k]);
+        // After this step's update: the states occupied now keep their own belief.
+        if (motion_seen_ && ws_.state[k] != from) inherit_anchor(from, ws_.state[k], ws_.stamp);
+      }
+    }
   }
 }
 
@@ -347,11 +403,14 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
   std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
 }
 
-StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* /*motion*/) {
-  // The robot's motion is the exact engine's (pose_witness.h); the offline commands refuse it
-  // with this engine (offline::run_filter) rather than let it pass unread.
+StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* motion) {
   StepStatus status;
   status.step = ++counters_.steps;
+  if (motion != nullptr && witness_.enabled() && !motion_seen_) {
+    motion_seen_ = true;  // from now on every state carries its belief over A's pose
+    anchor_[0].known = false;
+    std::fill(anchor_stamp_.begin(), anchor_stamp_.end(), 0);
+  }
   if (!StateSpace::valid(z)) {
     // Skipped: the belief stays what the last step reported.
     status.invalid_input = true;
@@ -363,6 +422,7 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* /*motion*/)
   }
   if (!space_.in_contact(z)) {
     ws_.have_last = false;
+    if (motion_seen_ && !all_none_) leave_contact();
     std::fill(ws_.state.begin(), ws_.state.end(), 0);
     std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
     all_none_ = true;
@@ -430,6 +490,24 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* /*motion*/)
     const double hi = s == 0 ? kNegInf : (main[s] > floor ? main[s] : floor);
     if (state_w[s] > 0 && hi > top) top = hi;  // a state of live particles only
   }
+  // The pose's likelihood, a factor of its own (its floor is not the wrench's), over its
+  // largest value among the live states.
+  bool measure_pose = false;
+  double pose_top = 0;
+  if (motion_seen_ && motion != nullptr && --pose_countdown_ <= 0) {
+    const PoseMeasurement previous = pose_;
+    witness_.prepare(*motion, have_pose_ ? &previous : nullptr, pose_);
+    have_pose_ = true;
+    pose_countdown_ = space_.params().motion_every;
+    measure_pose = true;
+    pose_top = kNegInf;
+    for (int t = 0; t < n_touched; ++t) {
+      const int s = touched[t];
+      if (s == 0 || !(state_w[s] > 0)) continue;
+      pose_ll_[s] = witness_.update(s, pose_, anchor_[s], anchor_[s]);
+      pose_top = std::max(pose_top, pose_ll_[s]);
+    }
+  }
   // Weights times exp(main - top) + exp(floor - top) (the likelihood over e^top: one exp per
   // state; top is within log 2 of the best log-likelihood, so nothing under- or overflows).
   double* lik = ws_.state_scaled_lik.data();
@@ -441,7 +519,8 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* /*motion*/)
     const double floor_lik = std::exp(floor - top);  // 0 for the paper model
     for (int t = 0; t < n_touched; ++t) {
       const int s = touched[t];
-      const double l = s == 0 ? 0.0 : std::exp(main[s] - top) + floor_lik;
+      double l = s == 0 ? 0.0 : std::exp(main[s] - top) + floor_lik;
+      if (measure_pose && s != 0) l = state_w[s] > 0 ? l * std::exp(pose_ll_[s] - pose_top) : 0.0;
       lik[s] = l;
       const double mass = state_w[s] * l;
       sum += mass;
@@ -451,6 +530,8 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* /*motion*/)
   state_sums_valid_ = sum > 0 && std::isfinite(sum);
   if (!state_sums_valid_) {
     restart_from_likelihood(m, status);
+    if (motion_seen_)  // the states the restart placed particles on, from what A's pose was
+      for (int i = 0; i < n_; ++i) inherit_anchor(0, ws_.state[i], ws_.stamp - 1);
     marginals(status);
   } else {
     const double scale = 1.0 / sum;

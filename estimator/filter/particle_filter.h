@@ -31,6 +31,7 @@
 #include "common/wrench.h"
 #include "estimator/filter/filter.h"
 #include "estimator/filter/filter_params.h"
+#include "estimator/filter/pose_witness.h"
 #include "estimator/filter/state_space.h"
 #include "estimator/model/model.h"
 
@@ -74,7 +75,6 @@ class ParticleFilter final : public Filter {
 
   // All particles to "no contact", the RNG to params.seed.
   void reset() override;
-  // `motion` is not read: the motion witness is the exact engine's (pose_witness.h).
   StepStatus step(const Wrench& z, const MotionSample* motion) override;
   using Filter::step;
 
@@ -100,6 +100,11 @@ class ParticleFilter final : public Filter {
   void pose_step(int32_t& s);
   void resample();
   void restart_from_likelihood(const Measurement& m, StepStatus& status);
+  // Motion: state `to`, newly reached this step from `from`, takes from's belief over A's pose
+  // (a state occupied at step stamp `occupied` keeps its own: its stayers outweigh a mover).
+  void inherit_anchor(int from, int to, uint32_t occupied);
+  // What this contact knew of A's pose, for the next one (anchor_[0]).
+  void leave_contact();
   // CF marginals and ESS of the current weights (the steps that set them uniform).
   void marginals(StepStatus& status);
 
@@ -123,6 +128,16 @@ class ParticleFilter final : public Filter {
   // mass pose_mass_, graph and "no contact" moves) draw the rest of the kernel. The movers
   // are picked by a comb, so the work runs per mover, not per particle.
   double pose_mass_ = 0, move_mass_ = 0;
+  // Motion (pose_witness.h): per state its belief over A's pose, as the exact filter's; a state
+  // is its particles' common belief. Untouched until a motion sample arrives.
+  PoseWitness witness_;
+  std::vector<AnchorBelief> anchor_;
+  std::vector<uint32_t> anchor_stamp_;  // per state: the step stamp its anchor was set at
+  std::vector<double> pose_ll_;         // per state: this step's pose log-likelihood
+  bool motion_seen_ = false;
+  int pose_countdown_ = 0;
+  PoseMeasurement pose_;
+  bool have_pose_ = false;
 };
 
 }  // namespace cfid::filter

@@ -142,11 +142,12 @@ void PoseWitness::enter(int from, int to, AnchorBelief& belief) const {
   widen(to, belief);
 }
 
-void PoseWitness::leave(const std::vector<int>& states, const Eigen::VectorXd& weights,
-                        const std::vector<AnchorBelief>& beliefs, AnchorBelief& out) const {
+void PoseWitness::leave(const int* states, int count, const double* weights,
+                        const AnchorBelief* beliefs, AnchorBelief& out) const {
   int best = -1;
   double total = 0;
-  for (const int s : states) {
+  for (int k = 0; k < count; ++k) {
+    const int s = states[k];
     if (!beliefs[s].known || !(weights[s] > 0)) continue;
     total += weights[s];
     if (best < 0 || weights[s] > weights[best]) best = s;
@@ -157,7 +158,8 @@ void PoseWitness::leave(const std::vector<int>& states, const Eigen::VectorXd& w
   const Mat3 r0 = ConstRowMap3(beliefs[best].r);
   Vec6 mean = Vec6::Zero();
   Mat6 second = Mat6::Zero();
-  for (const int s : states) {
+  for (int k = 0; k < count; ++k) {
+    const int s = states[k];
     if (!beliefs[s].known || !(weights[s] > 0)) continue;
     AnchorBelief b = beliefs[s];
     widen(s, b);

@@ -73,9 +73,9 @@ class PoseWitness {
   // The belief a contact leaves to the next one: the states' beliefs over A's pose (each
   // widened by its state's spread: the next contact's offset is a new one) as one Gaussian,
   // the mixture's by their weights (moment-matched on the tangent space at the heaviest).
-  // `states`, `weights`: the contact's last states and their probabilities.
-  void leave(const std::vector<int>& states, const Eigen::VectorXd& weights,
-             const std::vector<AnchorBelief>& beliefs, AnchorBelief& out) const;
+  // `states` (count of them): the contact's last states; weights and beliefs per state index.
+  void leave(const int* states, int count, const double* weights, const AnchorBelief* beliefs,
+             AnchorBelief& out) const;
   // log p(m | state, prior) (up to a constant shared by all states), and the belief over
   // T_A after it in `post` (which may alias `prior`). An unknown prior scores 0 and anchors.
   double update(int state, const PoseMeasurement& m, const AnchorBelief& prior,

@@ -42,9 +42,6 @@ IdentifySetup load_identify_setup(const IdentifyConfig& c,
 
 decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples,
                                const std::vector<MotionSample>* motion) {
-  if (motion != nullptr && filter.particles() > 0)
-    throw InputError("motion: the particle engine does not take the robot's motion; use "
-                     "filter.engine: exact (or run without the motion file)");
   decode::BeliefTrace trace;
   trace.n_cf = filter.states().n_cf();
   trace.t.reserve(samples.size());

@@ -43,8 +43,7 @@ IdentifySetup load_identify_setup(const IdentifyConfig& config,
 // One filter step per sample, from the filter's current state (call filter.reset() first
 // for a fresh run). With `motion` (B's pose in the base frame on the wrench's clock), each
 // step gets the latest pose at its time (within kMotionClockSlack after it), unless that pose
-// is older than kMotionMaxAge: a stream that stops or lags leaves the wrench alone. Throws
-// cfid::InputError for motion with the particle engine, which does not take it.
+// is older than kMotionMaxAge: a stream that stops or lags leaves the wrench alone.
 constexpr double kMotionClockSlack = 0.0005;  // s: the files' times are rounded to 1 ms
 constexpr double kMotionMaxAge = 0.01;        // s
 decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples,

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "estimator/filter/exact_filter.h"
 #include "estimator/filter/particle_filter.h"
@@ -27,6 +28,14 @@ TEST_CASE("zero allocations over 10,000 particle filter and exact filter steps")
   const auto m = cfid::test::corner_model_2d();
   const auto demo = cfid::test::simulate_demo(m, {-1, 0, 1, 3, -1, 2, 3}, 1500, 11);
   REQUIRE(demo.size() >= 10000);
+  // B's pose in a base frame, turning and sliding: the motion witness runs every 20 steps.
+  std::vector<cfid::MotionSample> motion(10000);
+  for (size_t k = 0; k < motion.size(); ++k) {
+    motion[k].t = 0.001 * static_cast<double>(k);
+    motion[k].p = Eigen::Vector3d(0.2 + 1e-5 * static_cast<double>(k % 300), 0.1, 0);
+    motion[k].q = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 + 1e-4 * static_cast<double>(k % 500),
+                                                       Eigen::Vector3d::UnitZ()));
+  }
   for (auto measurement : {MeasurementModel::kNoiseAware, MeasurementModel::kPaper}) {
     FilterParams p;
     p.particles = 2000;
@@ -39,9 +48,11 @@ TEST_CASE("zero allocations over 10,000 particle filter and exact filter steps")
     g_counting = true;
     uint64_t resamples = 0;
     for (size_t k = 0; k < 10000; ++k) {
-      const StepStatus s = pf.step(k % 997 == 0 ? nan_sample : demo[k].w);
+      // Motion on the second half only: the first runs the filters as without it.
+      const cfid::MotionSample* pose = k >= 5000 && k % 13 != 0 ? &motion[k] : nullptr;
+      const StepStatus s = pf.step(k % 997 == 0 ? nan_sample : demo[k].w, pose);
       resamples += s.resampled ? 1 : 0;
-      ex.step(demo[k].w);
+      ex.step(demo[k].w, pose);
     }
     g_counting = false;
     CHECK(g_allocations == 0);

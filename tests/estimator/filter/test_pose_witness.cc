@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "estimator/filter/exact_filter.h"
+#include "estimator/filter/particle_filter.h"
 #include "estimator/filter/pose_witness.h"
 #include "estimator/offline/identify.h"
 #include "estimator/simulate/motion.h"
@@ -139,13 +140,37 @@ TEST_CASE("without motion, or with the witness off, the exact filter is unchange
   CHECK(td.p != ta.p);
 }
 
-TEST_CASE("the particle engine refuses motion rather than ignore it") {
+TEST_CASE("the particle engine takes the motion, and without it is unchanged to the bit") {
   const model::Model& m = rect_model();
-  FilterParams p;
-  p.engine = Engine::kParticle;
-  p.particles = 100;
-  const auto f = make_filter(m, p);
-  std::vector<WrenchSample> samples(3);
-  std::vector<MotionSample> motion(3);
-  CHECK_THROWS_AS(offline::run_filter(*f, samples, &motion), InputError);
+  simulate::SimParams sp;
+  sp.seed = 22;
+  const auto demo = simulate::simulate(m, simulate::random_walk(m, sp, 22), sp);
+  simulate::MotionParams mp;
+  const auto motion = simulate::simulate_motion(m, demo, mp);
+  FilterParams on;
+  on.engine = Engine::kParticle;
+  on.particles = 2000;
+  FilterParams off = on;
+  off.motion_witness = MotionWitness::kOff;
+  ParticleFilter a(m, on), b(m, off), c(m, on);
+  const auto ta = offline::run_filter(a, demo.samples);
+  const auto tb = offline::run_filter(b, demo.samples);
+  const auto tc = offline::run_filter(c, demo.samples, &motion);
+  CHECK(ta.p == tb.p);
+  CHECK(tc.p != ta.p);
+  // With the motion the particles track the same belief as the exact engine with it, to
+  // within the Monte Carlo error of 2000 particles (mean total variation over the samples).
+  FilterParams exact = on;
+  exact.engine = Engine::kExact;
+  ExactFilter e(m, exact);
+  const auto te = offline::run_filter(e, demo.samples, &motion);
+  REQUIRE(te.p.size() == tc.p.size());
+  double tv = 0;
+  const size_t n = te.t.size();
+  for (size_t k = 0; k < n; ++k) {
+    double d = std::abs(te.p_none[k] - tc.p_none[k]);
+    for (int c2 = 0; c2 < te.n_cf; ++c2) d += std::abs(te.belief(k)[c2] - tc.belief(k)[c2]);
+    tv += 0.5 * d;
+  }
+  CHECK(tv / static_cast<double>(n) < 0.05);
 }
