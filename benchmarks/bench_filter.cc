@@ -2,10 +2,11 @@
 // and 100k particles on each bundled model (config/tasks/*.yaml, built and cached) or on the
 // model files given as arguments, with the filter settings of the estimator config (particles
 // replaced). Prints median and p99 per configuration, and the distinct states whose likelihood
-// a step evaluates.
+// a step evaluates. With --motion every step also gets B's pose in a base frame (the walk's
+// pose sample, A at a fixed pose): the motion witness's cost (pose_witness.h).
 //
 //   build/bin/cfid-bench-filter [MODEL.cfm|TASK.yaml ...] [--steps N] [--cache-dir DIR]
-//                               [--config config/estimator.yaml] [--particles N]
+//                               [--config config/estimator.yaml] [--particles N] [--motion]
 // (--particles: only that count, e.g. to profile one configuration)
 #include <algorithm>
 #include <chrono>
@@ -28,9 +29,11 @@ namespace {
 
 // In-contact wrenches drawn from the model: a walk over CFs (graph edges), positive
 // combinations of a pose cone's generators, 3..15 N, sensor-like noise.
-std::vector<Wrench> demo_of(const model::Model& m, int n, uint64_t seed) {
+std::vector<Wrench> demo_of(const model::Model& m, int n, uint64_t seed,
+                            std::vector<MotionSample>* motion) {
   Rng rng(seed);
   std::vector<Wrench> out;
+  const Eigen::Matrix3d ra = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   int cf = 0, pose = 0;
   Eigen::VectorXd a;
   const int force_dim = m.wrench_dim() == 3 ? 2 : 3;
@@ -58,26 +61,43 @@ std::vector<Wrench> demo_of(const model::Model& m, int n, uint64_t seed) {
     }
     for (int i = 0; i < 6; ++i) w[i] += (i < 3 ? 0.05 : 0.002) * (rng.uniform() + rng.uniform() - 1) * 2.45;
     out.push_back(w);
+    if (motion != nullptr && pose >= 0) {
+      const model::Pose& q = m.cfs[cf].poses[pose].pose;
+      MotionSample ms;
+      ms.t = 0.001 * k;
+      if (m.task.dim == 2) {
+        ms.p = ra * Eigen::Vector3d(q[0], q[1], 0);
+        ms.q = Eigen::Quaterniond(ra * Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitZ()));
+      } else {
+        ms.p = ra * q.head<3>();
+        ms.q = Eigen::Quaterniond(ra) * Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized();
+      }
+      motion->push_back(ms);
+    } else if (motion != nullptr) {
+      motion->push_back(MotionSample{});
+    }
   }
   return out;
 }
 
 void bench(const std::string& name, const model::Model& m, int steps,
-           const filter::FilterParams& config, const std::vector<int>& counts) {
-  const auto demo = demo_of(m, steps + 200, 7);
+           const filter::FilterParams& config, const std::vector<int>& counts, bool with_motion) {
+  std::vector<MotionSample> motion;
+  const auto demo = demo_of(m, steps + 200, 7, with_motion ? &motion : nullptr);
+  auto pose = [&](int k) { return with_motion ? &motion[k] : nullptr; };
   for (int particles : counts) {
     filter::FilterParams p = config;
     p.particles = particles;
     p.memory_budget = size_t(1) << 31;
     filter::ParticleFilter pf(m, p);
-    for (int k = 0; k < 200; ++k) pf.step(demo[k]);  // warm-up
+    for (int k = 0; k < 200; ++k) pf.step(demo[k], pose(k));  // warm-up
     std::vector<double> us;
     us.reserve(steps);
     int resampled = 0;
     const uint64_t evaluated0 = pf.counters().states_evaluated;
     for (int k = 200; k < steps + 200; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      const auto s = pf.step(demo[k]);
+      const auto s = pf.step(demo[k], pose(k));
       const auto t1 = std::chrono::steady_clock::now();
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
       resampled += s.resampled ? 1 : 0;
@@ -86,9 +106,10 @@ void bench(const std::string& name, const model::Model& m, int steps,
     // Distinct occupied states per step: the likelihood evaluations, the step's other cost.
     const double evaluated =
         static_cast<double>(pf.counters().states_evaluated - evaluated0) / steps;
-    std::printf("%-22s %4d CFs %6d states %7d particles: median %8.1f us  p99 %8.1f us  "
+    std::printf("%-22s%s %4d CFs %6d states %7d particles: median %8.1f us  p99 %8.1f us  "
                 "(resampled %4.1f%% of steps, %.0f states evaluated per step, %.2f MiB)\n",
-                name.c_str(), m.n_cf(), pf.states().n_states(), particles, us[us.size() / 2],
+                name.c_str(), with_motion ? " +motion" : "", m.n_cf(), pf.states().n_states(),
+                particles, us[us.size() / 2],
                 us[static_cast<size_t>(0.99 * (us.size() - 1))], 100.0 * resampled / steps,
                 evaluated, pf.memory().total / (1024.0 * 1024.0));
   }
@@ -101,6 +122,7 @@ int main(int argc, char** argv) {
   int steps = 3000;
   std::string cache = "build/cache", config = "config/estimator.yaml";
   bool config_given = false;
+  bool with_motion = false;
   std::vector<int> counts = {1000, 10000, 100000};
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
@@ -115,6 +137,7 @@ int main(int argc, char** argv) {
     }
     else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) config = argv[++i], config_given = true;
     else if (!std::strcmp(argv[i], "--cache-dir") && i + 1 < argc) cache = argv[++i];
+    else if (!std::strcmp(argv[i], "--motion")) with_motion = true;
     else inputs.push_back(argv[i]);
   }
   if (inputs.empty() && fs::is_directory("config/tasks")) {
@@ -135,7 +158,7 @@ int main(int argc, char** argv) {
     for (const auto& in : inputs) {
       const bool is_task = fs::path(in).extension() == ".yaml";
       const model::Model m = is_task ? model::load_or_build_model(in, cache, nullptr) : model::load_model(in);
-      bench(fs::path(in).stem().string(), m, std::max(100, steps), params, counts);
+      bench(fs::path(in).stem().string(), m, std::max(100, steps), params, counts, with_motion);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "cfid-bench-filter: %s\n", e.what());
