@@ -40,6 +40,8 @@ filter:
   measurement: noise_aware
   use_resulting_cone: false # true: each CF's resulting cone instead of its poses' own cones
   force_threshold: -1       # N; below is "no contact"; -1: the task's force_threshold
+  max_force: 10000          # N; a wrench beyond is implausible and skipped (like NaN)
+  max_torque: 1000          # N m; likewise
   friction_cone_margin: 0.0 # paper: angular slack (rad) of the friction-cone gate
   sigma_force: 0.05         # N, sensor noise per axis
   sigma_torque: 0.002       # N m, sensor noise per axis

@@ -15,7 +15,7 @@ add_library(cfid_drivers
   compensation/static_poses.cc
   process/driver_params.cc
   process/ft_driver.cc)
-target_link_libraries(cfid_drivers PUBLIC cfid_common cfid_lcmtypes Eigen3::Eigen Ceres::ceres)
+target_link_libraries(cfid_drivers PUBLIC cfid_common cfid_lcmtypes cfid_wire_check Eigen3::Eigen Ceres::ceres)
 target_link_libraries(cfid_all INTERFACE cfid_drivers)
 
 add_executable(cfid-ft-driver process/main.cc)

@@ -43,3 +43,10 @@ target_link_libraries(cfid_lcmtypes INTERFACE PkgConfig::LCM)
 # aliasing, GCC drops the stores and decoded doubles read as 0. Everything that includes the
 # generated headers must be compiled without strict aliasing.
 target_compile_options(cfid_lcmtypes INTERFACE -fno-strict-aliasing)
+
+# cfid_wire_check: the bounded pre-decode check of every type (wire_check.h), which every
+# process and command runs on what it receives before the generated decoder sees it.
+add_library(cfid_wire_check wire_check.cc)
+target_include_directories(cfid_wire_check PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(cfid_wire_check PUBLIC cfid_lcmtypes)
+target_link_libraries(cfid_all INTERFACE cfid_wire_check)

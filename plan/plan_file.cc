@@ -11,9 +11,18 @@ namespace cfid::plan {
 
 namespace {
 
+// A YAML double-quoted scalar; control bytes as \xNN escapes, so that no string can break
+// the file's lines (the reader gets them back, and check_plan refuses them).
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
@@ -140,7 +149,11 @@ Plan parse_plan(const std::string& text, const std::string& name) {
     if (s["contacts"]) {
       if (!s["contacts"].IsSequence())
         throw InputError(cfid::yaml::where(name, s["contacts"]) + ": '" + ctx + ".contacts': expected a list");
-      for (const auto& c : s["contacts"]) f.contacts.push_back(c.as<std::string>());
+      for (const auto& c : s["contacts"]) {
+        if (!c.IsScalar())
+          throw InputError(cfid::yaml::where(name, c) + ": '" + ctx + ".contacts': expected a list of names");
+        f.contacts.push_back(c.as<std::string>());
+      }
     }
     f.t_start = cfid::yaml::get_double(s, "t_start", name, ctx);
     f.t_end = cfid::yaml::get_double(s, "t_end", name, ctx);

@@ -13,6 +13,8 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/yaml_params.h"
+#include "lcmtypes/wire_check.h"
+#include "plan/check.h"
 #include "plan/plan_file.h"
 #include "planner_export/make_plan.h"
 
@@ -39,18 +41,46 @@ void validate(const ExporterParams& p) {
     throw InputError("'end_after_s' must be > 0, got " + std::to_string(p.end_after_s));
 }
 
+std::string file_name_of_task(const std::string& task) {
+  std::string out;
+  for (char c : task) {
+    const bool plain = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                       c == '.' || c == '_' || c == '-';
+    if (out.empty() && c == '.') continue;
+    out += plain ? c : '_';
+    if (out.size() >= 64) break;
+  }
+  return out.empty() ? "plan" : out;
+}
+
 std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model) {
   std::vector<decode::PlanStep> steps;
   if (msg.n_steps < 0 || msg.n_steps != static_cast<int>(msg.steps.size()))
     throw InputError("CF_PATH: n_steps " + std::to_string(msg.n_steps) + " does not match its steps");
-  double last_end = -1e300;
+  if (!msg.decoder.empty()) {
+    bool known = false;
+    for (decode::Method m : {decode::Method::kPaper, decode::Method::kViterbi, decode::Method::kFixedLag})
+      known = known || msg.decoder == decode::to_string(m);
+    if (!known) {
+      const std::string shown = plan::control_byte_problem(msg.decoder).empty() && msg.decoder.size() <= 32
+                                    ? "'" + msg.decoder + "'" : "of " + std::to_string(msg.decoder.size()) + " bytes";
+      throw InputError("CF_PATH: decoder name " + shown + " is not paper, viterbi or fixed-lag");
+    }
+  }
+  if (!std::isfinite(msg.t_now) || !std::isfinite(msg.t_last_contact) ||
+      std::abs(msg.t_now) > plan::kMaxAbsTime || std::abs(msg.t_last_contact) > plan::kMaxAbsTime)
+    throw InputError("CF_PATH: t_now or t_last_contact is not a finite time within " +
+                     std::to_string(plan::kMaxAbsTime) + " s");
+  double last_end = -plan::kMaxAbsTime;
   for (int i = 0; i < msg.n_steps; ++i) {
     const auto& s = msg.steps[i];
     if (s.cf < 0 || s.cf >= model.n_cf())
       throw InputError("CF_PATH step " + std::to_string(i) + ": CF index " + std::to_string(s.cf) +
                        " outside the model's " + std::to_string(model.n_cf()) + " CFs");
-    if (!std::isfinite(s.t_start) || !std::isfinite(s.t_end) || s.t_end < s.t_start || s.t_start < last_end)
-      throw InputError("CF_PATH step " + std::to_string(i) + ": times do not increase");
+    if (std::string problem = plan::step_value_problem(s.t_start, s.t_end, s.confidence, s.wrench_mean);
+        !problem.empty())
+      throw InputError("CF_PATH step " + std::to_string(i) + ": " + problem);
+    if (s.t_start < last_end) throw InputError("CF_PATH step " + std::to_string(i) + ": times do not increase");
     last_end = s.t_end;
     decode::PlanStep p;
     p.cf = s.cf;
@@ -91,19 +121,69 @@ void Exporter::remove_orphan_temporaries() {
   ::closedir(dir);
 }
 
-void Exporter::on_model(const cfid::cf_model_t& msg) {
+namespace {
+// At most the first 12 bytes of a hash from a message, control bytes shown as '?'.
+std::string shown_hash(const std::string& hash) {
+  std::string out = hash.substr(0, 12);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
+}
+}  // namespace
+
+bool Exporter::in_order(int64_t utime, int64_t recv_utime, int64_t* last, const char* channel) {
+  int64_t ahead = 0;
+  const bool too_far_ahead = !__builtin_sub_overflow(utime, recv_utime, &ahead) ? ahead > kMaxAheadUs : utime > 0;
+  if (utime > *last && !too_far_ahead) {
+    *last = utime;
+    return true;
+  }
+  ++counters_.out_of_order_messages;
+  counters_.last_error = std::string(channel) + ": utime " + std::to_string(utime) +
+                         (too_far_ahead ? " is more than 60 s ahead of its receipt" : " does not increase") +
+                         ", skipped";
+  return false;
+}
+
+std::optional<std::string> Exporter::on_path_message(const void* data, size_t size, int64_t recv_utime,
+                                                     const std::string& where) {
+  cfid::cf_path_t msg;
+  std::string why;
+  if (!wire::decode_checked(data, size, msg, &why)) {
+    ++counters_.paths_received;
+    ++counters_.malformed_messages;
+    counters_.last_error = where + ": " + why + ", skipped";
+    return std::nullopt;
+  }
+  return on_path(msg, recv_utime);
+}
+
+void Exporter::on_model_message(const void* data, size_t size, int64_t recv_utime, const std::string& where) {
+  cfid::cf_model_t msg;
+  std::string why;
+  if (!wire::decode_checked(data, size, msg, &why)) {
+    ++counters_.models_received;
+    ++counters_.malformed_messages;
+    counters_.last_error = where + ": " + why + ", skipped";
+    return;
+  }
+  on_model(msg, recv_utime);
+}
+
+void Exporter::on_model(const cfid::cf_model_t& msg, int64_t recv_utime) {
   ++counters_.models_received;
+  if (!in_order(msg.utime, recv_utime, &last_model_utime_, "CF_MODEL")) return;
   if (msg.model_hash != model_.hash) {
-    counters_.last_error = "CF_MODEL carries model " + msg.model_hash.substr(0, 12) +
+    counters_.last_error = "CF_MODEL carries model " + shown_hash(msg.model_hash) +
                            ", the exporter's model is " + model_.hash.substr(0, 12);
   }
 }
 
-std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg) {
+std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg, int64_t recv_utime) {
   ++counters_.paths_received;
   if (msg.model_hash != model_.hash) {
     ++counters_.foreign_model_paths;
-    counters_.last_error = "CF_PATH of model " + msg.model_hash.substr(0, 12) + " skipped (ours: " +
+    counters_.last_error = "CF_PATH of model " + shown_hash(msg.model_hash) + " skipped (ours: " +
                            model_.hash.substr(0, 12) + ")";
     return std::nullopt;
   }
@@ -114,6 +194,7 @@ std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg) {
     counters_.last_error = e.what();
     return std::nullopt;
   }
+  if (!in_order(msg.utime, recv_utime, &last_path_utime_, "CF_PATH")) return std::nullopt;
   latest_ = msg;
   if (!msg.decoder.empty()) decoder_ = msg.decoder;
   // The demonstration has ended when nothing touched for end_after_s.
@@ -131,7 +212,7 @@ std::string Exporter::next_plan_path() const {
   gmtime_r(&now, &tm);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
-  return params_.out_dir + "/" + model_.task.name + "_" + stamp;
+  return params_.out_dir + "/" + file_name_of_task(model_.task.name) + "_" + stamp;
 }
 
 std::optional<std::string> Exporter::export_pending(bool explicit_end) {

@@ -9,6 +9,7 @@
 // explicit end (command, shutdown, end of log) and wait otherwise.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -36,10 +37,24 @@ struct ExporterCounters {
   int64_t paths_received = 0;
   int64_t models_received = 0;
   int64_t foreign_model_paths = 0;   // CF_PATH whose model hash differs from ours: skipped
-  int64_t malformed_paths = 0;       // CF indices out of range, times not increasing: skipped
+  // CF_PATH whose content an executor could not trust: CF indices out of range, step times
+  // not increasing, values plan::step_value_problem refuses, an unknown decoder name: skipped
+  int64_t malformed_paths = 0;
+  int64_t malformed_messages = 0;    // CF_PATH / CF_MODEL that fail lcmtypes/wire_check.h: skipped
+  // CF_PATH / CF_MODEL whose utime does not increase over the last one taken (an NTP step,
+  // a second estimator, a log replayed into a live URL), or is more than kMaxAheadUs ahead
+  // of its receipt: skipped
+  int64_t out_of_order_messages = 0;
   int64_t plans_written = 0;
   std::string last_error;
 };
+
+// A message's utime may be at most this far ahead of the time it was received (or logged).
+constexpr int64_t kMaxAheadUs = 60'000'000;
+
+// The task name as a file name: bytes other than [A-Za-z0-9._-] become '_', leading dots are
+// dropped, at most 64 bytes; "plan" when nothing is left. A plan's file never leaves out_dir.
+std::string file_name_of_task(const std::string& task);
 
 class Exporter {
  public:
@@ -47,9 +62,17 @@ class Exporter {
   // only made from CF_PATH messages carrying this model's hash.
   Exporter(const model::Model& model, const ExporterParams& params);
 
-  void on_model(const cfid::cf_model_t& msg);
+  // `recv_utime`: when the message was received (live) or logged (offline); kNoReceipt: not
+  // known (no bound on how far ahead the message's utime may be).
+  static constexpr int64_t kNoReceipt = INT64_MAX;
+  void on_model(const cfid::cf_model_t& msg, int64_t recv_utime = kNoReceipt);
   // Returns the path of a plan written because the demonstration ended, if any.
-  std::optional<std::string> on_path(const cfid::cf_path_t& msg);
+  std::optional<std::string> on_path(const cfid::cf_path_t& msg, int64_t recv_utime = kNoReceipt);
+  // The same from the bytes on the wire, checked (lcmtypes/wire_check.h) before they are
+  // decoded; `where` names the input in last_error ("CF_PATH", "run.lcmlog: event 12").
+  std::optional<std::string> on_path_message(const void* data, size_t size, int64_t recv_utime,
+                                             const std::string& where);
+  void on_model_message(const void* data, size_t size, int64_t recv_utime, const std::string& where);
   // Ends the current demonstration now (command, shutdown, end of a log).
   std::optional<std::string> flush();
 
@@ -66,14 +89,20 @@ class Exporter {
   const model::Model& model_;
   ExporterParams params_;
   ExporterCounters counters_;
+  // True when `utime` is newer than *last and not too far ahead of its receipt; counts and
+  // reports it otherwise.
+  bool in_order(int64_t utime, int64_t recv_utime, int64_t* last, const char* channel);
+
   std::optional<cfid::cf_path_t> latest_;
+  int64_t last_path_utime_ = INT64_MIN, last_model_utime_ = INT64_MIN;
   std::string decoder_ = "fixed-lag";
   double exported_until_ = -1e300;   // t_end of the last exported step
   std::vector<std::string> written_;
   std::vector<std::string> removed_temporaries_;
 };
 
-// Steps of a CF_PATH message as decoder steps (checked against the model: throws InputError):
+// Steps of a CF_PATH message as decoder steps (checked against the model and with
+// plan::step_value_problem, its decoder a known name: throws InputError):
 // the inverse of what cfid-estimator publishes (Estimator::publish_path), the wire's steps
 // back into the decoders' type.
 std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model);

@@ -40,30 +40,20 @@ int main(int argc, char** argv) {
     planner_export::Exporter exporter(model, params);
     for (const auto& t : exporter.removed_temporaries())
       std::fprintf(stderr, "cfid-exporter: removed %s, the temporary of a killed exporter\n", t.c_str());
-    int64_t decode_errors = 0;
     const bool quiet = p.has("quiet");
 
+    // Raw handlers: every message is checked (lcmtypes/wire_check.h) before it is decoded.
     struct Handler {
       planner_export::Exporter& exporter;
-      int64_t& decode_errors;
-      void on_path(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-        cfid::cf_path_t msg;
-        if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) {
-          ++decode_errors;
-          return;
-        }
-        if (auto written = exporter.on_path(msg)) std::printf("plan: %s\n", written->c_str());
+      void on_path(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+        if (auto written = exporter.on_path_message(rbuf->data, rbuf->data_size, rbuf->recv_utime, channel))
+          std::printf("plan: %s\n", written->c_str());
         std::fflush(stdout);
       }
-      void on_model(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-        cfid::cf_model_t msg;
-        if (msg.decode(rbuf->data, 0, rbuf->data_size) < 0) {
-          ++decode_errors;
-          return;
-        }
-        exporter.on_model(msg);
+      void on_model(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+        exporter.on_model_message(rbuf->data, rbuf->data_size, rbuf->recv_utime, channel);
       }
-    } handler{exporter, decode_errors};
+    } handler{exporter};
     lcm::Subscription* s1 = lcm.subscribe("CF_PATH", &Handler::on_path, &handler);
     lcm::Subscription* s2 = lcm.subscribe("CF_MODEL", &Handler::on_model, &handler);
     s1->setQueueCapacity(1000);
@@ -95,10 +85,10 @@ int main(int argc, char** argv) {
     const auto& c = exporter.counters();
     if (!quiet)
       std::fprintf(stderr,
-                   "cfid-exporter: %lld paths, %lld plans, %lld foreign-model paths, %lld malformed, %lld undecodable\n",
+                   "cfid-exporter: %lld paths, %lld plans, %lld foreign-model paths, %lld malformed, %lld undecodable, %lld out of order\n",
                    (long long)c.paths_received, (long long)c.plans_written,
                    (long long)c.foreign_model_paths, (long long)c.malformed_paths,
-                   (long long)decode_errors);
+                   (long long)c.malformed_messages, (long long)c.out_of_order_messages);
     return kExitOk;
   });
 }

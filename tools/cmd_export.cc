@@ -28,10 +28,11 @@ int run_export(const Args& args) {
     params.end_after_s = p.get_double("end-after");
     auto r = planner_export::export_log(p.positionals()[0], m, params);
     for (const auto& plan : r.plans) std::printf("plan: %s\n", plan.c_str());
-    std::fprintf(stderr, "cfid export: %lld events, %lld paths, %zu plans, %lld foreign-model, %lld malformed, %lld undecodable\n",
+    for (const auto& problem : r.problems) std::fprintf(stderr, "cfid export: %s\n", problem.c_str());
+    std::fprintf(stderr, "cfid export: %lld events, %lld paths, %zu plans, %lld foreign-model, %lld malformed, %lld undecodable, %lld out of order\n",
                  (long long)r.events, (long long)r.counters.paths_received, r.plans.size(),
                  (long long)r.counters.foreign_model_paths, (long long)r.counters.malformed_paths,
-                 (long long)r.decode_errors);
+                 (long long)r.decode_errors, (long long)r.counters.out_of_order_messages);
     if (r.plans.empty()) {
       std::fprintf(stderr, "cfid export: no plan: the log has no CF_PATH of model %s\n", m.hash.substr(0, 12).c_str());
       return kExitFailure;

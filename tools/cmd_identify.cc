@@ -164,8 +164,9 @@ int run_identify(const Args& args) {
                 static_cast<unsigned long long>(c.invalid), static_cast<unsigned long long>(c.resamples),
                 static_cast<unsigned long long>(c.restarts));
     if (read_report.decode_errors || read_report.out_of_order)
-      std::printf("log: %zu events, %zu failed to decode, %zu out of order (skipped)\n",
+      std::printf("log: %zu events, %zu malformed, %zu out of order (skipped)\n",
                   read_report.events, read_report.decode_errors, read_report.out_of_order);
+    for (const auto& problem : read_report.problems) std::fprintf(stderr, "%s\n", problem.c_str());
     std::printf("identified (%s):", decode::to_string(setup.decoder.method));
     for (const auto& s : steps) std::printf(" [%s]", setup.model.cfs[s.cf].name.c_str());
     std::printf("\n");

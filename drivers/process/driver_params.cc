@@ -14,6 +14,15 @@ namespace cfid::drivers {
 
 namespace y = cfid::yaml;
 
+std::string payload_problem(double mass, const Eigen::Vector3d& com) {
+  if (!std::isfinite(mass)) return "mass is not a finite number";
+  if (mass < 0) return "mass " + std::to_string(mass) + " kg: must be >= 0";
+  if (mass > kMaxPayloadMass) return "mass " + std::to_string(mass) + " kg is over 1000 kg: kilograms expected";
+  if (!com.allFinite()) return "centre of mass is not finite";
+  if (com.norm() > kMaxPayloadCom) return "centre of mass is more than 5 m from the sensor: metres expected";
+  return "";
+}
+
 namespace {
 
 std::string dir_of(const std::string& path) {
@@ -66,10 +75,9 @@ PayloadBody body(const YAML::Node& n, const std::string& file, const std::string
   y::check_keys(n, file, ctx, {"mass", "com", "inertia"});
   PayloadBody b;
   b.mass = y::get_double(n, "mass", file, ctx);
-  if (b.mass < 0) bad(file, n["mass"], ctx + ".mass", "must be >= 0");
-  if (b.mass > 1000) bad(file, n["mass"], ctx + ".mass", "is over 1000 kg: kilograms expected");
+  if (std::string p = payload_problem(b.mass, Eigen::Vector3d::Zero()); !p.empty()) bad(file, n["mass"], ctx + ".mass", p);
   b.com = vec3(n, "com", file, ctx);
-  if (b.com.norm() > 5) bad(file, n["com"], ctx + ".com", "is more than 5 m from the sensor: metres expected");
+  if (std::string p = payload_problem(b.mass, b.com); !p.empty()) bad(file, n["com"], ctx + ".com", p);
   if (n["inertia"]) {
     // [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass, sensor axes
     const auto v = y::get_doubles(n, "inertia", file, ctx, 6);
@@ -235,10 +243,12 @@ bool parse_sim(const YAML::Node& root, const std::string& file, DriverParams& p)
 // bias: tare at start, initial bias.
 void parse_bias(const YAML::Node& root, const std::string& file, DriverParams& p) {
   if (const YAML::Node b = root["bias"]) {
-    y::check_keys(b, file, "bias", {"tare_at_start", "tare_samples", "initial"});
+    y::check_keys(b, file, "bias", {"tare_at_start", "tare_samples", "tare_max_force", "initial"});
     y::read(b, "tare_at_start", p.tare_at_start, file, "bias");
     y::read(b, "tare_samples", p.tare_samples, file, "bias");
-    positive(file, b, "tare_samples", "bias", p.tare_samples, 1, 1000000);
+    positive(file, b, "tare_samples", "bias", p.tare_samples, 1, kMaxTareSamples);
+    y::read(b, "tare_max_force", p.tare_max_force, file, "bias");
+    positive(file, b, "tare_max_force", "bias", p.tare_max_force, 0, 1e4);
     if (b["initial"]) {
       p.initial_bias = vec6(b, "initial", file, "bias");
       p.initial_bias_given = true;

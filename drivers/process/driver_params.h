@@ -26,6 +26,14 @@ struct LcmChannels {
   std::string command = "FT_COMMAND";
 };
 
+// Bounds a payload and a tare must keep, in the config and in FT_COMMAND alike.
+constexpr double kMaxPayloadMass = 1000;   // kg
+constexpr double kMaxPayloadCom = 5;       // m from the sensor's origin
+constexpr int kMaxTareSamples = 1000000;
+// "" when mass and centre of mass are finite and within the bounds above, else what is wrong
+// ("mass 1e+308 kg is over 1000 kg: kilograms expected").
+std::string payload_problem(double mass, const Eigen::Vector3d& com);
+
 struct DriverParams {
   std::string config_path;  // "" when parsed from a string
 
@@ -56,6 +64,9 @@ struct DriverParams {
   // bias
   bool tare_at_start = true;
   int tare_samples = 500;
+  // FT_COMMAND TARE is refused (TARE_FORCED is not) while the biased contact force is above
+  // this: a tare in contact would take the contact for the bias.
+  double tare_max_force = 1.0;  // N
   Wrench initial_bias = Wrench::Zero();
   bool initial_bias_given = false;
 

@@ -11,6 +11,7 @@
 
 #include "common/demo_csv.h"
 #include "common/errors.h"
+#include "lcmtypes/wire_check.h"
 #include "drivers/sensor/sim_sensor.h"
 #include "drivers/sensor/wrench_flags.h"
 
@@ -59,9 +60,9 @@ FtDriver::FtDriver(const DriverParams& params, lcm::LCM& lcm, std::unique_ptr<Ca
   fixed_motion_.gravity = params_.fixed_gravity;
   raw_buffer_.resize(static_cast<size_t>(cfid::ft_raw_t().getEncodedSize()));
   wrench_buffer_.resize(static_cast<size_t>(cfid::wrench_t().getEncodedSize()));
-  command_sub_ = lcm_.subscribe(params_.channels.command, &FtDriver::on_command, this);
+  command_sub_ = lcm_.subscribe(params_.channels.command, &FtDriver::on_command_message, this);
   if (params_.gravity_from_robot) {
-    state_sub_ = lcm_.subscribe(params_.robot_state_channel, &FtDriver::on_robot_state, this);
+    state_sub_ = lcm_.subscribe(params_.robot_state_channel, &FtDriver::on_robot_state_message, this);
   }
 }
 
@@ -198,6 +199,7 @@ void FtDriver::handle_sample(const RawSample& raw) {
     m.torque[i] = w[i + 3];
   }
   m.status = status;
+  last_contact_force_ = w.head<3>().norm();
   m.encode(wrench_buffer_.data(), 0, static_cast<int>(wrench_buffer_.size()));
   lcm_.publish(params_.channels.wrench, wrench_buffer_.data(), static_cast<unsigned>(wrench_buffer_.size()));
 }
@@ -262,35 +264,84 @@ void FtDriver::reset_counters() {
   last_error_.clear();
 }
 
-void FtDriver::on_command(const lcm::ReceiveBuffer*, const std::string&, const cfid::ft_command_t* msg) {
+void FtDriver::on_command_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  cfid::ft_command_t msg;
+  std::string why;
+  if (!wire::decode_checked(rbuf->data, rbuf->data_size, msg, &why)) {
+    ++messages_rejected_;
+    note_error(channel + ": " + why + ", ignored");
+    return;
+  }
+  on_command(msg);
+}
+
+void FtDriver::on_robot_state_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  cfid::robot_state_t msg;
+  std::string why;
+  if (!wire::decode_checked(rbuf->data, rbuf->data_size, msg, &why)) {
+    ++messages_rejected_;
+    note_error(channel + ": " + why + ", ignored");
+    return;
+  }
+  on_robot_state(msg);
+}
+
+void FtDriver::on_command(const cfid::ft_command_t& cmd) {
+  const cfid::ft_command_t* msg = &cmd;
+  auto refuse = [&](const std::string& why) {
+    ++commands_refused_;
+    note_error("FT_COMMAND refused: " + why);
+  };
   try {
     switch (msg->command) {
-      case cfid::ft_command_t::TARE: {
+      case cfid::ft_command_t::TARE:
+      case cfid::ft_command_t::TARE_FORCED: {
+        if (msg->tare_samples < 0 || msg->tare_samples > kMaxTareSamples) {
+          refuse("tare_samples " + std::to_string(msg->tare_samples) + " outside [0, " +
+                 std::to_string(kMaxTareSamples) + "]");
+          break;
+        }
+        // In contact, a tare would take the contact for the bias (before the first bias the
+        // wrench is the sensor's offset, and a tare is what it needs).
+        if (msg->command == cfid::ft_command_t::TARE && compensator_.biased() &&
+            !(last_contact_force_ <= params_.tare_max_force)) {
+          refuse("TARE in contact (|f| " + std::to_string(last_contact_force_) + " N above bias.tare_max_force " +
+                 std::to_string(params_.tare_max_force) + " N); TARE_FORCED tares anyway");
+          break;
+        }
         const int n = msg->tare_samples > 0 ? msg->tare_samples : params_.tare_samples;
         compensator_.start_tare(n);
         log("FT_COMMAND: tare over " + std::to_string(n) + " samples");
         break;
       }
-      case cfid::ft_command_t::SET_PAYLOAD:
-        compensator_.set_payload(msg->mass, Eigen::Vector3d(msg->com[0], msg->com[1], msg->com[2]));
+      case cfid::ft_command_t::SET_PAYLOAD: {
+        const Eigen::Vector3d com(msg->com[0], msg->com[1], msg->com[2]);
+        if (std::string p = payload_problem(msg->mass, com); !p.empty()) {
+          refuse("SET_PAYLOAD: " + p);
+          break;
+        }
+        compensator_.set_payload(msg->mass, com);
         log("FT_COMMAND: payload set to " + std::to_string(msg->mass) + " kg");
         break;
+      }
       case cfid::ft_command_t::RESET_COUNTERS:
         reset_counters();
         log("FT_COMMAND: counters reset");
         break;
       default:
-        note_error("FT_COMMAND: unknown command " + std::to_string(msg->command) + " ignored");
+        refuse("unknown command " + std::to_string(msg->command));
     }
   } catch (const InputError& e) {
-    note_error(std::string("FT_COMMAND refused: ") + e.what());
+    refuse(e.what());
   }
 }
 
-void FtDriver::on_robot_state(const lcm::ReceiveBuffer*, const std::string&, const cfid::robot_state_t* msg) {
+void FtDriver::on_robot_state(const cfid::robot_state_t& state) {
+  const cfid::robot_state_t* msg = &state;
   const Eigen::Quaterniond q(msg->orientation[0], msg->orientation[1], msg->orientation[2], msg->orientation[3]);
   const double norm = q.norm();
   if (!std::isfinite(norm) || std::abs(norm - 1) > 0.01) {
+    ++messages_rejected_;
     note_error(params_.robot_state_channel + ": orientation is not a unit quaternion (norm " +
                std::to_string(norm) + "): ignored");
     return;

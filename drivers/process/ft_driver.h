@@ -50,6 +50,10 @@ class FtDriver {
   const std::string& sensor_description() const { return sensor_description_; }
   const Compensator& compensator() const { return compensator_; }
   int64_t samples() const { return seq_; }
+  // FT_COMMAND and robot-state messages refused: malformed on the wire, or a command whose
+  // values are out of bounds (payload, tare_samples) or that may not run now (TARE in contact).
+  int64_t messages_rejected() const { return messages_rejected_; }
+  int64_t commands_refused() const { return commands_refused_; }
 
  private:
   // The two loops of run(): the same limits, the same ending.
@@ -65,8 +69,12 @@ class FtDriver {
   // Handles the LCM messages waiting (FT_COMMAND, the robot state), a bounded number.
   void handle_lcm_input(int lcm_fd);
   void start_tare_at_start();
-  void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::ft_command_t* msg);
-  void on_robot_state(const lcm::ReceiveBuffer* rbuf, const std::string& channel, const cfid::robot_state_t* msg);
+  // Raw handlers: each message is checked (lcmtypes/wire_check.h) before it is decoded; a
+  // malformed one is counted (messages_rejected) and reported in FT_STATUS.last_error.
+  void on_command_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_robot_state_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_command(const cfid::ft_command_t& msg);
+  void on_robot_state(const cfid::robot_state_t& msg);
   void note_error(const std::string& what);
   void log(const std::string& line);
   const MotionState* current_motion(bool* fresh);
@@ -94,6 +102,8 @@ class FtDriver {
   int64_t saturation_count_ = 0;
   int64_t sensor_errors_ = 0;
   int64_t stale_robot_state_ = 0;
+  int64_t messages_rejected_ = 0, commands_refused_ = 0;
+  double last_contact_force_ = 0;  // |f| of the last FT_WRENCH (N)
   int64_t last_reconnects_ = 0;
   std::string last_error_;
   std::string last_logged_error_;

@@ -72,8 +72,10 @@ int main(int argc, char** argv) {
     driver.start();
     apply_realtime(params.realtime, "cfid-ft-driver");
     const drivers::DriverOutcome out = driver.run(cli::stop_flag(), duration);
-    std::fprintf(stderr, "cfid-ft-driver: %s after %lld samples\n", out.end_reason.c_str(),
-                 static_cast<long long>(out.samples));
+    std::fprintf(stderr, "cfid-ft-driver: %s after %lld samples, %lld messages rejected, %lld commands refused\n",
+                 out.end_reason.c_str(), static_cast<long long>(out.samples),
+                 static_cast<long long>(driver.messages_rejected()),
+                 static_cast<long long>(driver.commands_refused()));
     return kExitOk;
   });
 }

@@ -152,7 +152,8 @@ void ExactFilter::to_none() {
 StepStatus ExactFilter::step(const Wrench& z) {
   StepStatus status;
   status.step = ++counters_.steps;
-  if (!StateSpace::valid(z)) {
+  if (!space_.valid(z)) {
+    if (input_problem(z, space_.params()) == InputProblem::kImplausible) ++counters_.implausible;
     status.invalid_input = true;
     ++counters_.invalid;
     marginals(status);

@@ -33,6 +33,16 @@ size_t required_bytes(const model::Model& model, const FilterParams& params) {
   return memory_report(model, params).total;
 }
 
+InputProblem input_problem(const Wrench& z, const FilterParams& params) {
+  if (!z.allFinite()) return InputProblem::kNotFinite;
+  // Finite components can still overflow the norm: compare the largest first.
+  const double f_max = z.head<3>().cwiseAbs().maxCoeff(), t_max = z.tail<3>().cwiseAbs().maxCoeff();
+  if (f_max > params.max_force || t_max > params.max_torque) return InputProblem::kImplausible;
+  if (z.head<3>().norm() > params.max_force || z.tail<3>().norm() > params.max_torque)
+    return InputProblem::kImplausible;
+  return InputProblem::kNone;
+}
+
 std::unique_ptr<Filter> make_filter(const model::Model& model, const FilterParams& params) {
   if (resolve_engine(params.engine, model.task.dim) == Engine::kExact)
     return std::make_unique<ExactFilter>(model, params, params.exact_prune);

@@ -18,9 +18,15 @@
 
 namespace cfid::filter {
 
+// Why a wrench is no measurement: NaN or infinite, or beyond params.max_force / max_torque.
+// Both engines skip such a sample (StepStatus.invalid_input) before any likelihood is
+// evaluated; the estimator process asks the same to report which it was.
+enum class InputProblem { kNone, kNotFinite, kImplausible };
+InputProblem input_problem(const Wrench& z, const FilterParams& params);
+
 struct StepStatus {
   uint64_t step = 0;          // 1-based count of step() calls
-  bool invalid_input = false; // NaN or infinite sample: skipped, belief unchanged
+  bool invalid_input = false; // NaN, infinite or implausible sample: skipped, belief unchanged
   bool in_contact = false;    // |f| >= force_threshold (invalid input: the held belief's)
   int most_likely = -1;       // CF index of the largest marginal; -1: no contact
   double p_most_likely = 1;
@@ -44,7 +50,8 @@ struct StepStatus {
 
 struct FilterCounters {
   uint64_t steps = 0;
-  uint64_t invalid = 0;
+  uint64_t invalid = 0;      // samples skipped (input_problem), of which
+  uint64_t implausible = 0;  //   beyond max_force / max_torque
   uint64_t in_contact = 0;
   uint64_t resamples = 0;
   uint64_t restarts = 0;

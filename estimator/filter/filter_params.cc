@@ -79,7 +79,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       {"engine", "exact_prune", "particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
        "through_none_pose", "motion_gate", "motion_gate_floor", "landing_distance",
        "onset_multi_contact",
-       "measurement", "use_resulting_cone", "force_threshold", "friction_cone_margin",
+       "measurement", "use_resulting_cone", "force_threshold", "max_force", "max_torque", "friction_cone_margin",
        "sigma_force", "sigma_torque", "torque_scale", "characteristic_length", "relative_error",
        "grip_sigma_position", "grip_sigma_rotation", "grip_force",
        "gate_width", "outlier_probability", "occam", "occam_weight", "occam_extent_weight", "soft_membership", "occam_samples", "resampling", "resample_threshold", "roughening",
@@ -117,6 +117,8 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
       p.measurement);
   read(node, "use_resulting_cone", p.use_resulting_cone, file, kContext);
   read(node, "force_threshold", p.force_threshold, file, kContext);
+  read(node, "max_force", p.max_force, file, kContext);
+  read(node, "max_torque", p.max_torque, file, kContext);
   read(node, "friction_cone_margin", p.friction_cone_margin, file, kContext);
   read(node, "sigma_force", p.sigma_force, file, kContext);
   read(node, "sigma_torque", p.sigma_torque, file, kContext);
@@ -182,6 +184,10 @@ void validate(const FilterParams& p, const std::string& where) {
        "filter.onset_multi_contact: must be in (0, 1], got " + num(p.onset_multi_contact));
   need(std::isfinite(p.force_threshold),
        "filter.force_threshold: must be finite (< 0 means the task's)");
+  need(std::isfinite(p.max_force) && p.max_force > 0 && p.max_force > p.force_threshold,
+       "filter.max_force: must be finite, > 0 and above force_threshold, got " + num(p.max_force));
+  need(std::isfinite(p.max_torque) && p.max_torque > 0,
+       "filter.max_torque: must be finite and > 0, got " + num(p.max_torque));
   need(std::isfinite(p.friction_cone_margin) && p.friction_cone_margin >= 0 &&
            p.friction_cone_margin < 1.5,
        "filter.friction_cone_margin: must be in [0, 1.5) rad, got " + num(p.friction_cone_margin));

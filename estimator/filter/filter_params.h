@@ -87,6 +87,11 @@ struct FilterParams {
   MeasurementModel measurement = MeasurementModel::kNoiseAware;
   bool use_resulting_cone = false;  // the CF's resulting cone instead of each pose's own
   double force_threshold = -1;      // N; |f| below is "no contact"; < 0: the task's value
+  // Plausibility: a wrench with |f| above max_force or |tau| above max_torque is no
+  // measurement (a corrupted message, a hostile sender, a unit error) and is skipped like a
+  // NaN one (StepStatus.invalid_input, FilterCounters.implausible).
+  double max_force = 1e4;           // N
+  double max_torque = 1e3;          // N m
   // paper: angular margin (rad) of the friction-cone gate (0 = the paper's hard zero).
   double friction_cone_margin = 0.0;
   // noise_aware:

@@ -350,7 +350,8 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
 StepStatus ParticleFilter::step(const Wrench& z) {
   StepStatus status;
   status.step = ++counters_.steps;
-  if (!StateSpace::valid(z)) {
+  if (!space_.valid(z)) {
+    if (input_problem(z, space_.params()) == InputProblem::kImplausible) ++counters_.implausible;
     // Skipped: the belief stays what the last step reported.
     status.invalid_input = true;
     ++counters_.invalid;

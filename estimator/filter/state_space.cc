@@ -1,5 +1,7 @@
 #include "estimator/filter/state_space.h"
 
+#include "estimator/filter/filter.h"
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -442,7 +444,7 @@ double StateSpace::gate(int s, int k, const Measurement& m) const {
   return floor + (1 - floor) * std::exp(-0.5 * d2 / m.sigma2);
 }
 
-bool StateSpace::valid(const Wrench& z) { return z.allFinite(); }
+bool StateSpace::valid(const Wrench& z) const { return input_problem(z, params_) == InputProblem::kNone; }
 
 bool StateSpace::in_contact(const Wrench& z) const {
   double f2 = 0;

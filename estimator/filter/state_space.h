@@ -172,7 +172,8 @@ class StateSpace {
   const FilterParams& params() const { return params_; }
 
   // False for a sample with a NaN or infinite component.
-  static bool valid(const Wrench& z);
+  // input_problem(z, params()) == kNone (filter.h).
+  bool valid(const Wrench& z) const;
   bool in_contact(const Wrench& z) const;
   void prepare(const Wrench& z, Measurement& m) const;
   // log p(z | state) for an in-contact measurement; -inf for "no contact".

@@ -12,8 +12,12 @@ namespace cfid::offline {
 
 struct DemoReadReport {
   size_t events = 0;          // LCM log: events on the channel
-  size_t decode_errors = 0;   // LCM log: messages that failed to decode
+  size_t decode_errors = 0;   // LCM log: malformed messages (lcmtypes/wire_check.h), skipped
   size_t out_of_order = 0;    // LCM log: samples whose time did not increase (skipped)
+  // The first problems (at most kMaxProblems), each naming the file and the event number
+  // ("run.lcmlog: event 17 (FT_WRENCH): cfid.wrench_t: ...").
+  static constexpr size_t kMaxProblems = 10;
+  std::vector<std::string> problems;
 };
 
 // `.lcmlog` (or a file starting with LCM's log magic): events of `channel` (cfid.wrench_t),

@@ -15,6 +15,7 @@
 #include "common/demand.h"
 #include "common/errors.h"
 #include "common/realtime.h"
+#include "lcmtypes/wire_check.h"
 
 namespace cfid::process {
 namespace {
@@ -167,6 +168,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
                      std::unique_ptr<decode::FixedLagDecoder> decoder)
     : model_(model),
       params_(params),
+      filter_params_(filter_params),
       lcm_(lcm),
       decoder_(std::move(decoder)),
       plan_(plan_memory(model, filter_params, params, decoder_ ? decoder_->bytes() : 0)),
@@ -214,8 +216,8 @@ Estimator::~Estimator() {
 
 void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   cfid::wrench_t msg{};  // fixed-size fields only: decoding does not allocate
-  const int n = msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size));
-  if (n < 0 || static_cast<uint32_t>(n) != rbuf->data_size) {
+  // check_wire<wrench_t> is the fingerprint and the size: no allocation either.
+  if (!wire::decode_checked(rbuf->data, rbuf->data_size, msg)) {
     decode_errors_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
@@ -225,6 +227,7 @@ void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   in.w << msg.force[0], msg.force[1], msg.force[2], msg.torque[0], msg.torque[1], msg.torque[2];
   in.status = msg.status;
   in.received_ns = mono_ns();
+  in.recv_utime = rbuf->recv_utime;
   received_.fetch_add(1, std::memory_order_relaxed);
   input_.push(in);  // a full ring counts an overflow and drops the wrench
   input_bell_.ring();
@@ -308,7 +311,7 @@ void Estimator::publish_belief(bool stale) {
 }
 
 void Estimator::publish_model() {
-  model_msg_.utime = wall_utime();
+  model_msg_.utime = std::max(wall_utime(), model_msg_.utime + 1);
   enqueue(path_model_out_, kModel, model_msg_);
 }
 
@@ -334,7 +337,7 @@ void Estimator::publish_path(bool wait_for_room) {
   path_sent_cf_ = n > 0 ? steps.back().cf : -1;
   path_sent_final_ = n > 0 && steps.back().is_final;
   path_dirty_ = false;
-  path_msg_.utime = wall_utime();
+  path_msg_.utime = std::max(wall_utime(), path_msg_.utime + 1);  // increasing, whatever the clock does
   path_msg_.t_now = last_input_.utime * 1e-6;
   path_msg_.t_last_contact = decoder_->t_last_contact();
   path_msg_.in_contact = decoder_->in_contact();
@@ -370,19 +373,54 @@ void Estimator::publish_status() {
 
 void Estimator::handle(const InputWrench& in) {
   const int64_t t0 = mono_ns();
+  char text[kErrorCapacity + 1];
+  // Time order: a utime that does not increase (an NTP step, a second driver, a log played
+  // into a live URL) or lies more than kMaxAheadUs ahead of its receipt is skipped, and so is
+  // a seq that does not increase unless the input paused longer than the stale timeout first
+  // (a restarted driver counts from 1 again). Only wrenches taken set the order.
+  {
+    int64_t ahead = 0;
+    const bool ahead_ok = !__builtin_sub_overflow(in.utime, in.recv_utime, &ahead) && ahead <= kMaxAheadUs;
+    int64_t dt_us = 1;
+    const bool dt_ok = !have_order_ || !__builtin_sub_overflow(in.utime, order_utime_, &dt_us);
+    const bool restart = have_order_ && dt_ok && dt_us > stale_timeout_ns_ / 1000;
+    const char* what = !ahead_ok ? "utime is more than 60 s ahead of its receipt"
+                       : (!dt_ok || dt_us <= 0) ? "utime does not increase"
+                       : (have_order_ && in.seq <= order_seq_ && !restart) ? "seq does not increase"
+                                                                           : nullptr;
+    if (what) {
+      ++invalid_;
+      ++out_of_order_;
+      std::snprintf(text, sizeof text, "FT_WRENCH seq %lld utime %lld: %s, skipped",
+                    static_cast<long long>(in.seq), static_cast<long long>(in.utime), what);
+      set_error(text);
+      return;
+    }
+  }
   last_input_ns_ = in.received_ns;
   const bool was_stale = stale_;
   stale_ = false;  // fresh input resumes by itself
-  char text[kErrorCapacity + 1];
-  bool finite = true;
-  for (int k = 0; k < 6; ++k) finite = finite && std::isfinite(in.w[k]);
-  if (!finite) {
-    ++invalid_;
-    std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: NaN or infinite value, skipped",
-                  static_cast<long long>(in.seq));
-    set_error(text);
-    return;
+  switch (filter::input_problem(in.w, filter_params_)) {
+    case filter::InputProblem::kNone:
+      break;
+    case filter::InputProblem::kNotFinite:
+      ++invalid_;
+      std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: NaN or infinite value, skipped",
+                    static_cast<long long>(in.seq));
+      set_error(text);
+      return;
+    case filter::InputProblem::kImplausible:
+      ++invalid_;
+      ++implausible_;
+      std::snprintf(text, sizeof text,
+                    "FT_WRENCH seq %lld: |f| or |tau| beyond filter.max_force %.6g N / max_torque %.6g N m, skipped",
+                    static_cast<long long>(in.seq), filter_params_.max_force, filter_params_.max_torque);
+      set_error(text);
+      return;
   }
+  have_order_ = true;
+  order_utime_ = in.utime;
+  order_seq_ = in.seq;
   constexpr int32_t kUntrusted = cfid::wrench_t::SATURATED | cfid::wrench_t::SENSOR_ERROR |
                                  cfid::wrench_t::INCOMPLETE;
   if (params_.skip_flagged && (in.status & kUntrusted)) {
@@ -398,9 +436,15 @@ void Estimator::handle(const InputWrench& in) {
   // The input stopped (stale, or a jump in the sensor's clock beyond the stale timeout): the
   // decoder gets one no-contact sample just after the last wrench, so that no plan step
   // spans the dead time (a step of the same CF on both sides shows it in its `gaps`).
-  if (decoder_ && have_input_ &&
-      (was_stale || (in.utime - last_input_.utime) * 1000 > stale_timeout_ns_)) {
-    if (decoder_->push(last_input_.utime * 1e-6 + 1e-3, no_belief_, 1.0, false, Wrench::Zero()))
+  int64_t since_last_us = 0;
+  const bool gap = have_input_ && (__builtin_sub_overflow(in.utime, last_input_.utime, &since_last_us) ||
+                                   since_last_us > stale_timeout_ns_ / 1000);
+  if (decoder_ && have_input_ && (was_stale || gap)) {
+    // 1 ms after it, or halfway to this wrench when that is sooner (a backlog judged stale):
+    // the decoder's clock never runs backwards.
+    const double last_s = last_input_.utime * 1e-6, now_s = in.utime * 1e-6;
+    const double at = std::min(last_s + 1e-3, last_s + 0.5 * (now_s - last_s));
+    if (at > last_s && at < now_s && decoder_->push(at, no_belief_, 1.0, false, Wrench::Zero()))
       path_dirty_ = true;
   }
   last_input_ = in;
@@ -521,6 +565,8 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   report.wrenches_received = received_.load();
   report.steps = steps_;
   report.invalid_inputs = invalid_;
+  report.out_of_order = out_of_order_;
+  report.implausible = implausible_;
   report.decode_errors = decode_errors_.load();
   report.queue_overflows = input_.overflows();
   report.deadline_misses = deadline_misses_;

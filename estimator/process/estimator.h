@@ -15,9 +15,12 @@
 //   status_rate_hz.
 // - Stale input (no wrench for stale_timeout_s): CF_STATUS says so and the last belief is
 //   republished with `stale` set at status_rate_hz; the next wrench resumes.
-// - Wrenches with NaN or infinite values (and, with skip_flagged, SATURATED / SENSOR_ERROR /
-//   INCOMPLETE ones) are counted as invalid inputs and skipped; messages that fail to decode
-//   are counted as decode errors. Both are reported in CF_STATUS.last_error.
+// - Wrenches whose utime does not increase, or whose seq does not increase without a pause of
+//   stale_timeout_s before it (a restarted driver), wrenches with NaN or infinite values or
+//   beyond max_force / max_torque (and, with skip_flagged, SATURATED / SENSOR_ERROR /
+//   INCOMPLETE ones) are counted as invalid inputs and skipped; messages that fail
+//   lcmtypes/wire_check.h are counted as decode errors. Both are reported in
+//   CF_STATUS.last_error, and the run's report breaks the invalid ones down.
 // - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, the decoder finishes
 //   (all steps final), CF_PATH and CF_STATUS are flushed, the threads end.
 #pragma once
@@ -51,7 +54,11 @@ struct InputWrench {
   Wrench w = Wrench::Zero();
   int32_t status = 0;
   int64_t received_ns = 0;  // monotonic clock at decode
+  int64_t recv_utime = 0;   // LCM's receipt time (wall clock, us)
 };
+
+// A wrench's utime may be at most this far ahead of its receipt.
+constexpr int64_t kMaxAheadUs = 60'000'000;
 
 // Everything sized at start, in bytes; the total must fit memory_budget.
 struct MemoryPlan {
@@ -78,7 +85,9 @@ void check_budget(const MemoryPlan& plan);
 struct RunReport {
   uint64_t wrenches_received = 0;
   uint64_t steps = 0;
-  uint64_t invalid_inputs = 0;
+  uint64_t invalid_inputs = 0;    // every wrench skipped (CF_STATUS.invalid_inputs), of which
+  uint64_t out_of_order = 0;      //   utime or seq did not increase
+  uint64_t implausible = 0;       //   |f| > max_force or |tau| > max_torque
   uint64_t decode_errors = 0;
   uint64_t queue_overflows = 0;
   uint64_t deadline_misses = 0;
@@ -128,6 +137,7 @@ class Estimator {
 
   const model::Model& model_;
   ProcessParams params_;
+  filter::FilterParams filter_params_;
   lcm::LCM& lcm_;
   lcm::Subscription* subscription_ = nullptr;
   std::unique_ptr<decode::FixedLagDecoder> decoder_;
@@ -167,7 +177,9 @@ class Estimator {
   InputWrench last_input_;
   bool have_input_ = false;
   Eigen::VectorXd no_belief_;  // all zero, n_cf: the belief of the no-contact sample at a gap
-  uint64_t steps_ = 0, invalid_ = 0, deadline_misses_ = 0;
+  uint64_t steps_ = 0, invalid_ = 0, deadline_misses_ = 0, out_of_order_ = 0, implausible_ = 0;
+  bool have_order_ = false;  // the utime and seq of the last wrench taken in time order
+  int64_t order_utime_ = 0, order_seq_ = 0;
   uint64_t received_at_last_status_ = 0;
   int64_t last_status_ns_ = 0;
   uint64_t last_decode_errors_seen_ = 0;

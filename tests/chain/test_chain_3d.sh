@@ -88,10 +88,17 @@ grep -qxF -- "$first_demonstrated" <<< "$opening" ||
       "$(paste -sd';' - <<< "$opening")"; exit 1; }
 [ "$first_identified" = "$first_demonstrated" ] ||
   echo "note: the plan opens with '$first_identified' before the first CF demonstrated"
+# The sequence itself: the 3D filter is far from exact (edit distance 3.9 on average over 50
+# simulated walks, docs/results.md), but a plan further from the truth than the number of
+# demonstrated steps plus 2 is a failure (CFID_CHAIN_3D_MAX_EDIT overrides the bound).
+n_demonstrated=$(echo "$demonstrated" | wc -l)
+max_distance=${CFID_CHAIN_3D_MAX_EDIT:-$((n_demonstrated + 2))}
 if [ "$distance" = 0 ]; then
   echo "sequence: identified exactly"
+elif [ "$distance" -le "$max_distance" ]; then
+  echo "sequence: differs from the demonstrated one (edit distance $distance, bound $max_distance)"
 else
-  echo "sequence: differs from the demonstrated one (edit distance $distance; reported, not failed)"
+  echo "FAIL: the identified sequence is $distance edits from the demonstrated one (bound $max_distance)"; exit 1
 fi
 echo "ok: live plan checks, names the chain's model, offline export of the log gives the same" \
   "$n_plans plan(s) ($(echo "$live_all" | grep -vc '^-- end of plan') steps) ($(( $(date +%s) - started )) s)"

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -171,5 +172,77 @@ TEST_CASE("FT_COMMAND: tare, set payload and reset counters are obeyed") {
   lcm.handleTimeout(0);
   REQUIRE(!c.statuses.empty());
   CHECK(c.statuses.back().samples < 30);
+  std::remove(csv.c_str());
+}
+
+TEST_CASE("FT_COMMAND: payloads out of bounds, tare_samples out of bounds and a TARE in contact are refused") {
+  // 0.3 s free, then in contact (|f| about 6 N); tared at start on the free samples.
+  const std::string csv = write_csv("refuse", 0.3, 3.0, kW);
+  const DriverParams p = parse_driver_params(
+      "transport: {url: 'sim:" + csv + "'}\n"
+      "sim: {lead_in_s: 0}\n"
+      "bias: {tare_at_start: true, tare_samples: 50}\n",
+      "inline.yaml");
+  lcm::LCM lcm("memq://");
+  Collector c;
+  c.attach(lcm);
+  FtDriver d(p, lcm, make_transport(p));
+  d.start();
+  std::atomic<bool> stop{false};
+  d.run(stop, 0, 500);  // in contact now
+  REQUIRE(!c.wrenches.empty());
+  REQUIRE(std::abs(c.wrenches.back().force[0] - kW[0]) < 0.05);
+  const double bias0 = d.compensator().bias()[0];
+  auto send = [&](const cfid::ft_command_t& cmd, int64_t until) {
+    lcm.publish("FT_COMMAND", &cmd);
+    d.run(stop, 0, until);
+  };
+  int64_t until = 500;
+  for (double mass : {INFINITY, -INFINITY, std::nan(""), 1e308, 1e6, -1.0}) {
+    cfid::ft_command_t cmd{};
+    cmd.command = cfid::ft_command_t::SET_PAYLOAD;
+    cmd.mass = mass;
+    send(cmd, until += 10);
+  }
+  for (double com : {INFINITY, std::nan(""), 10.0}) {
+    cfid::ft_command_t cmd{};
+    cmd.command = cfid::ft_command_t::SET_PAYLOAD;
+    cmd.mass = 0.1;
+    cmd.com[1] = com;
+    send(cmd, until += 10);
+  }
+  CHECK(d.commands_refused() == 9);
+  // Every FT_WRENCH after them is still the finite contact wrench, uncompensated.
+  for (size_t i = c.wrenches.size() - 50; i < c.wrenches.size(); ++i) {
+    CHECK(std::abs(c.wrenches[i].force[0] - kW[0]) < 0.05);
+    CHECK(!(c.wrenches[i].status & cfid::wrench_t::COMPENSATED));
+  }
+  for (int32_t n : {-1, 1000001, INT32_MAX}) {
+    cfid::ft_command_t cmd{};
+    cmd.command = cfid::ft_command_t::TARE_FORCED;
+    cmd.tare_samples = n;
+    send(cmd, until += 10);
+  }
+  CHECK(d.commands_refused() == 12);
+  CHECK_FALSE(d.compensator().tare_active());
+  // A TARE in contact is refused; TARE_FORCED tares anyway.
+  cfid::ft_command_t tare{};
+  tare.command = cfid::ft_command_t::TARE;
+  tare.tare_samples = 20;
+  send(tare, until += 100);
+  CHECK(d.commands_refused() == 13);
+  CHECK(d.compensator().bias()[0] == Approx(bias0).margin(1e-9));
+  tare.command = cfid::ft_command_t::TARE_FORCED;
+  send(tare, until += 100);
+  CHECK(d.commands_refused() == 13);
+  CHECK(d.compensator().bias()[0] == Approx(bias0 + kW[0]).margin(0.05));
+  // Malformed FT_COMMAND bytes: counted, ignored.
+  const uint8_t junk[5] = {1, 2, 3, 4, 5};
+  lcm.publish("FT_COMMAND", junk, sizeof junk);
+  std::vector<uint8_t> longer(static_cast<size_t>(tare.getEncodedSize()) + 3);
+  tare.encode(longer.data(), 0, static_cast<int>(longer.size()));
+  lcm.publish("FT_COMMAND", longer.data(), static_cast<unsigned>(longer.size()));
+  d.run(stop, 0, until += 20);
+  CHECK(d.messages_rejected() == 2);
   std::remove(csv.c_str());
 }

@@ -5,7 +5,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "common/atomic_file.h"
@@ -60,7 +63,9 @@ cfid::cf_path_step_t step(int cf, double t0, double t1, bool final_step = true) 
 
 cfid::cf_path_t path(const std::vector<cfid::cf_path_step_t>& steps, double t_now, double t_last_contact,
                      bool in_contact) {
+  static int64_t utime = 1'700'000'000'000'000;  // every path newer than the last
   cfid::cf_path_t p{};
+  p.utime = ++utime;
   p.model_hash = rect_model().hash;
   p.decoder = "fixed-lag";
   p.t_now = t_now;
@@ -212,4 +217,179 @@ TEST_CASE("a killed exporter's temporaries are removed at start, live ones and p
   CHECK(std::filesystem::exists(alive));
   CHECK(std::filesystem::exists(plan));
   std::filesystem::remove_all(p.out_dir);
+}
+
+namespace {
+
+std::vector<uint8_t> encoded(const cfid::cf_path_t& p) {
+  std::vector<uint8_t> b(static_cast<size_t>(p.getEncodedSize()));
+  p.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("malformed CF_PATH bytes are counted and skipped, and the pending plan is kept") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  params.end_after_s = 0.5;
+  planner_export::Exporter ex(m, params);
+  // A good path in contact: pending.
+  const auto good = path(good_walk(1.0, false), 3.5, 3.5, true);
+  std::vector<uint8_t> b = encoded(good);
+  CHECK_FALSE(ex.on_path_message(b.data(), b.size(), good.utime, "CF_PATH"));
+  // The same path with its model_hash length set to 0 (LCM's decoder throws on it), a
+  // negative n_steps, a count of 2^31 - 1, and the message cut short.
+  const size_t hash_len_at = 16;
+  const size_t n_steps_at = b.size() - 4 - static_cast<size_t>(good.n_steps) * 77;
+  for (auto [at, value] : {std::pair<size_t, uint32_t>{hash_len_at, 0}, {n_steps_at, 0xffffffffu},
+                           {n_steps_at, 0x7fffffffu}}) {
+    std::vector<uint8_t> bad = b;
+    for (int i = 0; i < 4; ++i) bad[at + i] = static_cast<uint8_t>(value >> (24 - 8 * i));
+    REQUIRE_NOTHROW(ex.on_path_message(bad.data(), bad.size(), good.utime, "CF_PATH"));
+  }
+  REQUIRE_NOTHROW(ex.on_path_message(b.data(), b.size() / 2, good.utime, "CF_PATH"));
+  CHECK(ex.counters().malformed_messages == 4);
+  CHECK(ex.counters().last_error.find("CF_PATH: cfid.cf_path_t: ") == 0);
+  auto written = ex.flush();
+  REQUIRE(written);
+  CHECK(plan::check_plan(plan::read_plan(*written), m).empty());
+}
+
+TEST_CASE("CF_PATH values an executor cannot trust are refused; the decoder name is a known word") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  planner_export::Exporter ex(m, params);
+  auto bad_confidence = path(good_walk(1.0), 9, 3, false);
+  bad_confidence.steps[1].confidence = 1.5;
+  auto nan_wrench = path(good_walk(1.0), 9, 3, false);
+  nan_wrench.steps[0].wrench_mean[2] = std::nan("");
+  auto huge_wrench = path(good_walk(1.0), 9, 3, false);
+  huge_wrench.steps[0].wrench_mean[0] = 1e300;
+  auto inf_time = path(good_walk(1.0), 9, 3, false);
+  inf_time.steps[2].t_end = INFINITY;
+  auto reversed = path(good_walk(1.0), 9, 3, false);
+  reversed.steps[0].t_end = reversed.steps[0].t_start - 0.5;
+  auto huge_time = path(good_walk(1e12), 1e12 + 9, 1e12 + 3, false);
+  auto nan_now = path(good_walk(1.0), std::nan(""), 3, false);
+  auto decoder = path(good_walk(1.0), 9, 3, false);
+  decoder.decoder = "viterbi\n<script>";
+  for (const auto* p : {&bad_confidence, &nan_wrench, &huge_wrench, &inf_time, &reversed, &huge_time,
+                        &nan_now, &decoder})
+    CHECK_FALSE(ex.on_path(*p));
+  CHECK(ex.counters().malformed_paths == 8);
+  CHECK_FALSE(ex.flush());
+  CHECK(count_files(params.out_dir) == 0);
+}
+
+TEST_CASE("a CF_PATH whose utime does not increase, or lies far ahead, is counted and skipped") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  params.end_after_s = 0.5;
+  planner_export::Exporter ex(m, params);
+  auto first = path(good_walk(1.0, false), 3.5, 3.5, true);
+  const int64_t now = first.utime;
+  CHECK_FALSE(ex.on_path(first, now));
+  // A replayed older path, one with the same utime, and one from far in the future (which
+  // would otherwise shut out every real path after it).
+  auto older = path(good_walk(1.0), 9, 3, false);
+  older.utime = first.utime - 10;
+  auto same = older;
+  same.utime = first.utime;
+  auto future = older;
+  future.utime = INT64_MAX;
+  for (const auto* p : {&older, &same, &future}) CHECK_FALSE(ex.on_path(*p, now));
+  CHECK(ex.counters().out_of_order_messages == 3);
+  // The next real path is taken and ends the demonstration.
+  auto last = path(good_walk(1.0), 9, 3, false);
+  auto written = ex.on_path(last, last.utime);
+  REQUIRE(written);
+}
+
+TEST_CASE("plan file names cannot leave out_dir") {
+  using planner_export::file_name_of_task;
+  CHECK(file_name_of_task("rect_corner_2d") == "rect_corner_2d");
+  CHECK(file_name_of_task("../x") == "_x");
+  CHECK(file_name_of_task("../../etc/passwd") == "_.._etc_passwd");
+  CHECK(file_name_of_task("a/b") == "a_b");
+  CHECK(file_name_of_task(std::string("t\x01\n\x7f", 4)) == "t___");
+  CHECK(file_name_of_task("") == "plan");
+  CHECK(file_name_of_task("..") == "plan");
+  CHECK(file_name_of_task(std::string(300, 'a')).size() == 64);
+  // A model whose task is named to escape: the plan lands inside out_dir.
+  model::Model evil = rect_model();
+  evil.task.name = "../../escaped";
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir() + "/plans";
+  planner_export::Exporter ex(evil, params);
+  auto p = path(good_walk(1.0), 9, 3, false);
+  p.model_hash = evil.hash;
+  auto written = ex.on_path(p);
+  REQUIRE(written);
+  CHECK(std::filesystem::path(*written).parent_path() == params.out_dir);
+  CHECK(count_files(params.out_dir) == 1);
+}
+
+TEST_CASE("plan check refuses NaN, Inf, absurd magnitudes, confidences outside [0, 1], control bytes") {
+  const auto& m = rect_model();
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  planner_export::Exporter ex(m, params);
+  auto written = ex.on_path(path(good_walk(1.0), 9, 3, false));
+  REQUIRE(written);
+  const plan::Plan good = plan::read_plan(*written);
+  REQUIRE(plan::check_plan(good, m).empty());
+  auto refused = [&](const std::function<void(plan::Plan&)>& change, const std::string& words) {
+    plan::Plan p = good;
+    change(p);
+    INFO(words);
+    // In memory, as an executor that builds plans itself checks them: the problem named.
+    const auto problems = plan::check_plan(p, m);
+    CHECK(std::count_if(problems.begin(), problems.end(),
+                        [&](const std::string& s) { return s.find(words) != std::string::npos; }) >= 1);
+    // Through the file, as an executor reads it: refused by the reader (NaN is written as
+    // 'nan', which is no YAML number: "p.yaml:10:14: ... expected a number") or the check.
+    bool file_refused = false;
+    try {
+      file_refused = !plan::check_plan(plan::parse_plan(plan::format_plan(p), "p.yaml"), m).empty();
+    } catch (const InputError&) {
+      file_refused = true;
+    }
+    CHECK(file_refused);
+  };
+  refused([](plan::Plan& p) { p.steps[0].t_start = std::nan(""); }, "NaN or infinite");
+  refused([](plan::Plan& p) { p.steps[1].t_end = INFINITY; }, "NaN or infinite");
+  refused([](plan::Plan& p) { p.steps[0].wrench_mean[3] = std::nan(""); }, "wrench_mean[3] is NaN");
+  refused([](plan::Plan& p) { p.steps[0].wrench_mean[0] = 1e300; }, "wrench_mean[0]");
+  refused([](plan::Plan& p) { p.steps[2].t_end = 1e15; }, "beyond");
+  refused([](plan::Plan& p) { p.steps[1].confidence = 1.5; }, "outside [0, 1]");
+  refused([](plan::Plan& p) { p.steps[1].confidence = -0.1; }, "outside [0, 1]");
+  refused([](plan::Plan& p) { p.source = "demo\x07.csv"; }, "source: control byte 0x07");
+  refused([](plan::Plan& p) { p.method = "fixed-lag\r\n"; }, "method: control byte 0x0d");
+  refused([](plan::Plan& p) { p.steps[0].cf = p.steps[0].cf + "\x1b"; }, "cf: control byte 0x1b");
+  // Guards against the model.
+  refused([](plan::Plan& p) { p.steps[0].guard.cf_index = p.steps[1].guard.cf_index; }, "cf_index");
+  refused([](plan::Plan& p) { p.steps[0].guard.dim = 6; }, "dim 6");
+  refused([](plan::Plan& p) { p.steps[0].guard.facets(0, 0) += 0.5; }, "facets row 0 differs");
+  // YAML's own spellings of NaN and infinity are numbers to the reader: the check refuses them.
+  std::string text = plan::format_plan(good);
+  const size_t at = text.find("confidence: ");
+  REQUIRE(at != std::string::npos);
+  for (const char* v : {".nan", ".inf", "-.inf"}) {
+    std::string t = text;
+    t.replace(at, t.find('\n', at) - at, std::string("confidence: ") + v);
+    bool refused_it = false;
+    try {
+      refused_it = !plan::check_plan(plan::parse_plan(t, "p.yaml"), m).empty();
+    } catch (const InputError&) {
+      refused_it = true;
+    }
+    CHECK(refused_it);
+  }
+  refused([](plan::Plan& p) {
+    p.steps[1].guard.facets.conservativeResize(p.steps[1].guard.facets.rows() - 1, Eigen::NoChange);
+  }, "facets: ");
 }

@@ -6,4 +6,4 @@ cfid_script_test(tools_test_lcm_spy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tes
 # Accuracy in small sets with the shipped config (77: the physics sets are absent, skipped).
 cfid_script_test(tools_test_accuracy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_accuracy.sh
                  TIMEOUT 600 LABELS chain)
-set_tests_properties(tools_test_accuracy tools_test_identify PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(tools_test_accuracy tools_test_identify tools_test_lcm_spy PROPERTIES SKIP_RETURN_CODE 77)

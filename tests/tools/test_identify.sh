@@ -88,7 +88,11 @@ if [ -x "$PY" ] && "$PY" -c 'import matplotlib' 2>/dev/null; then
     --plot "$tmp/plot.png" >/dev/null 2>&1 || fail "--plot"
   [ "$(head -c 4 "$tmp/plot.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "plot is not a PNG"
 else
-  echo "note: matplotlib missing, --plot not checked"
+  # scripts/setup.sh installs matplotlib into .venv: in CI (CI set) its absence is a failure;
+  # elsewhere the test says SKIPPED (77) rather than pass with --plot unchecked.
+  if [ -n "${CI:-}" ]; then fail "matplotlib missing in CI (scripts/setup.sh installs it into .venv)"; fi
+  echo "SKIPPED: matplotlib missing, --plot not checked"
+  exit 77
 fi
 
 # 5. eval over a folder of two demonstrations with their own tasks.

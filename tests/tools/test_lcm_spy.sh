@@ -42,5 +42,9 @@ if command -v Xvfb >/dev/null 2>&1; then
   fi
   echo "ok: lcm-spy ran on a virtual display while the log played"
 else
-  echo "note: Xvfb not installed (scripts/setup.sh installs it): the window itself not started"
+  # scripts/setup.sh installs Xvfb: in CI (CI set) its absence is a failure; elsewhere the
+  # window check is skipped by name (77), not passed.
+  if [ -n "${CI:-}" ]; then echo "FAIL: Xvfb not installed in CI (scripts/setup.sh installs it)"; exit 1; fi
+  echo "SKIPPED: Xvfb not installed (scripts/setup.sh installs it): the window itself not started"
+  exit 77
 fi

@@ -19,6 +19,17 @@ TEST_CASE("fixed-lag push/finish: zero allocations over 20,000 samples") {
   cfid::Rng rng(3);
   Eigen::VectorXd b(m.n_cf());
   const cfid::Wrench z = cfid::Wrench::Zero();
+  // The counter counts: an allocation made while counting is seen (else zero proves nothing).
+  g_allocations = 0;
+  g_counting = true;
+  {
+    void* volatile probe = std::malloc(16);
+    int* volatile boxed = new int(1);
+    g_counting = false;
+    std::free(probe);
+    delete boxed;
+  }
+  REQUIRE(g_allocations == 2);
   g_allocations = 0;
   g_counting = true;
   int cf = 0;

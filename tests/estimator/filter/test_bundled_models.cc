@@ -66,9 +66,9 @@ TEST_CASE("particle filter vs exact filter on the bundled models") {
     try {
       m = cfid::model::load_or_build_model(task, cfid::test::build_dir() + "/cache", nullptr);
     } catch (const cfid::Error& e) {
-      // The model builder's own failures are its tests' business; say so loudly here.
-      WARN(task << ": the model builder failed, filter not checked on it: " << e.what());
-      continue;
+      // A bundled task whose model does not build is a failure here too: the filter would
+      // otherwise go unchecked on it while the test passes.
+      FAIL(task << ": the model builder failed, filter not checked on it: " << e.what());
     }
     // CFID_TEST_PARTICLES (default 20,000), CFID_TEST_MAX_TV (default 0.02),
     // CFID_TEST_MAX_FLOOR_RATIO (default 3), CFID_TEST_MEASUREMENT (default

@@ -287,3 +287,45 @@ TEST_CASE("a model that does not fit is refused with its place") {
   m.cfs[2].poses[1].cone.generators.resize(6, 2);
   CHECK_THROWS_AS(ParticleFilter(m, p), cfid::InputError);
 }
+
+TEST_CASE("implausible wrenches are skipped and counted, never a restart over the whole model") {
+  const auto m = corner_model_2d();
+  FilterParams p;
+  p.particles = 500;
+  ParticleFilter pf(m, p);
+  ExactFilter ef(m, p);
+  for (Filter* f : {static_cast<Filter*>(&pf), static_cast<Filter*>(&ef)}) {
+    cfid::Wrench z = cfid::Wrench::Zero();
+    z[1] = 5;
+    z[5] = -0.04 * 5;
+    f->step(z);
+    const Eigen::VectorXd before = f->cf_belief();
+    const uint64_t evaluated = f->counters().states_evaluated;
+    // |f| beyond 1e154 squares to infinity: before, every such sample restarted the filter
+    // from the likelihood of every state.
+    for (double big : {1e155, 1e300, -2e4}) {
+      cfid::Wrench h = z;
+      h[1] = big;
+      const StepStatus s = f->step(h);
+      CHECK(s.invalid_input);
+      CHECK_FALSE(s.restarted);
+    }
+    cfid::Wrench t = z;
+    t[5] = 5e3;  // N m beyond max_torque
+    CHECK(f->step(t).invalid_input);
+    CHECK(f->counters().implausible == 4);
+    CHECK(f->counters().invalid == 4);
+    CHECK(f->counters().restarts == 0);
+    CHECK(f->counters().states_evaluated == evaluated);
+    CHECK(f->cf_belief() == before);
+  }
+  // The bound is a key of filter: in the config.
+  FilterParams low = p;
+  low.max_force = 4;
+  ParticleFilter pl(m, low);
+  cfid::Wrench z = cfid::Wrench::Zero();
+  z[1] = 5;
+  CHECK(pl.step(z).invalid_input);
+  CHECK(input_problem(z, low) == InputProblem::kImplausible);
+  CHECK(input_problem(z, p) == InputProblem::kNone);
+}

@@ -41,7 +41,8 @@ std::vector<std::string> label_runs(const std::vector<LabelSample>& labels, bool
 
 double force_of(const Wrench& w) { return w.head<3>().norm(); }
 
-void check_in_cones(const model::Model& m, const sim::SimulatedDemo& demo) {
+// Returns how many samples blend two CFs (a transition's ramp).
+int check_in_cones(const model::Model& m, const sim::SimulatedDemo& demo) {
   const int d = m.wrench_dim();
   int checked = 0, blends = 0;
   for (size_t i = 0; i < demo.samples.size(); ++i) {
@@ -69,7 +70,7 @@ void check_in_cones(const model::Model& m, const sim::SimulatedDemo& demo) {
     if (i % 97 == 0) REQUIRE(cfid::test::cone_distance(concat(parts), -w) > 0.1 * w.norm());
   }
   CHECK(checked > 1000);
-  CHECK(blends >= 0);
+  return blends;
 }
 
 }  // namespace
@@ -105,7 +106,8 @@ TEST_CASE("every noise-free wrench lies in the wrench space it was drawn from (2
     p.seed = seed;
     const auto demo =
         sim::simulate(m, {"B.v0/A.e0", "B.e0/A.e0", "B.e0/A.e0 + B.v1/A.e1", "B.e0/A.e0"}, p);
-    check_in_cones(m, demo);
+    // Three transitions between CFs: their blends are checked too, so there must be some.
+    CHECK(check_in_cones(m, demo) > 0);
     // dim 2: nothing in fz, tx, ty but noise and bias.
     for (const auto& w : demo.clean) REQUIRE((w[2] == 0 && w[3] == 0 && w[4] == 0));
   }
@@ -116,7 +118,7 @@ TEST_CASE("every noise-free wrench lies in the wrench space it was drawn from (3
   SimParams p;
   p.seed = 11;
   const auto demo = sim::simulate(m, {"B.v0/A.f0", "B.f0/A.f0", "B.v0/A.f0"}, p);
-  check_in_cones(m, demo);
+  CHECK(check_in_cones(m, demo) > 0);
 }
 
 TEST_CASE("multi-contact CFs load every principal contact") {
