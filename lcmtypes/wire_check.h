@@ -41,6 +41,17 @@ template <> std::string check_wire<cfid::cf_model_t>(const void* data, size_t si
 template <> std::string check_wire<cfid::cf_path_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::cf_status_t>(const void* data, size_t size);
 
+// A message's utime may lie at most this far ahead of its receipt (LCM's recv_utime, or a
+// log event's timestamp): further is a sender's clock, or a hostile time, not a sample's.
+constexpr int64_t kMaxAheadUs = 60'000'000;
+
+// True when `utime` lies more than kMaxAheadUs after `receipt`; no overflow for any values.
+inline bool too_far_ahead(int64_t utime, int64_t receipt) {
+  int64_t ahead = 0;
+  if (__builtin_sub_overflow(utime, receipt, &ahead)) return utime > 0;
+  return ahead > kMaxAheadUs;
+}
+
 // Checks, then decodes into `out`. False (with *why set, naming the type) for a message that
 // fails the check or the decoder ("cfid.cf_path_t: ..."); never throws, never allocates beyond the message's size.
 template <typename T>

@@ -132,8 +132,7 @@ std::string shown_hash(const std::string& hash) {
 }  // namespace
 
 bool Exporter::in_order(int64_t utime, int64_t recv_utime, int64_t* last, const char* channel) {
-  int64_t ahead = 0;
-  const bool too_far_ahead = !__builtin_sub_overflow(utime, recv_utime, &ahead) ? ahead > kMaxAheadUs : utime > 0;
+  const bool too_far_ahead = wire::too_far_ahead(utime, recv_utime);
   if (utime > *last && !too_far_ahead) {
     *last = utime;
     return true;

@@ -42,15 +42,12 @@ struct ExporterCounters {
   int64_t malformed_paths = 0;
   int64_t malformed_messages = 0;    // CF_PATH / CF_MODEL that fail lcmtypes/wire_check.h: skipped
   // CF_PATH / CF_MODEL whose utime does not increase over the last one taken (an NTP step,
-  // a second estimator, a log replayed into a live URL), or is more than kMaxAheadUs ahead
+  // a second estimator, a log replayed into a live URL), or is more than wire::kMaxAheadUs (lcmtypes/wire_check.h) ahead
   // of its receipt: skipped
   int64_t out_of_order_messages = 0;
   int64_t plans_written = 0;
   std::string last_error;
 };
-
-// A message's utime may be at most this far ahead of the time it was received (or logged).
-constexpr int64_t kMaxAheadUs = 60'000'000;
 
 // The task name as a file name: bytes other than [A-Za-z0-9._-] become '_', leading dots are
 // dropped, at most 64 bytes; "plan" when nothing is left. A plan's file never leaves out_dir.

@@ -14,12 +14,22 @@ namespace cfid::drivers {
 
 namespace y = cfid::yaml;
 
+std::string mass_problem(double mass) {
+  if (!std::isfinite(mass)) return "is not a finite number";
+  if (mass < 0) return "must be >= 0";
+  if (mass > kMaxPayloadMass) return "is over 1000 kg: kilograms expected";
+  return "";
+}
+
+std::string com_problem(const Eigen::Vector3d& com) {
+  if (!com.allFinite()) return "is not finite";
+  if (com.norm() > kMaxPayloadCom) return "is more than 5 m from the sensor: metres expected";
+  return "";
+}
+
 std::string payload_problem(double mass, const Eigen::Vector3d& com) {
-  if (!std::isfinite(mass)) return "mass is not a finite number";
-  if (mass < 0) return "mass " + std::to_string(mass) + " kg: must be >= 0";
-  if (mass > kMaxPayloadMass) return "mass " + std::to_string(mass) + " kg is over 1000 kg: kilograms expected";
-  if (!com.allFinite()) return "centre of mass is not finite";
-  if (com.norm() > kMaxPayloadCom) return "centre of mass is more than 5 m from the sensor: metres expected";
+  if (std::string p = mass_problem(mass); !p.empty()) return "mass " + std::to_string(mass) + " kg " + p;
+  if (std::string p = com_problem(com); !p.empty()) return "centre of mass " + p;
   return "";
 }
 
@@ -75,9 +85,9 @@ PayloadBody body(const YAML::Node& n, const std::string& file, const std::string
   y::check_keys(n, file, ctx, {"mass", "com", "inertia"});
   PayloadBody b;
   b.mass = y::get_double(n, "mass", file, ctx);
-  if (std::string p = payload_problem(b.mass, Eigen::Vector3d::Zero()); !p.empty()) bad(file, n["mass"], ctx + ".mass", p);
+  if (std::string p = mass_problem(b.mass); !p.empty()) bad(file, n["mass"], ctx + ".mass", p);
   b.com = vec3(n, "com", file, ctx);
-  if (std::string p = payload_problem(b.mass, b.com); !p.empty()) bad(file, n["com"], ctx + ".com", p);
+  if (std::string p = com_problem(b.com); !p.empty()) bad(file, n["com"], ctx + ".com", p);
   if (n["inertia"]) {
     // [ixx, iyy, izz, ixy, ixz, iyz] about the centre of mass, sensor axes
     const auto v = y::get_doubles(n, "inertia", file, ctx, 6);

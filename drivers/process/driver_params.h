@@ -30,8 +30,10 @@ struct LcmChannels {
 constexpr double kMaxPayloadMass = 1000;   // kg
 constexpr double kMaxPayloadCom = 5;       // m from the sensor's origin
 constexpr int kMaxTareSamples = 1000000;
-// "" when mass and centre of mass are finite and within the bounds above, else what is wrong
-// ("mass 1e+308 kg is over 1000 kg: kilograms expected").
+// "" when the value is finite and within the bounds above, else what is wrong ("must be >= 0").
+std::string mass_problem(double mass);
+std::string com_problem(const Eigen::Vector3d& com);
+// Both, naming the value ("mass 1e+308 kg is over 1000 kg: kilograms expected").
 std::string payload_problem(double mass, const Eigen::Vector3d& com);
 
 struct DriverParams {

@@ -375,12 +375,11 @@ void Estimator::handle(const InputWrench& in) {
   const int64_t t0 = mono_ns();
   char text[kErrorCapacity + 1];
   // Time order: a utime that does not increase (an NTP step, a second driver, a log played
-  // into a live URL) or lies more than kMaxAheadUs ahead of its receipt is skipped, and so is
+  // into a live URL) or lies more than wire::kMaxAheadUs ahead of its receipt is skipped, and so is
   // a seq that does not increase unless the input paused longer than the stale timeout first
   // (a restarted driver counts from 1 again). Only wrenches taken set the order.
   {
-    int64_t ahead = 0;
-    const bool ahead_ok = !__builtin_sub_overflow(in.utime, in.recv_utime, &ahead) && ahead <= kMaxAheadUs;
+    const bool ahead_ok = !wire::too_far_ahead(in.utime, in.recv_utime);
     int64_t dt_us = 1;
     const bool dt_ok = !have_order_ || !__builtin_sub_overflow(in.utime, order_utime_, &dt_us);
     const bool restart = have_order_ && dt_ok && dt_us > stale_timeout_ns_ / 1000;

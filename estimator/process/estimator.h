@@ -57,9 +57,6 @@ struct InputWrench {
   int64_t recv_utime = 0;   // LCM's receipt time (wall clock, us)
 };
 
-// A wrench's utime may be at most this far ahead of its receipt.
-constexpr int64_t kMaxAheadUs = 60'000'000;
-
 // Everything sized at start, in bytes; the total must fit memory_budget.
 struct MemoryPlan {
   size_t model = 0;           // the const Model (estimate from its containers)

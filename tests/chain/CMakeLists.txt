@@ -14,3 +14,6 @@ cfid_script_test(chain_fault_foreign_model COMMAND bash ${CMAKE_CURRENT_SOURCE_D
 # The restarted driver resuming in contact at once: the estimator gives its decoder a
 # no-contact sample at the dead time, and the plan lists it in the step's `gaps`.
 cfid_script_test(chain_fault_driver_restart_in_contact COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_faults.sh driver-restart-in-contact 7689 TIMEOUT 180 LABELS chain)
+# Messages every receiver must refuse, of every cfid type, on every channel each process
+# listens to, during a demonstration (tests/chain/test_chain_fuzz.sh, chain_lcm.py fuzz).
+cfid_script_test(chain_fuzz_every_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_fuzz.sh 7692 TIMEOUT 120 LABELS chain)

@@ -19,6 +19,11 @@ Subcommands (all print one JSON object per line, or a summary line):
                                       at T (s) and which end the demonstration at once
   model --url U --hash H [--count N]  CF_MODEL messages carrying model hash H
   cut LOG OUT --channel-regex RE      copy of a log with only the channels matching RE
+  fuzz --url U --hash H --channel C[=TYPE] ... [--duration S] [--rate HZ]
+                                      messages every receiver must refuse, of every cfid type,
+                                      on each channel (fuzz_plan); how many of each kind
+  robot-state --url U [--channel C] [--rate HZ] [--duration S]
+                                      well-formed robot states (identity orientation)
   kill-on-create --dir D --pid P [--delay S] [--timeout S]
                                       SIGKILLs P S seconds after the first file appears in D
                                       (inotify: the moment a writer creates its temporary)
@@ -353,6 +358,316 @@ def cmd_kill_on_create(a):
     print(json.dumps(result), flush=True)
 
 
+
+# ---------------------------------------------------------------------------------------
+# The fuzzer: messages of every cfid type, encoded field by field from lcmtypes/*.lcm so that
+# any length, count or value can be written as a hostile sender would.
+
+_PRIMITIVES = {"int8_t": ">b", "int16_t": ">h", "int32_t": ">i", "int64_t": ">q", "float": ">f",
+               "double": ">d", "boolean": ">b", "byte": ">B"}
+_structs = None
+
+
+def lcm_structs():
+    """{type name: [(field type, field name, dimension or None), ...]} of lcmtypes/*.lcm."""
+    global _structs
+    if _structs is None:
+        _structs = {}
+        for path in sorted(glob.glob(os.path.join(source_dir(), "lcmtypes", "*.lcm"))):
+            text = re.sub(r"//[^\n]*", "", open(path).read())
+            for name, body in re.findall(r"struct\s+(\w+)\s*\{(.*?)\}", text, re.S):
+                fields = []
+                for decl in body.split(";"):
+                    decl = decl.strip()
+                    if not decl or decl.startswith("const "):
+                        continue
+                    m = re.fullmatch(r"(\w+)\s+(\w+)\s*(?:\[\s*(\w+)\s*\])?", decl)
+                    if not m:
+                        raise SystemExit("chain_lcm: cannot parse '%s' in %s" % (decl, path))
+                    dim = m.group(3)
+                    fields.append((m.group(1), m.group(2), int(dim) if dim and dim.isdigit() else dim))
+                _structs[name] = fields
+    return _structs
+
+
+def fingerprint(type_name):
+    import importlib
+    lcm_types()
+    return getattr(importlib.import_module("cfid." + type_name), type_name)._get_packed_fingerprint()
+
+
+def default_value(field_type):
+    if field_type == "string":
+        return "x"
+    if field_type in ("float", "double"):
+        return 0.0
+    if field_type in _PRIMITIVES:
+        return 0
+    return default_message(field_type)
+
+
+def default_message(type_name):
+    """A well-formed message as a dict (arrays at their fixed size, variable ones empty)."""
+    msg = {}
+    for ftype, fname, dim in lcm_structs()[type_name]:
+        if dim is None:
+            msg[fname] = default_value(ftype)
+        elif isinstance(dim, int):
+            msg[fname] = [default_value(ftype) for _ in range(dim)]
+        else:
+            msg[fname] = []
+    return msg
+
+
+def encode(type_name, msg, string_lengths=None, with_fingerprint=True):
+    """LCM encoding of msg (a dict). Variable arrays are written as the list holds them,
+    whatever the count field says; string_lengths {field: n} writes n as that string's
+    length prefix (the bytes stay the string's)."""
+    out = [fingerprint(type_name)] if with_fingerprint else []
+    string_lengths = string_lengths or {}
+
+    def one(ftype, value, fname):
+        if ftype == "string":
+            b = value.encode("utf-8", "surrogateescape") + b"\0"
+            n = string_lengths.get(fname, len(b))
+            out.append(struct.pack(">I", n & 0xFFFFFFFF) + b)
+        elif ftype in _PRIMITIVES:
+            out.append(struct.pack(_PRIMITIVES[ftype], value))
+        else:
+            out.append(encode(ftype, value, with_fingerprint=False))
+
+    for ftype, fname, dim in lcm_structs()[type_name]:
+        if dim is None:
+            one(ftype, msg[fname], fname)
+        else:
+            for v in msg[fname]:
+                one(ftype, v, fname)
+    return b"".join(out)
+
+
+def count_fields(type_name):
+    """The count fields of a type's variable arrays."""
+    return sorted({dim for _, _, dim in lcm_structs()[type_name] if isinstance(dim, str)})
+
+
+def string_fields(type_name):
+    return [fname for ftype, fname, dim in lcm_structs()[type_name] if ftype == "string" and dim is None]
+
+
+def float_paths(type_name, msg):
+    """(setter description, setter) for every float and double value of msg, nested ones too."""
+    paths = []
+    for ftype, fname, dim in lcm_structs()[type_name]:
+        if ftype in ("float", "double"):
+            if dim is None:
+                paths.append((fname, (lambda m, v, f=fname: m.__setitem__(f, v))))
+            elif msg[fname]:
+                paths.append((fname + "[0]", (lambda m, v, f=fname: m[f].__setitem__(0, v))))
+        elif ftype not in _PRIMITIVES and ftype != "string" and msg.get(fname):
+            first = msg[fname][0] if dim is not None else msg[fname]
+            for sub, setter in float_paths(ftype, first):
+                if dim is not None:
+                    paths.append(("%s[0].%s" % (fname, sub), (lambda m, v, f=fname, s=setter: s(m[f][0], v))))
+                else:
+                    paths.append(("%s.%s" % (fname, sub), (lambda m, v, f=fname, s=setter: s(m[f], v))))
+    return paths
+
+
+INT32_EDGES = [0, -1, -2 ** 31, 2 ** 31 - 1]
+
+
+def wire_fuzz(type_name, msg, rng):
+    """Encodings of msg (a well-formed message of type_name) that no receiver may decode: cut
+    short, bytes appended, another fingerprint, every string length and every count fuzzed
+    (0, -1, -2^31, 2^31 - 1, one more and one less than true)."""
+    good = encode(type_name, msg)
+    bad = [b"", good[:1], good[:7], good[:8], good[:9], good[:len(good) // 2], good[:-1],
+           good + b"\0", good + bytes(rng.getrandbits(8) for _ in range(16)),
+           bytes([good[0] ^ 0x80]) + good[1:],
+           bytes(rng.getrandbits(8) for _ in range(rng.randint(1, 300)))]
+    for f in string_fields(type_name):
+        true_len = len(msg[f].encode("utf-8", "surrogateescape")) + 1
+        for n in INT32_EDGES + [true_len - 1, true_len + 1, 2 ** 31]:
+            bad.append(encode(type_name, msg, string_lengths={f: n}))
+    for c in count_fields(type_name):
+        true_count = msg[c]
+        for n in INT32_EDGES + [true_count + 1, true_count + 1000] + ([true_count - 1] if true_count > 0 else []):
+            if n == true_count:
+                continue
+            m = dict(msg)
+            m[c] = n
+            bad.append(encode(type_name, m))
+    return [b for b in bad if b != good]
+
+
+def now_us():
+    return int(time.time() * 1e6)
+
+
+NON_FINITE = [float("nan"), float("inf"), float("-inf")]
+
+
+def fuzz_plan(channel, model_hash, rng):
+    """(kind, make) pairs for a channel: make() returns the bytes of one message. Every
+    message is one its receiver must refuse (none may change what the chain does):
+      wire        malformed encodings of the channel's type, and well-formed messages of
+                  every other cfid type (another fingerprint);
+      values      well-formed messages of the channel's type with values to refuse (NaN,
+                  infinite, out of range, unknown names and commands);
+      order       well-formed messages whose utime does not increase (0, -1, -2^63) or lies
+                  far ahead (+1 h, 2^63 - 1); their values are refused too where the receiver
+                  checks no time;
+      implausible FT_WRENCH beyond filter.max_force / max_torque (finite)."""
+    ctype = CHANNEL_TYPES[channel]
+    plan = []
+    # Every other type, well-formed, on this channel.
+    for other in sorted(lcm_structs()):
+        if other not in (ctype, "cf_path_step_t"):
+            plan.append(("wire", lambda o=other: encode(o, default_message(o))))
+    base = default_message(ctype)
+    if ctype == "wrench_t":
+        base.update(seq=1, force=[0.0, 4.0, 0.0], torque=[0.0, 0.0, -0.2])
+    elif ctype == "ft_command_t":
+        base.update(command=2, mass=1e308)           # SET_PAYLOAD, refused by its mass
+    elif ctype == "robot_state_t":
+        base.update(orientation=[float("nan"), 0.0, 0.0, 0.0])
+    elif ctype == "cf_path_t":
+        step = default_message("cf_path_step_t")
+        step.update(cf=0, t_start=1.0e9, t_end=1.0e9 + 1, confidence=0.9, wrench_mean=[1.0, 0, 0, 0, 0, 0],
+                    is_final=1)
+        step2 = dict(step, cf=1, t_start=1.0e9 + 1, t_end=1.0e9 + 2, wrench_mean=[1.0, 0, 0, 0, 0, 0])
+        base.update(model_hash=model_hash, decoder="fixed-lag", t_now=1.0e9 + 100, t_last_contact=1.0e9 + 2,
+                    n_steps=2, steps=[step, step2])
+    elif ctype == "cf_model_t":
+        base.update(model_hash="f" * 64, task="fuzz", dim=2, n_cf=2, cf_names=["a", "b"], n_edges=1,
+                    edge_from=[0], edge_to=[1])
+    elif ctype == "cf_belief_t":
+        base.update(n_cf=2, probability=[0.5, 0.5])
+    for data in wire_fuzz(ctype, base, rng):
+        plan.append(("wire", lambda d=data: d))
+
+    def with_utime(m, utime):
+        m = json.loads(json.dumps(m))  # a deep copy (NaN survives json's round trip)
+        if "utime" in m:
+            m["utime"] = utime() if callable(utime) else utime
+        return m
+
+    def copy(m):
+        return json.loads(json.dumps(m))
+
+    # Values to refuse, each alone in an otherwise usable message.
+    if ctype == "wrench_t":
+        # A second ahead of now: taken in time order, refused by its values (and not
+        # setting the order: the driver's next wrench is older).
+        for i, v in enumerate(NON_FINITE * 2):
+            m = copy(base)
+            (m["force"] if i < 3 else m["torque"])[i % 3] = v
+            plan.append(("values", lambda m=m: encode(ctype, with_utime(m, lambda: now_us() + 1000000))))
+        for f, t in [(1e5, 0.0), (0.0, 2e3), (1e300, 1e300), (-2e4, 0.0)]:
+            m = copy(base)
+            m["force"][0], m["torque"][2] = f, t
+            plan.append(("implausible", lambda m=m: encode(ctype, with_utime(m, lambda: now_us() + 1000000))))
+        bad_values = copy(base)
+        bad_values["force"][0] = float("nan")
+        for u in [0, -1, -2 ** 63, 2 ** 63 - 1, lambda: now_us() + 3600 * 10 ** 6]:
+            plan.append(("order", lambda u=u: encode(ctype, with_utime(bad_values, u))))
+    elif ctype == "ft_command_t":
+        for desc, setter in float_paths(ctype, base):
+            for v in NON_FINITE:
+                m = copy(base)
+                m["mass"] = 0.1
+                setter(m, v)
+                plan.append(("values", lambda m=m: encode(ctype, m)))
+        for mass in [1e6, -1.0, 1000.5]:
+            plan.append(("values", lambda mass=mass: encode(ctype, dict(copy(base), mass=mass))))
+        plan.append(("values", lambda: encode(ctype, dict(copy(base), mass=0.1, com=[0.0, 10.0, 0.0]))))
+        for command in [0, -1, 5, 2 ** 31 - 1, -2 ** 31]:
+            plan.append(("values", lambda c=command: encode(ctype, dict(copy(base), command=c))))
+        for command in [1, 4]:  # TARE, TARE_FORCED
+            for n in [-1, 1000001, 2 ** 31 - 1, -2 ** 31]:
+                plan.append(("values", lambda c=command, n=n: encode(ctype, dict(copy(base), command=c, tare_samples=n))))
+    elif ctype == "robot_state_t":
+        for q in [[0.0, 0, 0, 0], [2.0, 0, 0, 0], [float("inf"), 0, 0, 0], [1e300, 1e300, 0, 0]]:
+            plan.append(("values", lambda q=q: encode(ctype, dict(copy(base), orientation=q))))
+        for desc, setter in float_paths(ctype, base):  # the base's orientation is NaN
+            m = copy(base)
+            setter(m, float("inf"))
+            plan.append(("values", lambda m=m: encode(ctype, m)))
+    elif ctype == "cf_path_t":
+        for desc, setter in float_paths(ctype, base):
+            for v in NON_FINITE:
+                m = copy(base)
+                setter(m, v)
+                plan.append(("values", lambda m=m: encode(ctype, with_utime(m, now_us))))
+        for key, v in [("confidence", 1.5), ("confidence", -0.1), ("t_end", 1.0e9 - 5), ("t_start", 1e11),
+                       ("cf", -1), ("cf", 99), ("cf", 2 ** 31 - 1)]:
+            m = copy(base)
+            m["steps"][0][key] = v
+            plan.append(("values", lambda m=m: encode(ctype, with_utime(m, now_us))))
+        for i in range(6):
+            m = copy(base)
+            m["steps"][1]["wrench_mean"][i] = 1e300
+            plan.append(("values", lambda m=m: encode(ctype, with_utime(m, now_us))))
+        for key, v in [("t_now", 1e300), ("t_last_contact", -1e300), ("decoder", "paper2"),
+                       ("decoder", "fixed-lag\n"), ("decoder", "\x1b[2J" * 40)]:
+            plan.append(("values", lambda key=key, v=v: encode(ctype, with_utime(dict(copy(base), **{key: v}), now_us))))
+        plan.append(("values", lambda: encode(ctype, with_utime(dict(copy(base), steps=list(reversed(copy(base)["steps"]))), now_us))))
+        # Our hash with a control byte or cut short: another model's path, never ours.
+        for h in [model_hash[:-1] + "\n", model_hash[:12], model_hash + "\0x"]:
+            plan.append(("values", lambda h=h: encode(ctype, with_utime(dict(copy(base), model_hash=h), now_us))))
+        for u in [-2 ** 63, 2 ** 63 - 1, lambda: now_us() + 3600 * 10 ** 6]:
+            plan.append(("order", lambda u=u: encode(ctype, with_utime(base, u))))
+    elif ctype == "cf_model_t":
+        for h in [model_hash + "\n", "", "\x07" * 64]:
+            plan.append(("values", lambda h=h: encode(ctype, with_utime(dict(copy(base), model_hash=h), now_us))))
+        plan.append(("values", lambda: encode(ctype, with_utime(dict(copy(base), dim=-7, edge_from=[99], edge_to=[-1]), now_us))))
+        for u in [-2 ** 63, 2 ** 63 - 1, lambda: now_us() + 3600 * 10 ** 6]:
+            plan.append(("order", lambda u=u: encode(ctype, with_utime(base, u))))
+    return plan
+
+
+def cmd_fuzz(a):
+    """Publishes fuzz_plan(channel) of every --channel, shuffled and round robin, at --rate
+    messages per second in all, for --duration s (and now and then a datagram that is not
+    LCM at all). Prints per channel how many of each kind were sent, then a summary line."""
+    rng = random.Random(a.seed)
+    pub = UdpmPublisher(a.url)
+    plans = {}
+    for ch in a.channel:
+        name, _, ctype = ch.partition("=")
+        if ctype:
+            CHANNEL_TYPES[name] = ctype
+        plans[name] = fuzz_plan(name, a.hash, rng)
+    sent = {ch: {} for ch in plans}
+    entries = [(ch, kind, make) for ch, plan in plans.items() for kind, make in plan]
+    rng.shuffle(entries)
+    start = time.monotonic()
+    i = 0
+    for i in paced(a.rate, duration_s=a.duration):
+        ch, kind, make = entries[i % len(entries)]
+        pub.publish(ch, make())
+        sent[ch][kind] = sent[ch].get(kind, 0) + 1
+        if i % 200 == 0:
+            pub.raw(bytes(rng.getrandbits(8) for _ in range(rng.randint(1, 64))))
+    for ch in sent:
+        print(json.dumps({"channel": ch, "type": CHANNEL_TYPES[ch], "kinds": len(plans[ch]), "sent": sent[ch]}))
+    print(json.dumps({"summary": True, "messages": i + 1, "distinct": len(entries),
+                      "seconds": round(time.monotonic() - start, 2)}))
+
+
+def cmd_robot_state(a):
+    """Well-formed robot states (identity orientation, no accelerations) at --rate Hz."""
+    pub = UdpmPublisher(a.url)
+    m = default_message("robot_state_t")
+    m["orientation"] = [1.0, 0.0, 0.0, 0.0]
+    sent = 0
+    for _ in paced(a.rate, duration_s=a.duration):
+        m["utime"] = now_us()
+        pub.publish(a.channel, encode("robot_state_t", m))
+        sent += 1
+    print(json.dumps({"channel": a.channel, "sent": sent}))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
@@ -387,10 +702,24 @@ def main():
     k.add_argument("--pid", type=int, required=True)
     k.add_argument("--delay", type=float, default=0.0)
     k.add_argument("--timeout", type=float, default=30.0)
+    fz = sub.add_parser("fuzz")
+    fz.add_argument("--url", required=True)
+    fz.add_argument("--hash", required=True)
+    fz.add_argument("--channel", action="append", required=True,
+                    help="CHANNEL, or CHANNEL=TYPE for a channel not in the table")
+    fz.add_argument("--rate", type=float, default=400)
+    fz.add_argument("--duration", type=float, default=3.0)
+    fz.add_argument("--seed", type=int, default=1)
+    rs = sub.add_parser("robot-state")
+    rs.add_argument("--url", required=True)
+    rs.add_argument("--channel", default="ROBOT_STATE")
+    rs.add_argument("--rate", type=float, default=200)
+    rs.add_argument("--duration", type=float, default=10.0)
     a = p.parse_args()
     try:
         {"dump": cmd_dump, "cut": cmd_cut, "garbage": cmd_garbage, "path": cmd_path,
-         "model": cmd_model, "kill-on-create": cmd_kill_on_create}[a.command](a)
+         "model": cmd_model, "kill-on-create": cmd_kill_on_create, "fuzz": cmd_fuzz,
+         "robot-state": cmd_robot_state}[a.command](a)
     finally:
         cleanup_types()
 

@@ -10,6 +10,8 @@
 #   start_estimator TAG [URL] [MODEL]           -> $estimator_pid, output in $out/TAG.{out,err}
 #   run_driver CSV TAG [URL] [CONFIG]           the simulated sensor on CSV, in the foreground
 #   stop_child PID SIGNAL [TIMEOUT]             signal, wait, return its exit status
+#   summary_count FILE WORDS    the number before WORDS in a process's exit summary
+#   json_field FILE KEY ...     a value of a JSON file
 set -euo pipefail
 src=${CFID_SOURCE_DIR:?set by CTest}
 bin=${CFID_BIN:?set by CTest}
@@ -139,3 +141,14 @@ plan_check() {
 
 # The plans an exporter wrote (its "plan: PATH" lines).
 plans_of() { sed -n 's/^plan: //p' "$1"; }
+
+# summary_count FILE WORDS: the number before WORDS in the file's last summary line that has
+# them ("... 12 undecodable, ...", "... 3 invalid (1 out of order, 0 implausible), ...").
+summary_count() {
+  sed -n "s/.*[ (]\([0-9][0-9]*\) $2[ ,)].*/\1/p; s/.*[ (]\([0-9][0-9]*\) $2\$/\1/p" "$1" | tail -1
+}
+
+json_field() { "$py" -c 'import json, sys
+v = json.load(open(sys.argv[1]))
+for k in sys.argv[2:]: v = v[k]
+print(v)' "$@"; }

@@ -288,14 +288,6 @@ scenario_exporter_kill() {
 # ones as invalid inputs, keeps stepping on every real wrench, and exits 0 on SIGTERM; the
 # exporter counts the undecodable and the malformed CF_PATH messages and exits 0; the plan
 # checks.
-summary_count() {  # summary_count FILE WORDS: the number before WORDS in the file's summary line
-  sed -n "s/.* \([0-9][0-9]*\) $2[,)].*/\1/p; s/.* \([0-9][0-9]*\) $2\$/\1/p" "$1" | tail -1
-}
-json_field() { "$py" -c 'import json, sys
-v = json.load(open(sys.argv[1]))
-for k in sys.argv[2:]: v = v[k]
-print(v)' "$@"; }
-
 scenario_malformed() {
   chain_model
   chain_demo "$out/demo.csv" "B.v0/A.e2;B.e0/A.e2;B.v1/A.e2" 21

@@ -198,13 +198,13 @@ TEST_CASE("FT_COMMAND: payloads out of bounds, tare_samples out of bounds and a 
     d.run(stop, 0, until);
   };
   int64_t until = 500;
-  for (double mass : {INFINITY, -INFINITY, std::nan(""), 1e308, 1e6, -1.0}) {
+  for (double mass : {double(INFINITY), -double(INFINITY), std::nan(""), 1e308, 1e6, -1.0}) {
     cfid::ft_command_t cmd{};
     cmd.command = cfid::ft_command_t::SET_PAYLOAD;
     cmd.mass = mass;
     send(cmd, until += 10);
   }
-  for (double com : {INFINITY, std::nan(""), 10.0}) {
+  for (double com : {double(INFINITY), std::nan(""), 10.0}) {
     cfid::ft_command_t cmd{};
     cmd.command = cfid::ft_command_t::SET_PAYLOAD;
     cmd.mass = 0.1;

@@ -237,6 +237,99 @@ TEST_CASE("NaN wrenches and undecodable messages are counted, reported and skipp
   CHECK(run.report.steps == 8);
 }
 
+TEST_CASE("wrenches whose utime or seq does not increase are counted, reported and skipped") {
+  const model::Model m = test::corner_model_with_facets();
+  lcm::LCM lcm("memq://");
+  test::Collector col(lcm);
+  Running run(lcm, m, small_filter(), test_params());
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  auto reported = [&](int64_t invalid, const std::string& text) {
+    return col.wait_for([&] {
+      for (const auto& s : col.statuses())
+        if (s.invalid_inputs == invalid && s.last_error.find(text) != std::string::npos) return true;
+      return false;
+    }, 5);
+  };
+  auto send = [&](int64_t seq, int64_t utime) {
+    auto msg = test::make_wrench(seq, w);
+    msg.utime = utime;
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  };
+  for (int i = 1; i <= 4; ++i) send(i, 1000 * i);
+  send(5, 4000);  // the same utime again
+  CHECK(reported(1, "FT_WRENCH seq 5 utime 4000: utime does not increase, skipped"));
+  send(6, 1000);  // back in time (an NTP step, a log replayed into the live URL)
+  CHECK(reported(2, "seq 6 utime 1000: utime does not increase"));
+  send(7, 5000);
+  send(3, 6000);  // a second driver counting on its own
+  CHECK(reported(3, "seq 3 utime 6000: seq does not increase"));
+  send(7, 7000);  // the same seq again
+  CHECK(reported(4, "seq 7 utime 7000: seq does not increase"));
+  // Hostile times: no signed overflow, no step.
+  send(8, std::numeric_limits<int64_t>::min());
+  CHECK(reported(5, "utime does not increase"));
+  send(9, std::numeric_limits<int64_t>::max());
+  CHECK(reported(6, "utime is more than 60 s ahead of its receipt"));
+  send(10, 8000);
+  // A restarted driver counts from 1 again after a pause longer than the stale timeout
+  // (50 ms of the wrenches' own clock): taken.
+  send(1, 8000 + 200000);
+  send(2, 8000 + 201000);
+  REQUIRE(col.wait_for([&] {
+    for (const auto& b : col.beliefs()) if (!b.stale && b.utime == 8000 + 201000) return true;
+    return false;
+  }, 5));
+  run.finish();
+  std::vector<int64_t> utimes;
+  for (const auto& b : col.beliefs()) if (!b.stale) utimes.push_back(b.utime);
+  CHECK(utimes == std::vector<int64_t>{1000, 2000, 3000, 4000, 5000, 8000, 208000, 209000});
+  CHECK(run.report.invalid_inputs == 6);
+  CHECK(run.report.out_of_order == 6);
+  CHECK(run.report.implausible == 0);
+  CHECK(run.report.steps == 8);
+}
+
+TEST_CASE("wrenches beyond filter.max_force / max_torque are implausible: counted and skipped") {
+  const model::Model m = test::corner_model_with_facets();
+  lcm::LCM lcm("memq://");
+  test::Collector col(lcm);
+  filter::FilterParams fp = small_filter();
+  fp.max_force = 100;
+  fp.max_torque = 10;
+  Running run(lcm, m, fp, test_params());
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  auto send = [&](int64_t seq, double fx, double tz) {
+    auto msg = test::make_wrench(seq, w);
+    msg.force[0] = fx;
+    msg.torque[2] = tz;
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  };
+  send(1, 0.5, -0.2);
+  send(2, 101, -0.2);
+  send(3, 1e300, 1e300);  // the norm overflows: still implausible, not a NaN
+  send(4, 0.5, 10.5);
+  send(5, 0.5, -0.2);
+  REQUIRE(col.wait_for([&] {
+    for (const auto& b : col.beliefs()) if (!b.stale && b.wrench_seq == 5) return true;
+    return false;
+  }, 5));
+  REQUIRE(col.wait_for([&] {
+    for (const auto& s : col.statuses())
+      if (s.invalid_inputs == 3 && s.last_error.find("seq 4: |f| or |tau| beyond filter.max_force 100 N") != std::string::npos)
+        return true;
+    return false;
+  }, 5));
+  run.finish();
+  CHECK(run.report.invalid_inputs == 3);
+  CHECK(run.report.implausible == 3);
+  CHECK(run.report.out_of_order == 0);
+  CHECK(run.report.steps == 2);
+}
+
 TEST_CASE("the memory budget is checked before anything starts, saying by how much") {
   const model::Model m = test::corner_model_with_facets();
   filter::FilterParams fp = small_filter();
