@@ -40,8 +40,9 @@ filter:
   measurement: noise_aware
   use_resulting_cone: false # true: each CF's resulting cone instead of its poses' own cones
   force_threshold: -1       # N; below is "no contact"; -1: the task's force_threshold
-  max_force: 10000          # N; a wrench beyond is implausible and skipped (like NaN)
-  max_torque: 1000          # N m; likewise
+  max_force: 10000          # N; a wrench with |f| beyond is implausible: skipped like NaN, counted
+                            # (CF_STATUS.invalid_inputs; exit summary "N implausible"); > force_threshold
+  max_torque: 1000          # N m; likewise for |tau|
   friction_cone_margin: 0.0 # paper: angular slack (rad) of the friction-cone gate
   sigma_force: 0.05         # N, sensor noise per axis
   sigma_torque: 0.002       # N m, sensor noise per axis

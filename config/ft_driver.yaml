@@ -27,6 +27,7 @@ sim:
 bias:
   tare_at_start: true
   tare_samples: 300
+  tare_max_force: 1.0         # N: FT_COMMAND TARE is refused while the biased |f| is above (in contact); TARE_FORCED tares anyway
 
 payload:
   enabled: true

@@ -45,11 +45,15 @@ template <> std::string check_wire<cfid::cf_status_t>(const void* data, size_t s
 // log event's timestamp): further is a sender's clock, or a hostile time, not a sample's.
 constexpr int64_t kMaxAheadUs = 60'000'000;
 
-// True when `utime` lies more than kMaxAheadUs after `receipt`; no overflow for any values.
-inline bool too_far_ahead(int64_t utime, int64_t receipt) {
+// Why a message's utime cannot be the time of a sample: "utime is negative" (before 1970:
+// no clock gives it, and differences of such times overflow), "utime is more than 60 s ahead
+// of its receipt"; nullptr when it can. No overflow for any two values.
+inline const char* utime_problem(int64_t utime, int64_t receipt) {
+  if (utime < 0) return "utime is negative";
   int64_t ahead = 0;
-  if (__builtin_sub_overflow(utime, receipt, &ahead)) return utime > 0;
-  return ahead > kMaxAheadUs;
+  if (__builtin_sub_overflow(utime, receipt, &ahead) || ahead > kMaxAheadUs)
+    return "utime is more than 60 s ahead of its receipt";
+  return nullptr;
 }
 
 // Checks, then decodes into `out`. False (with *why set, naming the type) for a message that

@@ -132,15 +132,14 @@ std::string shown_hash(const std::string& hash) {
 }  // namespace
 
 bool Exporter::in_order(int64_t utime, int64_t recv_utime, int64_t* last, const char* channel) {
-  const bool too_far_ahead = wire::too_far_ahead(utime, recv_utime);
-  if (utime > *last && !too_far_ahead) {
+  const char* problem = wire::utime_problem(utime, recv_utime);
+  if (!problem && utime > *last) {
     *last = utime;
     return true;
   }
   ++counters_.out_of_order_messages;
-  counters_.last_error = std::string(channel) + ": utime " + std::to_string(utime) +
-                         (too_far_ahead ? " is more than 60 s ahead of its receipt" : " does not increase") +
-                         ", skipped";
+  counters_.last_error = std::string(channel) + " utime " + std::to_string(utime) + ": " +
+                         (problem ? problem : "utime does not increase") + ", skipped";
   return false;
 }
 

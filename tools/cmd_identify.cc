@@ -112,7 +112,7 @@ int run_identify(const Args& args) {
         config, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
     if (method) setup.decoder.method = *method;
     offline::DemoReadReport read_report;
-    auto samples = offline::read_demo(p.get("demo"), p.get("channel"), &read_report);
+    auto samples = offline::read_demo(p.get("demo"), p.get("channel"), &read_report, &setup.filter);
     std::vector<LabelSample> labels;
     if (p.has("labels")) labels = read_labels_csv(p.get("labels"));
     const double label_shift = p.get_double("label-shift");
@@ -159,13 +159,16 @@ int run_identify(const Args& args) {
       write_file_atomically(p.get("beliefs"), offline::format_beliefs_csv(trace, setup.model));
 
     const auto& c = filter->counters();
-    std::printf("samples: %zu (%llu in contact, %llu invalid skipped, %llu resamples, %llu restarts)\n",
+    std::printf("samples: %zu (%llu in contact, %llu invalid skipped of which %llu implausible, %llu resamples, "
+                "%llu restarts)\n",
                 samples.size(), static_cast<unsigned long long>(c.in_contact),
-                static_cast<unsigned long long>(c.invalid), static_cast<unsigned long long>(c.resamples),
+                static_cast<unsigned long long>(c.invalid), static_cast<unsigned long long>(c.implausible),
+                static_cast<unsigned long long>(c.resamples),
                 static_cast<unsigned long long>(c.restarts));
-    if (read_report.decode_errors || read_report.out_of_order)
-      std::printf("log: %zu events, %zu malformed, %zu out of order (skipped)\n",
-                  read_report.events, read_report.decode_errors, read_report.out_of_order);
+    if (read_report.decode_errors || read_report.out_of_order || read_report.invalid)
+      std::printf("log: %zu events, %zu malformed, %zu out of order, %zu invalid of which %zu implausible (skipped)\n",
+                  read_report.events, read_report.decode_errors, read_report.out_of_order, read_report.invalid,
+                  read_report.implausible);
     for (const auto& problem : read_report.problems) std::fprintf(stderr, "%s\n", problem.c_str());
     std::printf("identified (%s):", decode::to_string(setup.decoder.method));
     for (const auto& s : steps) std::printf(" [%s]", setup.model.cfs[s.cf].name.c_str());

@@ -8,6 +8,7 @@
 
 #include "common/demo_csv.h"
 #include "common/errors.h"
+#include "estimator/filter/filter.h"
 #include "lcmtypes/wire_check.h"
 
 namespace cfid::offline {
@@ -26,7 +27,7 @@ bool looks_like_lcm_log(const std::string& path) {
 }  // namespace
 
 std::vector<WrenchSample> read_demo(const std::string& path, const std::string& channel,
-                                    DemoReadReport* report) {
+                                    DemoReadReport* report, const filter::FilterParams* measurement) {
   DemoReadReport local;
   DemoReadReport& r = report ? *report : local;
   if (!looks_like_lcm_log(path)) return read_demo_csv(path);
@@ -37,8 +38,7 @@ std::vector<WrenchSample> read_demo(const std::string& path, const std::string& 
   lcm::LogFile log(path, "r");
   if (!log.good()) throw InputError(path + ": cannot open as an LCM log");
   std::vector<WrenchSample> out;
-  int64_t first = 0;
-  bool have_first = false;
+  int64_t first = 0, last = 0;  // utimes of the first and the last sample taken
   int64_t event_number = 0;  // 1-based, over every event of the log
   auto note = [&](const std::string& what) {
     if (r.problems.size() < DemoReadReport::kMaxProblems)
@@ -55,27 +55,36 @@ std::vector<WrenchSample> read_demo(const std::string& path, const std::string& 
       note(why + ", skipped");
       continue;
     }
-    if (!have_first) {
-      first = msg.utime;
-      have_first = true;
-    }
-    int64_t since_first = 0;
-    if (__builtin_sub_overflow(msg.utime, first, &since_first)) {
+    // The live estimator's rule (lcmtypes/wire_check.h), with the log's time as the receipt.
+    if (const char* problem = wire::utime_problem(msg.utime, e->timestamp)) {
       ++r.out_of_order;
-      note("utime " + std::to_string(msg.utime) + " is out of range, skipped");
+      note(std::string(problem) + " (" + std::to_string(msg.utime) + "), skipped");
       continue;
     }
     WrenchSample s;
-    s.t = static_cast<double>(since_first) * 1e-6;
     for (int i = 0; i < 3; ++i) {
       s.w[i] = msg.force[i];
       s.w[3 + i] = msg.torque[i];
     }
-    if (!out.empty() && !(s.t > out.back().t)) {
+    if (measurement) {
+      const filter::InputProblem problem = filter::input_problem(s.w, *measurement);
+      if (problem != filter::InputProblem::kNone) {
+        ++r.invalid;
+        const bool implausible = problem == filter::InputProblem::kImplausible;
+        r.implausible += implausible;
+        note(implausible ? "beyond filter.max_force / max_torque, skipped" : "NaN or infinite value, skipped");
+        continue;
+      }
+    }
+    // Only samples taken set the order and the first time.
+    if (!out.empty() && msg.utime <= last) {
       ++r.out_of_order;
       note("utime " + std::to_string(msg.utime) + " does not increase, skipped");
       continue;
     }
+    if (out.empty()) first = msg.utime;
+    last = msg.utime;
+    s.t = static_cast<double>(msg.utime - first) * 1e-6;  // both >= 0: no overflow
     out.push_back(s);
   }
   if (out.empty())

@@ -374,19 +374,17 @@ void Estimator::publish_status() {
 void Estimator::handle(const InputWrench& in) {
   const int64_t t0 = mono_ns();
   char text[kErrorCapacity + 1];
-  // Time order: a utime that does not increase (an NTP step, a second driver, a log played
-  // into a live URL) or lies more than wire::kMaxAheadUs ahead of its receipt is skipped, and so is
-  // a seq that does not increase unless the input paused longer than the stale timeout first
-  // (a restarted driver counts from 1 again). Only wrenches taken set the order.
+  // Time order: a utime that is negative, does not increase (an NTP step, a second driver, a
+  // log played into a live URL) or lies more than wire::kMaxAheadUs ahead of its receipt is
+  // skipped, and so is a seq that does not increase unless the input paused longer than the
+  // stale timeout first (a restarted driver counts from 1 again). Only wrenches taken set the
+  // order.
   {
-    const bool ahead_ok = !wire::too_far_ahead(in.utime, in.recv_utime);
-    int64_t dt_us = 1;
-    const bool dt_ok = !have_order_ || !__builtin_sub_overflow(in.utime, order_utime_, &dt_us);
-    const bool restart = have_order_ && dt_ok && dt_us > stale_timeout_ns_ / 1000;
-    const char* what = !ahead_ok ? "utime is more than 60 s ahead of its receipt"
-                       : (!dt_ok || dt_us <= 0) ? "utime does not increase"
-                       : (have_order_ && in.seq <= order_seq_ && !restart) ? "seq does not increase"
-                                                                           : nullptr;
+    const bool increases = !have_order_ || in.utime > order_utime_;  // both >= 0: no overflow below
+    const bool restart = have_order_ && increases && (in.utime - order_utime_) > stale_timeout_ns_ / 1000;
+    const char* what = wire::utime_problem(in.utime, in.recv_utime);
+    if (!what && !increases) what = "utime does not increase";
+    if (!what && have_order_ && in.seq <= order_seq_ && !restart) what = "seq does not increase";
     if (what) {
       ++invalid_;
       ++out_of_order_;

@@ -17,7 +17,8 @@
 #   than were sent of the kinds that count there;
 # - exactly one plan is written, every file in the plan folder checks (`cfid plan check`),
 #   and `cfid export` of the recording (the fuzz included) gives plans that check, with the
-#   live plan's CF sequence, naming the events it skipped.
+#   live plan's CF sequence, naming the events it skipped; `cfid identify` of the recording
+#   skips and names the malformed wrenches, and its plan checks.
 source "$(dirname "${BASH_SOURCE[0]}")/chain_lib.sh"
 chain_init chain_fuzz "${1:?usage: test_chain_fuzz.sh PORT}"
 chain_model
@@ -46,7 +47,7 @@ note "fuzz for $fuzz_s s at 400 messages/s on FT_COMMAND ROBOT_STATE FT_WRENCH C
   > "$out/fuzz.jsonl" || fail "the fuzzer failed"
 cat "$out/fuzz.jsonl"
 for p in "$estimator_pid:cfid-estimator" "$exporter_pid:cfid-exporter"; do
-  kill -0 "${p%%:*}" 2>/dev/null || fail "${p#*:} died under the fuzz: $(tail -5 "$out/${p#cfid-}.err")"
+  kill -0 "${p%%:*}" 2>/dev/null || fail "${p#*:} died under the fuzz: $(tail -5 "$out/${p#*:cfid-}.err")"
 done
 rc=0; wait "$driver" || rc=$?
 [ "$rc" = 0 ] || fail "cfid-ft-driver exit $rc under the fuzz: $(tail -5 "$out/driver.err")"
@@ -117,4 +118,18 @@ while read -r f; do plan_check "$f"; done < "$out/offline_plans.txt"
   fail "cfid export's plan ($(plan_cfs "$(tail -1 "$out/offline_plans.txt")" | paste -sd';' -)) differs from the live one"
 grep -q 'event [0-9]* (CF_PATH)' "$out/export.txt" || fail "cfid export named no skipped CF_PATH event: $(cat "$out/export.txt")"
 grep -m 3 'event [0-9]*' "$out/export.txt" || true
+# cfid identify reads FT_WRENCH from the recording: the fuzz's malformed, out-of-order, NaN
+# and implausible events are skipped and named, and the driver's all taken.
+"$bin/cfid" identify --model "$model" --demo "$out/run.lcmlog" --plan "$out/identify_plan.yaml" \
+  > "$out/identify.txt" 2> "$out/identify.err" || fail "cfid identify of the recording: $(tail -5 "$out/identify.err")"
+plan_check "$out/identify_plan.yaml"
+grep -q '^log: .* [1-9][0-9]* malformed' "$out/identify.txt" || fail "cfid identify counted no malformed event: $(cat "$out/identify.txt")"
+grep -q 'event [0-9]* (FT_WRENCH)' "$out/identify.err" || fail "cfid identify named no skipped event: $(cat "$out/identify.err")"
+grep -q '^log: .* of which [1-9][0-9]* implausible' "$out/identify.txt" || fail "cfid identify skipped no implausible wrench: $(cat "$out/identify.txt")"
+# The driver's wrenches all reach the filter: those of the log, less the fuzz's.
+n_samples=$(sed -n 's/^samples: \([0-9]*\) .*/\1/p' "$out/identify.txt")
+[ "${n_samples:-0}" -ge $((est_steps * 99 / 100)) ] ||
+  fail "cfid identify took $n_samples samples of the log, the live estimator stepped on $est_steps"
+grep -E '^(samples|log):' "$out/identify.txt"
+
 echo "ok: every process alive under $(sed -n 's/.*"messages": \([0-9]*\).*/\1/p' "$out/fuzz.jsonl") hostile messages, each counted what it refused, every plan checks"

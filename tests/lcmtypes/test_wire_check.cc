@@ -161,3 +161,17 @@ TEST_CASE("a message of another type is refused by its fingerprint") {
   CHECK_FALSE(wire::decode_checked(w.data(), w.size(), raw, &why));
   CHECK(why.find("fingerprint") != std::string::npos);
 }
+
+TEST_CASE("utime_problem: negative, far ahead of the receipt, no overflow for any values") {
+  using cfid::wire::utime_problem;
+  const int64_t now = 1700000000000000;
+  CHECK(utime_problem(now, now) == nullptr);
+  CHECK(utime_problem(0, now) == nullptr);  // far behind: for the time order to refuse
+  CHECK(utime_problem(now + cfid::wire::kMaxAheadUs, now) == nullptr);
+  CHECK(std::string(utime_problem(now + cfid::wire::kMaxAheadUs + 1, now)) == "utime is more than 60 s ahead of its receipt");
+  CHECK(std::string(utime_problem(-1, now)) == "utime is negative");
+  CHECK(std::string(utime_problem(INT64_MIN, now)) == "utime is negative");
+  CHECK(std::string(utime_problem(INT64_MAX, now)) == "utime is more than 60 s ahead of its receipt");
+  CHECK(std::string(utime_problem(INT64_MAX, INT64_MIN)) == "utime is more than 60 s ahead of its receipt");
+  CHECK(utime_problem(INT64_MAX, INT64_MAX) == nullptr);
+}

@@ -59,6 +59,42 @@ TEST_CASE("read_demo reads FT_WRENCH events of an LCM log") {
   CHECK_THROWS_AS(cfid::offline::read_demo("/nonexistent/x.lcmlog"), cfid::InputError);
 }
 
+TEST_CASE("read_demo: hostile times first in the log do not shut out the rest") {
+  const std::string path = "/tmp/cfid-test-times-" + std::to_string(::getpid()) + ".lcmlog";
+  const int64_t t0 = 1000000000;
+  // -2^63, 2^63 - 1 and an hour ahead of the log's time, then the driver's wrenches, one of
+  // them repeated.
+  const std::vector<int64_t> utimes = {INT64_MIN, INT64_MAX, t0 + 3600000000LL, t0, t0 + 1000, t0 + 1000, t0 + 2000};
+  {
+    lcm::LogFile log(path, "w");
+    REQUIRE(log.good());
+    for (size_t k = 0; k < utimes.size(); ++k) {
+      cfid::wrench_t msg{};
+      msg.utime = utimes[k];
+      msg.seq = static_cast<int64_t>(k);
+      std::vector<uint8_t> buf(msg.getEncodedSize());
+      msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+      lcm::LogEvent e;
+      e.eventnum = static_cast<int64_t>(k);
+      e.timestamp = t0 + 1000 * static_cast<int64_t>(k);
+      e.channel = "FT_WRENCH";
+      e.datalen = static_cast<int32_t>(buf.size());
+      e.data = buf.data();
+      REQUIRE(log.writeEvent(&e) == 0);
+    }
+  }
+  cfid::offline::DemoReadReport report;
+  const auto samples = cfid::offline::read_demo(path, "FT_WRENCH", &report);
+  std::remove(path.c_str());
+  CHECK(report.out_of_order == 4);
+  REQUIRE(samples.size() == 3);
+  CHECK(samples[0].t == Approx(0.0));
+  CHECK(samples[2].t == Approx(0.002));
+  REQUIRE(report.problems.size() == 4);
+  CHECK(report.problems[0].find("event 1 (FT_WRENCH): utime is negative") != std::string::npos);
+  CHECK(report.problems[1].find("event 2 (FT_WRENCH): utime is more than 60 s ahead") != std::string::npos);
+}
+
 TEST_CASE("one config file feeds both the filter and the decoder sections") {
   // Each section's loader must leave the document alone (a yaml-cpp node assigned to while it
   // aliases the document overwrites it), so that the other section is still there.

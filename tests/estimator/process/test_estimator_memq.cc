@@ -269,7 +269,7 @@ TEST_CASE("wrenches whose utime or seq does not increase are counted, reported a
   CHECK(reported(4, "seq 7 utime 7000: seq does not increase"));
   // Hostile times: no signed overflow, no step.
   send(8, std::numeric_limits<int64_t>::min());
-  CHECK(reported(5, "utime does not increase"));
+  CHECK(reported(5, "utime is negative"));
   send(9, std::numeric_limits<int64_t>::max());
   CHECK(reported(6, "utime is more than 60 s ahead of its receipt"));
   send(10, 8000);
@@ -289,6 +289,33 @@ TEST_CASE("wrenches whose utime or seq does not increase are counted, reported a
   CHECK(run.report.out_of_order == 6);
   CHECK(run.report.implausible == 0);
   CHECK(run.report.steps == 8);
+}
+
+TEST_CASE("a hostile first wrench does not shut out the driver's") {
+  const model::Model m = test::corner_model_with_facets();
+  lcm::LCM lcm("memq://");
+  test::Collector col(lcm);
+  Running run(lcm, m, small_filter(), test_params());
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  auto send = [&](int64_t seq, int64_t utime) {
+    auto msg = test::make_wrench(seq, w);
+    msg.utime = utime;
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  };
+  // Before any wrench was taken: -2^63 (every difference to it would overflow), a seq of
+  // 2^63 - 1 at a time of 0; then the driver's.
+  send(1, std::numeric_limits<int64_t>::min());
+  send(std::numeric_limits<int64_t>::max(), 0);
+  for (int i = 1; i <= 5; ++i) send(i, 1000000 + 1000 * i);
+  REQUIRE(col.wait_for([&] {
+    for (const auto& b : col.beliefs()) if (!b.stale && b.wrench_seq == 5) return true;
+    return false;
+  }, 5));
+  run.finish();
+  CHECK(run.report.out_of_order == 1);
+  CHECK(run.report.steps == 6);
 }
 
 TEST_CASE("wrenches beyond filter.max_force / max_torque are implausible: counted and skipped") {
