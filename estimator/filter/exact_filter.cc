@@ -188,7 +188,8 @@ StepStatus ExactFilter::step(const Wrench& z, const MotionSample* motion) {
     motion_seen_ = true;
     anchor_[0].known = false;
   }
-  if (!StateSpace::valid(z)) {
+  if (!space_.valid(z)) {
+    if (input_problem(z, space_.params()) == InputProblem::kImplausible) ++counters_.implausible;
     status.invalid_input = true;
     ++counters_.invalid;
     marginals(status);

@@ -411,7 +411,8 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* motion) {
     anchor_[0].known = false;
     std::fill(anchor_stamp_.begin(), anchor_stamp_.end(), 0);
   }
-  if (!StateSpace::valid(z)) {
+  if (!space_.valid(z)) {
+    if (input_problem(z, space_.params()) == InputProblem::kImplausible) ++counters_.implausible;
     // Skipped: the belief stays what the last step reported.
     status.invalid_input = true;
     ++counters_.invalid;
