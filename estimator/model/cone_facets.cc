@@ -13,6 +13,7 @@
 
 #include "common/demand.h"
 #include "common/errors.h"
+#include "estimator/model/chebyshev_centre.h"
 #include "estimator/model/qhull_run.h"
 
 namespace cfid::model {
@@ -66,7 +67,8 @@ struct ConeHRep {
 
 // Of the unit columns `candidates` (original indices) lying on one facet, `count` linearly
 // independent ones: the first pivots of a column-pivoted QR (the best-conditioned choice),
-// sorted. Fewer when the candidates span less.
+// sorted. Fewer when the candidates span less (pivots below kRankTol of the largest count as
+// zero).
 std::vector<int> spanning_subset(const Eigen::MatrixXd& generators, const std::vector<int>& candidates,
                                  int count) {
   std::vector<int> out;
@@ -75,10 +77,131 @@ std::vector<int> spanning_subset(const Eigen::MatrixXd& generators, const std::v
   for (size_t j = 0; j < candidates.size(); ++j)
     v.col(j) = generators.col(candidates[j]) / generators.col(candidates[j]).norm();
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(v);
+  qr.setThreshold(kRankTol);
   const int rank = std::min<int>(count, static_cast<int>(qr.rank()));
   for (int i = 0; i < rank; ++i) out.push_back(candidates[qr.colsPermutation().indices()(i)]);
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// One qhull run's cone facets in the span's coordinates: per facet an outward normal (not
+// normalised) and the generators (columns of the reduced matrix) that are its vertices; and
+// the extreme generators.
+struct ReducedFacets {
+  std::vector<Eigen::VectorXd> normals;
+  std::vector<std::vector<int>> vertices;
+  std::vector<int> extreme;
+};
+
+// A direction a with a . g >= rho > 0 for every unit column g of `reduced` (r x k), rho as
+// large as it gets within the cube |a_i| <= 1 (the Chebyshev centre of the dual cone cut by
+// the cube); empty when there is none with rho > 1e-6 (a cone with a lineality space, or
+// too close to one for a well-conditioned projection).
+Eigen::VectorXd projection_axis(const Eigen::MatrixXd& reduced) {
+  const int r = static_cast<int>(reduced.rows());
+  const int k = static_cast<int>(reduced.cols());
+  Eigen::MatrixXd A(k + 2 * r, r);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(k + 2 * r);
+  A.topRows(k) = -reduced.transpose();
+  A.middleRows(k, r) = Eigen::MatrixXd::Identity(r, r);
+  A.bottomRows(r) = -Eigen::MatrixXd::Identity(r, r);
+  b.tail(2 * r).setOnes();
+  const ChebyshevBall ball = chebyshev_centre(A, b);
+  if (!ball.bounded || !(ball.radius > 1e-6)) return {};
+  return ball.centre.normalized();
+}
+
+// The hull of the generators' central projection onto the hyperplane axis . x = 1 (axis
+// unit, axis . g > 0 for every column g): a facet n . x + o <= 0 of it is the cone's facet
+// (U n + o axis) . g <= 0, U an orthonormal basis of the hyperplane's directions.
+bool projected_facets(const Eigen::MatrixXd& reduced, const Eigen::VectorXd& axis,
+                      const char* options, ReducedFacets& out, std::string& failure) {
+  const int r = static_cast<int>(reduced.rows());
+  const int k = static_cast<int>(reduced.cols());
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(axis);
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(r, r);
+  const Eigen::MatrixXd u = q.rightCols(r - 1);  // orthogonal to axis
+  std::vector<double> coords(static_cast<size_t>(r - 1) * k);
+  for (int j = 0; j < k; ++j) {
+    const Eigen::VectorXd x = u.transpose() * reduced.col(j) / axis.dot(reduced.col(j));
+    for (int i = 0; i < r - 1; ++i) coords[static_cast<size_t>(j) * (r - 1) + i] = x(i);
+  }
+  QhullRun run(r - 1, coords, options);
+  if (!run.ok()) {
+    if (failure.empty()) failure = run.message();
+    return false;
+  }
+  qhT* qh = run.get();
+  facetT* facet;
+  vertexT* vertex;
+  vertexT** vertexp;
+  FORALLfacets {
+    Eigen::VectorXd n(r - 1);
+    for (int i = 0; i < r - 1; ++i) n(i) = facet->normal[i];
+    out.normals.push_back(u * n + facet->offset * axis);
+    std::vector<int> ids;
+    FOREACHvertex_(facet->vertices) {
+      const int id = qh_pointid(qh, vertex->point);
+      if (id >= 0 && id < k) ids.push_back(id);
+    }
+    out.vertices.push_back(std::move(ids));
+  }
+  FORALLvertices {
+    const int id = qh_pointid(qh, vertex->point);
+    if (id >= 0 && id < k) out.extreme.push_back(id);
+  }
+  return true;
+}
+
+// The hull of the origin and the (unit) generators: its facets through the origin are the
+// cone's. Extreme rays: for a pointed cone (the origin is a hull vertex) the generators on a
+// facet through the origin; otherwise (a lineality space) every hull vertex, which still
+// spans it.
+bool origin_hull_facets(const Eigen::MatrixXd& reduced, const char* options, ReducedFacets& out,
+                        std::string& failure) {
+  const int r = static_cast<int>(reduced.rows());
+  const int k = static_cast<int>(reduced.cols());
+  std::vector<double> coords(static_cast<size_t>(r) * (k + 1), 0.0);  // point 0: the origin
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < r; ++i) coords[static_cast<size_t>(j + 1) * r + i] = reduced(i, j);
+  QhullRun run(r, coords, options);
+  if (!run.ok()) {
+    if (failure.empty()) failure = run.message();
+    return false;
+  }
+  qhT* qh = run.get();
+  facetT* facet;
+  vertexT* vertex;
+  vertexT** vertexp;
+  std::vector<char> on_origin_facet(static_cast<size_t>(k + 1), 0);
+  FORALLfacets {
+    bool through_origin = std::fabs(facet->offset) < 1e-10;
+    if (!through_origin) {
+      FOREACHvertex_(facet->vertices) {
+        if (qh_pointid(qh, vertex->point) == 0) through_origin = true;
+      }
+    }
+    if (!through_origin) continue;
+    Eigen::VectorXd n(r);
+    for (int i = 0; i < r; ++i) n(i) = facet->normal[i];
+    out.normals.push_back(n);
+    std::vector<int> ids;
+    FOREACHvertex_(facet->vertices) {
+      const int id = qh_pointid(qh, vertex->point);
+      if (id >= 0 && id <= k) on_origin_facet[id] = 1;
+      if (id >= 1 && id <= k) ids.push_back(id - 1);
+    }
+    out.vertices.push_back(std::move(ids));
+  }
+  bool pointed = false;
+  FORALLvertices {
+    if (qh_pointid(qh, vertex->point) == 0) pointed = true;
+  }
+  FORALLvertices {
+    const int id = qh_pointid(qh, vertex->point);
+    if (id >= 1 && id <= k && (!pointed || on_origin_facet[id])) out.extreme.push_back(id - 1);
+  }
+  return true;
 }
 
 ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
@@ -118,73 +241,55 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
     return rep;
   }
 
-  // Hull of the origin (point 0) and the normalised reduced generators. Merged facets can miss
-  // a generator slightly in 5-D/6-D; then qhull runs again with other options (joggled input
-  // gives simplicial facets exact to ~1e-10), and the best result is kept.
+  // A pointed cone is the cone over the polytope where it meets a hyperplane a . x = 1 with
+  // a . g > 0 for every generator g (the central projection of the generators): its facets
+  // are the polytope's facets, through the origin, and its extreme rays the polytope's
+  // vertices. That hull, in r - 1 dimensions, has only the facets that are wanted. Otherwise (a
+  // lineality space, or r == 2) the hull of the origin and the generators, whose facets
+  // through the origin are the cone's.
   const int k = static_cast<int>(reduced.cols());
+  const Eigen::VectorXd axis = r >= 3 ? projection_axis(reduced) : Eigen::VectorXd();
+  // Merged facets can miss a generator slightly in 5-D/6-D; then qhull runs again with other
+  // options (joggled input gives simplicial facets exact to ~1e-10), and the best result is
+  // kept.
   double best_worst = std::numeric_limits<double>::infinity();
   ConeHRep best;
   std::string failure;
   for (const char* options : {"Qs", "Qs Q12", "QJ"}) {
-    std::vector<double> coords(static_cast<size_t>(r) * (k + 1), 0.0);
-    for (int j = 0; j < k; ++j)
-      for (int i = 0; i < r; ++i) coords[static_cast<size_t>(j + 1) * r + i] = reduced(i, j);
-    QhullRun run(r, coords, options);
-    if (!run.ok()) {
-      if (failure.empty()) failure = run.message();
-      continue;
-    }
+    ReducedFacets hull;
+    const bool ok = axis.size() > 0 ? projected_facets(reduced, axis, options, hull, failure)
+                                    : origin_hull_facets(reduced, options, hull, failure);
+    if (!ok) continue;
     ConeHRep attempt;
     attempt.complement = rep.complement;
     attempt.support.resize(r - 1, 0);
-    qhT* qh = run.get();
-    facetT* facet;
-    vertexT* vertex;
-    vertexT** vertexp;
     std::vector<Eigen::VectorXd> rows;
     std::vector<std::vector<int>> supports;
     bool representable = true;
-    std::vector<char> on_origin_facet(static_cast<size_t>(k + 1), 0);
-    FORALLfacets {
-      bool through_origin = std::fabs(facet->offset) < 1e-10;
-      if (!through_origin) {
-        FOREACHvertex_(facet->vertices) {
-          if (qh_pointid(qh, vertex->point) == 0) through_origin = true;
-        }
-      }
-      if (!through_origin) continue;
-      Eigen::VectorXd n(r);
-      for (int i = 0; i < r; ++i) n(i) = facet->normal[i];
-      Eigen::VectorXd row = span.basis * n;
+    for (size_t f = 0; f < hull.normals.size(); ++f) {
+      Eigen::VectorXd row = span.basis * hull.normals[f];
       const double len = row.norm();
-      std::vector<int> on_plane;
-      FOREACHvertex_(facet->vertices) {
-        const int id = qh_pointid(qh, vertex->point);
-        if (id >= 0 && id <= k) on_origin_facet[id] = 1;
-        if (len > 0 && id >= 1 && id <= k && std::fabs(row.dot(unit.col(id - 1))) <= 1e-9 * len)
-          on_plane.push_back(index[id - 1]);
-      }
       if (!(len > 0)) continue;
-      rows.push_back(row / len);
+      std::vector<int> on_plane;
+      for (int id : hull.vertices[f])
+        if (std::fabs(row.dot(unit.col(id))) <= 1e-9 * len) on_plane.push_back(index[id]);
       // The facet as the hyperplane through r - 1 of its generators (and the origin): its
       // normal is then a function of the generators alone (facets_from_support), so a model
       // file can store the indices. A merged qhull facet whose vertices do not lie on its
-      // plane has no such support: the cone keeps qhull's normals.
+      // plane has no such support: the cone keeps qhull's normals. A hull facet whose
+      // vertices all together span fewer than r - 1 dimensions is a flat sliver on a
+      // lower-dimensional face (degenerate input), no facet of the cone: it is left out.
       std::vector<int> support = spanning_subset(generators, on_plane, r - 1);
-      if (static_cast<int>(support.size()) != r - 1) representable = false;
+      if (static_cast<int>(support.size()) != r - 1) {
+        std::vector<int> all;
+        for (int id : hull.vertices[f]) all.push_back(index[id]);
+        if (static_cast<int>(spanning_subset(generators, all, r - 1).size()) != r - 1) continue;
+        representable = false;
+      }
+      rows.push_back(row / len);
       supports.push_back(std::move(support));
     }
-    // Extreme rays: for a pointed cone (the origin is a hull vertex) the generators on a facet
-    // through the origin; otherwise (a lineality space) every hull vertex, which still spans it.
-    bool pointed = false;
-    FORALLvertices {
-      if (qh_pointid(qh, vertex->point) == 0) pointed = true;
-    }
-    FORALLvertices {
-      const int id = qh_pointid(qh, vertex->point);
-      if (id >= 1 && id <= k && (!pointed || on_origin_facet[id]))
-        attempt.extreme.push_back(index[id - 1]);
-    }
+    for (int id : hull.extreme) attempt.extreme.push_back(index[id]);
     std::sort(attempt.extreme.begin(), attempt.extreme.end());
     attempt.facets.resize(static_cast<Eigen::Index>(rows.size()), d);
     for (size_t i = 0; i < rows.size(); ++i) attempt.facets.row(i) = rows[i].transpose();
@@ -281,9 +386,13 @@ void compute_facets_from(WrenchCone& cone, const Eigen::MatrixXd& outer_generato
                 std::to_string(outer_generators.rows() - outer.complement.rows()) +
                 " dimensions, the cone " + std::to_string(span.basis.cols()));
   // The facets are functions of the outer generators and the complement: recomputed with the
-  // cone's own complement so that facets_from_support(outer, complement, support) gives them.
-  // Without a support (qhull's normals kept) the outer facets stay as they are.
-  cone.facets = outer.support.cols() == outer.facets.rows() && outer.facets.rows() > 0
+  // cone's own complement (when it differs from the outer cone's) so that
+  // facets_from_support(outer, complement, support) gives them. Without a support (qhull's
+  // normals kept) the outer facets stay as they are.
+  const bool same_complement = span.complement.rows() == outer.complement.rows() &&
+                               (span.complement.array() == outer.complement.array()).all();
+  cone.facets = !same_complement && outer.support.cols() == outer.facets.rows() &&
+                        outer.facets.rows() > 0
                     ? facets_from_support(outer_generators, span.complement, outer.support)
                     : std::move(outer.facets);
   cone.complement = span.complement;

@@ -4,12 +4,19 @@
 // same cone as { w : F w <= 0, E w = 0 }: F's rows are outward unit facet normals lying in the
 // generators' span, E's rows an orthonormal basis of the span's orthogonal complement.
 //
-// Method: reduce to the span with an SVD (rank r), take the convex hull (qhull) of the origin
-// and the normalised reduced generators, and keep the hull facets through the origin; those are
-// exactly the cone's facets. Special cases: no generators / all zero (the cone {0}: no facets,
-// E = identity), rank 1 (a ray: one facet; a line: none), a cone equal to its whole span (the
-// origin is interior to the hull: no facets), half-spaces and cones with a lineality space (the
-// origin lies inside a hull facet: that facet is kept). qhull failures throw cfid::Error.
+// Method: reduce to the span with an SVD (rank r). A pointed cone (some direction a has
+// a . g > 0 for every generator g; a from a small LP, the Chebyshev centre of the dual cone) is
+// the cone over a polytope: the central projection of the normalised generators onto the
+// hyperplane a . x = 1, whose (r - 1)-dimensional convex hull (qhull) has exactly the cone's
+// facets and extreme rays. Otherwise (rank 2, or a lineality space) the hull of the origin and
+// the normalised generators, whose facets through the origin are the cone's; that hull also
+// triangulates the generators' spherical cap, which the projection never computes. Hull facets
+// whose vertices span fewer than r - 1 dimensions (flat slivers that degenerate input, e.g.
+// near-parallel generators, can leave) are no facets of the cone and are dropped. Special
+// cases: no generators / all zero (the cone {0}: no facets, E = identity), rank 1 (a ray: one
+// facet; a line: none), a cone equal to its whole span (the origin is interior to the hull: no
+// facets), half-spaces and cones with a lineality space (the origin lies inside a hull facet:
+// that facet is kept). qhull failures throw cfid::Error.
 //
 // Distances: cone_distance() is the exact Euclidean distance by non-negative least squares on
 // the generators (Lawson-Hanson active set, nnls.h); facet_distance_bound() is a fast lower

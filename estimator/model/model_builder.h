@@ -13,7 +13,7 @@
 namespace cfid::model {
 
 // Changes whenever the builder's output for a task changes (model caches key on it).
-constexpr int kModelBuilderVersion = 3;
+constexpr int kModelBuilderVersion = 4;
 
 // The similarity index (similarity.h) serves the paper decoder only. In 2D it is exact and
 // cheap; in 3D its sampled 6-D hulls and intersections are two thirds of a build.

@@ -3,11 +3,15 @@
 // the generator and facet forms.
 #include <catch2/catch.hpp>
 
+#include <Eigen/LU>
 #include <Eigen/QR>
+#include <Eigen/SVD>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "common/errors.h"
 #include "estimator/model/chebyshev_centre.h"
@@ -68,6 +72,90 @@ Eigen::MatrixXd box_points(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi)
   return p;
 }
 
+
+// Wrench generators (f, p x f) of point contacts with `sides`-sided friction cones of
+// tan-angle mu about the normals (unit, 6 x (points x sides)), like a 3D pose cone.
+Eigen::MatrixXd contact_wrenches(const std::vector<Eigen::Vector3d>& points,
+                                 const std::vector<Eigen::Vector3d>& normals, double mu, int sides) {
+  Eigen::MatrixXd g(6, static_cast<Eigen::Index>(points.size()) * sides);
+  for (size_t c = 0; c < points.size(); ++c) {
+    const Eigen::Vector3d n = normals[c].normalized();
+    const Eigen::Vector3d a = std::fabs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d t1 = (a - a.dot(n) * n).normalized(), t2 = n.cross(t1);
+    for (int j = 0; j < sides; ++j) {
+      const double th = 2 * M_PI * j / sides;
+      const Eigen::Vector3d e = (n + mu * (std::cos(th) * t1 + std::sin(th) * t2)).normalized();
+      const Eigen::Index col = static_cast<Eigen::Index>(c) * sides + j;
+      g.col(col).head<3>() = e;
+      g.col(col).tail<3>() = points[c].cross(e);
+    }
+  }
+  return g;
+}
+
+// Every facet of the cone of g by brute force, independent of qhull: each hyperplane through
+// the origin, orthogonal to the span's complement and through r - 1 linearly independent
+// generators (r the rank), with every generator on its non-positive side; unit normals, each
+// hyperplane once.
+std::vector<Eigen::VectorXd> brute_force_facets(const Eigen::MatrixXd& g) {
+  const int d = static_cast<int>(g.rows());
+  const int m = static_cast<int>(g.cols());
+  Eigen::MatrixXd unit = g;
+  for (int j = 0; j < m; ++j) unit.col(j).normalize();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(unit, Eigen::ComputeFullU);
+  int r = 0;
+  for (int i = 0; i < svd.singularValues().size(); ++i)
+    if (svd.singularValues()(i) > 1e-9 * svd.singularValues()(0)) ++r;
+  const Eigen::MatrixXd complement = svd.matrixU().rightCols(d - r);
+  std::vector<Eigen::VectorXd> out;
+  std::vector<int> pick(static_cast<size_t>(r - 1));
+  for (int i = 0; i < r - 1; ++i) pick[i] = i;
+  while (true) {
+    Eigen::MatrixXd a(d, d - 1);
+    for (int i = 0; i < r - 1; ++i) a.col(i) = unit.col(pick[i]);
+    a.rightCols(d - r) = complement;
+    Eigen::JacobiSVD<Eigen::MatrixXd> s(a, Eigen::ComputeFullU);
+    if (s.singularValues()(d - 2) > 1e-9 * s.singularValues()(0)) {
+      Eigen::VectorXd n = s.matrixU().col(d - 1);
+      const Eigen::VectorXd side = n.transpose() * unit;
+      if (side.maxCoeff() <= 1e-9 || side.minCoeff() >= -1e-9) {
+        if (side.maxCoeff() > 1e-9) n = -n;
+        bool seen = false;
+        for (const auto& f : out) seen = seen || (f - n).cwiseAbs().maxCoeff() < 1e-6;
+        if (!seen) out.push_back(n);
+      }
+    }
+    int i = r - 2;
+    while (i >= 0 && pick[i] == m - (r - 1) + i) --i;
+    if (i < 0) break;
+    ++pick[i];
+    for (int k = i + 1; k < r - 1; ++k) pick[k] = pick[k - 1] + 1;
+  }
+  return out;
+}
+
+// compute_facets() gives exactly the brute-force facets: each one within 1e-6, none missing,
+// none extra (a hyperplane repeated through other generators counts once).
+void check_against_brute_force(const Eigen::MatrixXd& g) {
+  const WrenchCone cone = cone_of(g);
+  const std::vector<Eigen::VectorXd> expected = brute_force_facets(g);
+  std::vector<Eigen::VectorXd> got;
+  for (int i = 0; i < cone.facets.rows(); ++i) {
+    const Eigen::VectorXd f = cone.facets.row(i).transpose();
+    bool seen = false;
+    for (const auto& h : got) seen = seen || (h - f).cwiseAbs().maxCoeff() < 1e-6;
+    if (!seen) got.push_back(f);
+  }
+  CHECK(got.size() == expected.size());
+  int unmatched = 0;
+  for (const auto& f : got) {
+    double best = 1e9;
+    for (const auto& e : expected) best = std::min(best, (e - f).cwiseAbs().maxCoeff());
+    if (best > 1e-6) ++unmatched;
+  }
+  CHECK(unmatched == 0);
+  CHECK(cone.facet_support.cols() == cone.facets.rows());  // every facet has a support
+}
 }  // namespace
 
 TEST_CASE("facet form agrees with generator form on random wrenches", "[cone_facets]") {
@@ -367,5 +455,70 @@ TEST_CASE("Chebyshev centre and intersection volumes of boxes", "[cone_facets]")
     const ConvexHull s = convex_hull(p);
     const ConvexHull cube = convex_hull(box_points(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()));
     CHECK(intersection_volume(s, cube) == Approx(1.0 - 1.0 / 6.0));
+  }
+}
+
+TEST_CASE("facets of degenerate wrench cones equal the brute-force facets", "[cone_facets]") {
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
+                        z = Eigen::Vector3d::UnitZ();
+  SECTION("a face on a floor: four coplanar corners, one normal (pointed, 6-D)") {
+    check_against_brute_force(contact_wrenches(
+        {{0.01, 0.01, -0.02}, {-0.01, 0.01, -0.02}, {-0.01, -0.01, -0.02}, {0.01, -0.01, -0.02}},
+        {z, z, z, z}, 0.2 / std::cos(M_PI / 8), 8));
+  }
+  SECTION("a peg in a corner of its hole: two walls, two corners each, and the floor") {
+    check_against_brute_force(contact_wrenches(
+        {{-0.01, 0.01, -0.02}, {-0.01, 0.01, 0.0}, {0.01, -0.01, -0.02}, {0.01, -0.01, 0.0},
+         {0.01, 0.01, -0.02}},
+        {x, x, y, y, z}, 0.2, 6));
+  }
+  // Pose samples of the bundled tasks (contacts as voxmap-pointshell gives them) whose cones
+  // once came out with flat slivers (hyperplanes through a lower-dimensional face) or without
+  // a facet; 8-sided circumscribed friction cones, as the pose cones' facets are computed.
+  SECTION("peg_hole_3d: an edge and a face through one corner, normals 1e-12 apart") {
+    const Eigen::Vector3d tilted(3.3061623470028178e-14, -4.3946998846177665e-12, 1);
+    check_against_brute_force(contact_wrenches(
+        {{-0.01, -0.01, -0.02}, {0.01, -0.01, -0.02}, {-0.01, -0.01, -0.02},
+         {0.01, -0.0088235294117647075, -0.02}},
+        {tilted, tilted, z, z}, 0.2 / std::cos(M_PI / 8), 8));
+  }
+  SECTION("block_corner_3d: an edge on one face, vertices on two others") {
+    const Eigen::Vector3d n0(1.1074474670635936e-14, 0.34244994167298198, 0.93953607565019626);
+    check_against_brute_force(contact_wrenches(
+        {{-0.03, -0.035, -0.025}, {0.03, -0.035, -0.025}, {-0.03, 0.035, -0.025},
+         {-0.03, -0.035, 0.025}},
+        {n0, n0, {0.83402867411818549, -0.5183618759242502, 0.1889368580689163},
+         {0.5517210986981208, 0.78360002746073432, -0.28561307080537285}},
+        0.3 / std::cos(M_PI / 8), 8));
+  }
+  SECTION("an edge on a face: two points, rank 5") {
+    const Eigen::MatrixXd g =
+        contact_wrenches({{0.01, 0.01, -0.02}, {-0.01, 0.01, -0.02}}, {z, z}, 0.3, 8);
+    CHECK(cone_of(g).complement.rows() == 1);
+    check_against_brute_force(g);
+  }
+  SECTION("a squeeze between opposite walls: a lineality space") {
+    // Opposite normals at points on one line along them: the squeezing force is a line in
+    // the cone, so no hyperplane meets the cone in the origin alone.
+    const Eigen::MatrixXd g = contact_wrenches(
+        {{-0.01, 0, 0}, {0.01, 0, 0}, {0, 0, -0.02}}, {x, -x, z}, 0.2, 6);
+    check_against_brute_force(g);
+  }
+}
+
+TEST_CASE("a simplicial cone's facets are the rows of minus its inverse", "[cone_facets]") {
+  std::mt19937 rng(11);
+  for (int d : {3, 4, 6}) {
+    const Eigen::MatrixXd g = random_pointed_generators(rng, d, d);
+    const WrenchCone cone = cone_of(g);
+    Eigen::MatrixXd expected = -g.inverse();
+    for (int i = 0; i < d; ++i) expected.row(i).normalize();
+    REQUIRE(cone.facets.rows() == d);
+    for (int i = 0; i < d; ++i) {
+      double best = 1e9;
+      for (int j = 0; j < d; ++j)
+        best = std::min(best, (cone.facets.row(i) - expected.row(j)).cwiseAbs().maxCoeff());
+      CHECK(best < 1e-10);
+    }
   }
 }
