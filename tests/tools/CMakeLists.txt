@@ -7,3 +7,5 @@ cfid_script_test(tools_test_lcm_spy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tes
 cfid_script_test(tools_test_accuracy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_accuracy.sh
                  TIMEOUT 600 LABELS chain)
 set_tests_properties(tools_test_accuracy tools_test_identify tools_test_lcm_spy PROPERTIES SKIP_RETURN_CODE 77)
+cfid_script_test(tools_test_motion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_motion.sh
+                 TIMEOUT 300 LABELS process)
