@@ -46,5 +46,9 @@ lcm:
   url: ""                     # --lcm-url, $LCM_DEFAULT_URL, or udpm://239.255.76.67:7667?ttl=0
   channels: {raw: FT_RAW, wrench: FT_WRENCH, status: FT_STATUS, command: FT_COMMAND}
 
+# B's pose in the base frame on OBJECT_POSE with every wrench (the estimator's motion witness),
+# from the robot state's flange pose (ROBOT_STATE with position) through gravity.flange_to_sensor
+# and frames. The robot state is subscribed to for it even with gravity.source: fixed.
+publish_object_pose: false
 status_rate_hz: 10
 realtime: {priority: 80, cpu: -1}   # used with --realtime only

@@ -45,5 +45,9 @@ lcm:
   url: ""
   channels: {raw: FT_RAW, wrench: FT_WRENCH, status: FT_STATUS, command: FT_COMMAND}
 
+# B's pose in the base frame on OBJECT_POSE with every wrench (the estimator's motion witness),
+# from the robot state's flange pose (ROBOT_STATE with position) through gravity.flange_to_sensor
+# and frames. The robot state is subscribed to for it even with gravity.source: fixed.
+publish_object_pose: false
 status_rate_hz: 10
 realtime: {priority: 80, cpu: 1, lock_memory: true}

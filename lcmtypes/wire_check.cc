@@ -100,6 +100,7 @@ template <> std::string check_wire<cfid::wrench_t>(const void* d, size_t n) { re
 template <> std::string check_wire<cfid::ft_raw_t>(const void* d, size_t n) { return check_fixed<cfid::ft_raw_t>(d, n); }
 template <> std::string check_wire<cfid::ft_command_t>(const void* d, size_t n) { return check_fixed<cfid::ft_command_t>(d, n); }
 template <> std::string check_wire<cfid::robot_state_t>(const void* d, size_t n) { return check_fixed<cfid::robot_state_t>(d, n); }
+template <> std::string check_wire<cfid::object_pose_t>(const void* d, size_t n) { return check_fixed<cfid::object_pose_t>(d, n); }
 
 template <> std::string check_wire<cfid::ft_status_t>(const void* d, size_t n) {
   Walker w(d, n);

@@ -21,6 +21,7 @@
 #include <cfid/ft_command_t.hpp>
 #include <cfid/ft_raw_t.hpp>
 #include <cfid/ft_status_t.hpp>
+#include <cfid/object_pose_t.hpp>
 #include <cfid/robot_state_t.hpp>
 #include <cfid/wrench_t.hpp>
 
@@ -35,6 +36,7 @@ template <> std::string check_wire<cfid::wrench_t>(const void* data, size_t size
 template <> std::string check_wire<cfid::ft_raw_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::ft_command_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::robot_state_t>(const void* data, size_t size);
+template <> std::string check_wire<cfid::object_pose_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::ft_status_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::cf_belief_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::cf_model_t>(const void* data, size_t size);

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs the chain once on built binaries (scripts/demo.sh builds first). Used by the main job
 # and by the chain tests.
-#   scripts/run_chain.sh [TASK] [--sequence "CF;CF;..."] [--out DIR] [--seed N] [--quiet]
+#   scripts/run_chain.sh [TASK] [--sequence "CF;CF;..."] [--out DIR] [--seed N] [--quiet] [--motion]
+# --motion: B's pose too, as a robot would give it (cfid robot-state -> ROBOT_STATE -> the
+# driver's OBJECT_POSE -> the estimator's motion witness).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$PWD
@@ -11,13 +13,15 @@ sequence=""
 out=out
 seed=1
 quiet=0
+motion=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --sequence) sequence=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
     --quiet) quiet=1; shift ;;
-    -h|--help) sed -n '2,5p' "$0"; exit 0 ;;
+    --motion) motion=1; shift ;;
+    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
     -*) echo "run_chain: unknown option $1" >&2; exit 2 ;;
     *) task=$1; shift ;;
   esac
@@ -46,8 +50,16 @@ say "== model: $task"
 timeout 20 "$bin/cfid" model show "$out/$name.cfm" --png "$out/${name}_graph.png" >/dev/null 2>&1 || true
 
 say "== demonstration: $sequence"
+driver_config=config/ft_driver.yaml
+motion_args=()
+if [ "$motion" = 1 ]; then
+  # B's pose in a base frame beside the wrench; the driver publishes it as OBJECT_POSE.
+  motion_args=(--motion-out "$out/demo.motion.csv")
+  driver_config=$out/ft_driver_motion.yaml
+  sed 's/^publish_object_pose: false$/publish_object_pose: true/' config/ft_driver.yaml > "$driver_config"
+fi
 "$bin/cfid" simulate --model "$out/$name.cfm" --sequence "$sequence" --seed "$seed" \
-  --out "$out/demo.csv" --labels "$out/demo.labels.csv" >/dev/null
+  --out "$out/demo.csv" --labels "$out/demo.labels.csv" "${motion_args[@]}" >/dev/null
 
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
@@ -69,7 +81,12 @@ for ((i = 0; i < 1200; ++i)); do
 done
 grep -q 'running on' "$out/estimator.out" || { echo "run_chain: cfid-estimator did not start within 300 s" >&2; exit 1; }
 sleep 0.5
-"$bin/cfid-ft-driver" --config config/ft_driver.yaml --transport "sim:$out/demo.csv" --lcm-url "$url" \
+if [ "$motion" = 1 ]; then
+  # The robot's flange state from the motion file, as the robot stack would publish it.
+  "$bin/cfid" robot-state --motion "$out/demo.motion.csv" --driver-config "$driver_config" \
+    --lcm-url "$url" > "$out/robot_state.out" 2>&1 & robot_state=$!; pids+=($robot_state)
+fi
+"$bin/cfid-ft-driver" --config "$driver_config" --transport "sim:$out/demo.csv" --lcm-url "$url" \
   > "$out/driver.out" 2> "$out/driver.err"
 sleep 1.0   # the last samples through the estimator
 kill -TERM "$estimator" 2>/dev/null || true; wait "$estimator" || { echo "run_chain: cfid-estimator failed:" >&2; tail "$out/estimator.err" >&2; exit 1; }

@@ -328,16 +328,19 @@ void parse_lcm(const YAML::Node& root, const std::string& file, DriverParams& p)
     y::check_keys(l, file, "lcm", {"url", "channels"});
     y::read(l, "url", p.lcm_url, file, "lcm");
     if (const YAML::Node c = l["channels"]) {
-      y::check_keys(c, file, "lcm.channels", {"raw", "wrench", "status", "command"});
+      y::check_keys(c, file, "lcm.channels", {"raw", "wrench", "status", "command", "object_pose"});
       y::read(c, "raw", p.channels.raw, file, "lcm.channels");
       y::read(c, "wrench", p.channels.wrench, file, "lcm.channels");
       y::read(c, "status", p.channels.status, file, "lcm.channels");
       y::read(c, "command", p.channels.command, file, "lcm.channels");
-      for (const std::string* ch : {&p.channels.raw, &p.channels.wrench, &p.channels.status, &p.channels.command}) {
+      y::read(c, "object_pose", p.channels.object_pose, file, "lcm.channels");
+      for (const std::string* ch : {&p.channels.raw, &p.channels.wrench, &p.channels.status,
+                                    &p.channels.command, &p.channels.object_pose}) {
         if (ch->empty()) bad(file, c, "lcm.channels", "channel names must not be empty");
       }
     }
   }
+  y::read(root, "publish_object_pose", p.publish_object_pose, file, "");
   y::read(root, "status_rate_hz", p.status_rate_hz, file, "");
   positive(file, root, "status_rate_hz", "", p.status_rate_hz, 0.1, 1000);
 }
@@ -415,7 +418,7 @@ CompensatorParams DriverParams::compensator() const {
 DriverParams parse_driver_params(const std::string& text, const std::string& file) {
   const YAML::Node root = y::load_string(text, file);
   if (!root || root.IsNull()) throw InputError(file + ": empty configuration");
-  y::check_keys(root, file, "", {"transport", "sensor", "sim", "bias", "payload", "gravity", "frames", "lcm", "status_rate_hz", "realtime"});
+  y::check_keys(root, file, "", {"transport", "sensor", "sim", "bias", "payload", "gravity", "frames", "lcm", "publish_object_pose", "status_rate_hz", "realtime"});
   DriverParams p;
   p.config_path = file;
   parse_transport(root, file, p);

@@ -24,6 +24,7 @@ struct LcmChannels {
   std::string wrench = "FT_WRENCH";
   std::string status = "FT_STATUS";
   std::string command = "FT_COMMAND";
+  std::string object_pose = "OBJECT_POSE";
 };
 
 // Bounds a payload and a tare must keep, in the config and in FT_COMMAND alike.
@@ -89,6 +90,9 @@ struct DriverParams {
   // frames
   RigidTransform sensor_T_gripper;
   RigidTransform gripper_T_object;
+  // B's pose in the base frame on OBJECT_POSE, one per wrench sample, from the robot state's
+  // flange pose (gravity.robot_state_channel, gravity.flange_to_sensor) and the frames.
+  bool publish_object_pose = false;
 
   // process
   std::string lcm_url;  // "" : LCM_DEFAULT_URL or LCM's default

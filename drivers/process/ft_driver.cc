@@ -3,6 +3,7 @@
 #include <cfid/ft_command_t.hpp>
 #include <cfid/ft_raw_t.hpp>
 #include <cfid/ft_status_t.hpp>
+#include <cfid/object_pose_t.hpp>
 #include <cfid/robot_state_t.hpp>
 #include <cfid/wrench_t.hpp>
 
@@ -60,8 +61,9 @@ FtDriver::FtDriver(const DriverParams& params, lcm::LCM& lcm, std::unique_ptr<Ca
   fixed_motion_.gravity = params_.fixed_gravity;
   raw_buffer_.resize(static_cast<size_t>(cfid::ft_raw_t().getEncodedSize()));
   wrench_buffer_.resize(static_cast<size_t>(cfid::wrench_t().getEncodedSize()));
+  pose_buffer_.resize(static_cast<size_t>(cfid::object_pose_t().getEncodedSize()));
   command_sub_ = lcm_.subscribe(params_.channels.command, &FtDriver::on_command_message, this);
-  if (params_.gravity_from_robot) {
+  if (params_.gravity_from_robot || params_.publish_object_pose) {
     state_sub_ = lcm_.subscribe(params_.robot_state_channel, &FtDriver::on_robot_state_message, this);
   }
 }
@@ -191,6 +193,7 @@ void FtDriver::handle_sample(const RawSample& raw) {
     status &= ~flags::kCompensated;  // gravity unknown or old: not trustworthy
     ++stale_robot_state_;
   }
+  if (params_.publish_object_pose) publish_object_pose(raw.host_utime, seq_);
   cfid::wrench_t m;
   m.utime = raw.host_utime;
   m.seq = seq_;
@@ -353,6 +356,31 @@ void FtDriver::on_robot_state(const cfid::robot_state_t& state) {
   robot_motion_ = motion_from_flange(params_.mount, q, acc, lin, om, al);
   have_robot_state_ = true;
   robot_state_us_ = monotonic_us();
+  const Eigen::Vector3d position(msg->position[0], msg->position[1], msg->position[2]);
+  if (msg->has_position && position.allFinite() && position.norm() < 1e3) {
+    base_T_flange_ = RigidTransform::from_quaternion(position, q.normalized());
+    have_flange_pose_ = true;
+  }
+}
+
+void FtDriver::publish_object_pose(int64_t utime, int64_t seq) {
+  if (!have_flange_pose_) return;
+  const RigidTransform base_T_object = base_T_flange_ * params_.mount.flange_T_sensor *
+                                       params_.sensor_T_gripper * params_.gripper_T_object;
+  cfid::object_pose_t m;
+  m.utime = utime;
+  m.seq = seq;
+  const Eigen::Quaterniond q(base_T_object.rotation);
+  for (int i = 0; i < 3; ++i) m.position[i] = base_T_object.translation[i];
+  m.orientation[0] = q.w();
+  m.orientation[1] = q.x();
+  m.orientation[2] = q.y();
+  m.orientation[3] = q.z();
+  const bool stale =
+      monotonic_us() - robot_state_us_ > static_cast<int64_t>(params_.robot_state_timeout_s * 1e6);
+  m.status = stale ? cfid::object_pose_t::STALE : 0;
+  m.encode(pose_buffer_.data(), 0, static_cast<int>(pose_buffer_.size()));
+  lcm_.publish(params_.channels.object_pose, pose_buffer_.data(), static_cast<unsigned>(pose_buffer_.size()));
 }
 
 DriverOutcome FtDriver::run(const std::atomic<bool>& stop, double max_seconds, int64_t max_samples) {

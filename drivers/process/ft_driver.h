@@ -96,7 +96,12 @@ class FtDriver {
   int64_t robot_state_us_ = 0;  // monotonic receipt time
 
   // publishing (buffers sized once)
-  std::vector<uint8_t> raw_buffer_, wrench_buffer_;
+  std::vector<uint8_t> raw_buffer_, wrench_buffer_, pose_buffer_;
+  // The flange's pose from the last robot state that had a position (OBJECT_POSE).
+  RigidTransform base_T_flange_;
+  bool have_flange_pose_ = false;
+  // B's pose in the base frame for the sample `seq`, on OBJECT_POSE, before its wrench.
+  void publish_object_pose(int64_t utime, int64_t seq);
   int64_t seq_ = 0;
   int64_t published_since_reset_ = 0;
   int64_t saturation_count_ = 0;

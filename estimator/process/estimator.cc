@@ -1,5 +1,7 @@
 #include "estimator/process/estimator.h"
 
+#include <cfid/object_pose_t.hpp>
+
 #include <pthread.h>
 #include <signal.h>
 #include <time.h>
@@ -208,10 +210,34 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   if (!sub) throw IoError("LCM: cannot subscribe to " + params_.channels.wrench);
   sub->setQueueCapacity(params_.lcm_queue_capacity);
   subscription_ = sub;
+  pose_subscription_ = lcm_.subscribe(params_.channels.object_pose, &Estimator::on_object_pose, this);
+  if (!pose_subscription_) throw IoError("LCM: cannot subscribe to " + params_.channels.object_pose);
+  pose_subscription_->setQueueCapacity(params_.lcm_queue_capacity);
 }
 
 Estimator::~Estimator() {
   if (subscription_) lcm_.unsubscribe(subscription_);
+  if (pose_subscription_) lcm_.unsubscribe(pose_subscription_);
+}
+
+void Estimator::on_object_pose(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  cfid::object_pose_t msg{};  // fixed size: decoding does not allocate
+  if (!wire::decode_checked(rbuf->data, rbuf->data_size, msg)) {
+    decode_errors_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  poses_received_.fetch_add(1, std::memory_order_relaxed);
+  const Eigen::Vector3d p(msg.position[0], msg.position[1], msg.position[2]);
+  const Eigen::Quaterniond q(msg.orientation[0], msg.orientation[1], msg.orientation[2], msg.orientation[3]);
+  // A stale or broken pose is no pose: the wrench alone decides its sample.
+  if ((msg.status & cfid::object_pose_t::STALE) || !p.allFinite() || !(p.norm() < 1e3) ||
+      !(std::abs(q.norm() - 1) < 1e-3)) {
+    pose_seq_ = -1;
+    return;
+  }
+  pose_.p = p;
+  pose_.q = q.normalized();
+  pose_seq_ = msg.seq;
 }
 
 void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
@@ -228,6 +254,11 @@ void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   in.status = msg.status;
   in.received_ns = mono_ns();
   in.recv_utime = rbuf->recv_utime;
+  if (pose_seq_ >= 0 && pose_seq_ == msg.seq) {
+    in.has_pose = true;
+    in.pose = pose_;
+    poses_used_.fetch_add(1, std::memory_order_relaxed);
+  }
   received_.fetch_add(1, std::memory_order_relaxed);
   input_.push(in);  // a full ring counts an overflow and drops the wrench
   input_bell_.ring();
@@ -446,7 +477,7 @@ void Estimator::handle(const InputWrench& in) {
   }
   last_input_ = in;
   have_input_ = true;
-  const filter::StepStatus st = filter_->step(in.w);
+  const filter::StepStatus st = filter_->step(in.w, in.has_pose ? &in.pose : nullptr);
   const int64_t t1 = mono_ns();
   ++steps_;
   const float step_us = static_cast<float>((t1 - t0) * 1e-3);
@@ -565,6 +596,8 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   report.out_of_order = out_of_order_;
   report.implausible = implausible_;
   report.decode_errors = decode_errors_.load();
+  report.poses_received = poses_received_.load();
+  report.poses_used = poses_used_.load();
   report.queue_overflows = input_.overflows();
   report.deadline_misses = deadline_misses_;
   report.messages_published = published_.load();

@@ -42,6 +42,7 @@
 #include "estimator/decode/fixed_lag.h"
 #include "estimator/filter/filter.h"
 #include "estimator/model/model.h"
+#include "common/motion.h"
 #include "estimator/process/doorbell.h"
 #include "estimator/process/process_params.h"
 #include "estimator/process/spsc_ring.h"
@@ -55,6 +56,8 @@ struct InputWrench {
   int32_t status = 0;
   int64_t received_ns = 0;  // monotonic clock at decode
   int64_t recv_utime = 0;   // LCM's receipt time (wall clock, us)
+  bool has_pose = false;    // OBJECT_POSE of this sample (same seq) arrived before it
+  MotionSample pose;        // B's pose in the base frame (t unused)
 };
 
 // Everything sized at start, in bytes; the total must fit memory_budget.
@@ -86,6 +89,8 @@ struct RunReport {
   uint64_t out_of_order = 0;      //   utime or seq did not increase
   uint64_t implausible = 0;       //   |f| > max_force or |tau| > max_torque
   uint64_t decode_errors = 0;
+  uint64_t poses_received = 0;    // OBJECT_POSE messages decoded
+  uint64_t poses_used = 0;        // wrenches that went to the filter with their pose
   uint64_t queue_overflows = 0;
   uint64_t deadline_misses = 0;
   uint64_t messages_published = 0;
@@ -121,6 +126,8 @@ class Estimator {
   void receive_loop(bool realtime);
   void publish_loop(bool realtime);
   void on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  // The latest OBJECT_POSE, for the wrench of the same seq (the LCM thread's own).
+  void on_object_pose(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
 
   void handle(const InputWrench& in);
   void housekeeping(int64_t now_ns);
@@ -137,6 +144,10 @@ class Estimator {
   filter::FilterParams filter_params_;
   lcm::LCM& lcm_;
   lcm::Subscription* subscription_ = nullptr;
+  lcm::Subscription* pose_subscription_ = nullptr;
+  int64_t pose_seq_ = -1;  // seq of pose_; -1: none usable
+  MotionSample pose_;
+  std::atomic<uint64_t> poses_received_{0}, poses_used_{0};
   std::unique_ptr<decode::FixedLagDecoder> decoder_;
   MemoryPlan plan_;
   std::unique_ptr<filter::Filter> filter_;

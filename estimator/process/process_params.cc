@@ -38,12 +38,13 @@ ProcessParams parse_process_params(const std::string& text, const std::string& f
     const YAML::Node ch = node["channels"];
     const std::string cctx = "process.channels";
     if (!ch.IsMap()) throw InputError(yaml::where(file, ch) + ": key 'process.channels': expected a map");
-    yaml::check_keys(ch, file, cctx, {"wrench", "belief", "path", "model", "status"});
+    yaml::check_keys(ch, file, cctx, {"wrench", "belief", "path", "model", "status", "object_pose"});
     yaml::read(ch, "wrench", p.channels.wrench, file, cctx);
     yaml::read(ch, "belief", p.channels.belief, file, cctx);
     yaml::read(ch, "path", p.channels.path, file, cctx);
     yaml::read(ch, "model", p.channels.model, file, cctx);
     yaml::read(ch, "status", p.channels.status, file, cctx);
+    yaml::read(ch, "object_pose", p.channels.object_pose, file, cctx);
   }
   validate(p, file + ": process");
   return p;

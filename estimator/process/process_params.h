@@ -16,6 +16,9 @@ struct Channels {
   std::string path = "CF_PATH";
   std::string model = "CF_MODEL";
   std::string status = "CF_STATUS";
+  // B's pose per wrench sample from the driver (publish_object_pose), the motion witness's
+  // input; without it the filter runs on the wrench alone.
+  std::string object_pose = "OBJECT_POSE";
 };
 
 struct ProcessParams {

@@ -17,3 +17,4 @@ cfid_script_test(chain_fault_driver_restart_in_contact COMMAND bash ${CMAKE_CURR
 # Messages every receiver must refuse, of every cfid type, on every channel each process
 # listens to, during a demonstration (tests/chain/test_chain_fuzz.sh, chain_lcm.py fuzz).
 cfid_script_test(chain_fuzz_every_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_fuzz.sh 7692 TIMEOUT 120 LABELS chain)
+cfid_script_test(chain_test_motion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_motion.sh 7693 7694 TIMEOUT 240 LABELS chain)

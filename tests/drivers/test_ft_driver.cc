@@ -6,6 +6,8 @@
 #include <cfid/ft_command_t.hpp>
 #include <cfid/ft_raw_t.hpp>
 #include <cfid/ft_status_t.hpp>
+#include <cfid/object_pose_t.hpp>
+#include <cfid/robot_state_t.hpp>
 #include <cfid/wrench_t.hpp>
 #include <lcm/lcm-cpp.hpp>
 #include <unistd.h>
@@ -244,5 +246,86 @@ TEST_CASE("FT_COMMAND: payloads out of bounds, tare_samples out of bounds and a 
   lcm.publish("FT_COMMAND", longer.data(), static_cast<unsigned>(longer.size()));
   d.run(stop, 0, until += 20);
   CHECK(d.messages_rejected() == 2);
+  std::remove(csv.c_str());
+}
+
+TEST_CASE("OBJECT_POSE: B's pose from the flange pose through the mount and the frames, per wrench seq") {
+  const std::string csv = write_csv("pose", 0.1, 0.3, kW);
+  const DriverParams p = parse_driver_params(
+      "transport: {url: 'sim:" + csv + "'}\n"
+      "sensor: {poll_rate_hz: 1000}\n"
+      "sim: {lead_in_s: 0.05}\n"
+      "bias: {tare_at_start: true, tare_samples: 20}\n"
+      "gravity: {source: fixed, fixed: [0, 0, -9.81], flange_to_sensor: {translation: [0, 0, 0.01], rpy: [0, 0, 0.5]}}\n"
+      "frames:\n"
+      "  sensor_to_gripper: {translation: [0, 0, 0.03], rpy: [0, 0, 1.5707963267948966]}\n"
+      "  gripper_to_object: {translation: [0.02, 0, 0.09], rpy: [0.3, 0, 0]}\n"
+      "publish_object_pose: true\n",
+      "inline.yaml");
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  struct Poses {
+    std::vector<cfid::object_pose_t> poses;
+    std::vector<cfid::wrench_t> wrenches;
+    std::vector<std::string> order;  // channel of each message, as received
+    void on_pose(const lcm::ReceiveBuffer*, const std::string&, const cfid::object_pose_t* m) {
+      poses.push_back(*m);
+      order.push_back("pose");
+    }
+    void on_wrench(const lcm::ReceiveBuffer*, const std::string&, const cfid::wrench_t* m) {
+      wrenches.push_back(*m);
+      order.push_back("wrench");
+    }
+  } c;
+  lcm.subscribe("OBJECT_POSE", &Poses::on_pose, &c);
+  lcm.subscribe("FT_WRENCH", &Poses::on_wrench, &c);
+  FtDriver d(p, lcm, make_transport(p));
+  d.start();
+  // The robot state: the flange at (0.4, -0.1, 0.6), turned 0.8 rad about z and 0.2 about x.
+  const Eigen::Quaterniond qf = Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX());
+  cfid::robot_state_t rs{};
+  rs.utime = 1;
+  rs.orientation[0] = qf.w();
+  rs.orientation[1] = qf.x();
+  rs.orientation[2] = qf.y();
+  rs.orientation[3] = qf.z();
+  rs.has_position = true;
+  rs.position[0] = 0.4;
+  rs.position[1] = -0.1;
+  rs.position[2] = 0.6;
+  lcm.publish("ROBOT_STATE", &rs);
+  std::atomic<bool> stop{false};
+  d.run(stop, 5.0);
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  REQUIRE(c.wrenches.size() > 100);
+  REQUIRE(c.poses.size() >= c.wrenches.size() - 5);
+  // Each pose comes before the wrench of its seq.
+  size_t paired = 0;
+  for (size_t i = 0; i + 1 < c.order.size(); ++i)
+    if (c.order[i] == "pose" && c.order[i + 1] == "wrench") ++paired;
+  CHECK(paired >= c.wrenches.size() - 5);
+  // The independent composition: base_T_object = base_T_flange flange_T_sensor sensor_T_gripper
+  // gripper_T_object, written out with Eigen's transforms.
+  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
+  f.linear() = qf.toRotationMatrix();
+  f.translation() = Eigen::Vector3d(0.4, -0.1, 0.6);
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  m.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  m.translation() = Eigen::Vector3d(0, 0, 0.01);
+  Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
+  g.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  g.translation() = Eigen::Vector3d(0, 0, 0.03);
+  Eigen::Isometry3d o = Eigen::Isometry3d::Identity();
+  o.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  o.translation() = Eigen::Vector3d(0.02, 0, 0.09);
+  const Eigen::Isometry3d b = f * m * g * o;
+  const auto& last = c.poses.back();
+  CHECK(Eigen::Vector3d(last.position[0], last.position[1], last.position[2]).isApprox(b.translation(), 1e-9));
+  const Eigen::Quaterniond qb(last.orientation[0], last.orientation[1], last.orientation[2], last.orientation[3]);
+  CHECK(qb.angularDistance(Eigen::Quaterniond(b.linear())) < 1e-9);
+  // The robot state is older than the timeout (0.1 s) by the end: the late poses say so.
+  CHECK((last.status & cfid::object_pose_t::STALE));
   std::remove(csv.c_str());
 }

@@ -114,6 +114,7 @@ TEST_CASE("every type: whole messages pass, truncated, extended and corrupted on
   check_type(cfid::ft_raw_t{});
   check_type(cfid::ft_command_t{});
   check_type(cfid::robot_state_t{});
+  check_type(cfid::object_pose_t{});
   check_type(sample_ft_status());
   check_type(sample_belief());
   check_type(sample_model());
