@@ -89,6 +89,13 @@ class ParticleFilter final : public Filter {
   static MemoryReport memory_for(const StateSpace& space, const FilterParams& params);
   const MemoryReport& memory() const override { return memory_; }
   int particles() const override { return n_; }
+  // Bytes of the motion witness's tables and per-state beliefs (0 with motion_witness: off).
+  size_t motion_bytes() const {
+    return witness_.enabled() ? witness_.bytes() + anchor_.capacity() * sizeof(AnchorBelief) +
+                                    anchor_stamp_.capacity() * sizeof(uint32_t) +
+                                    pose_ll_.capacity() * sizeof(double)
+                              : 0;
+  }
 
  private:
   // The system model given that s does not simply stay, from one uniform v in [0, 1).

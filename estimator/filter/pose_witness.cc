@@ -39,17 +39,20 @@ Mat3 exp_rotation(const Vec3& w) {
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
-// B's pose as (position, rotation) from a model pose (task.h: dim 2 [x, y, theta]).
-void pose_of(const model::Pose& pose, bool planar, Vec3& p, Mat3& r) {
+// B's pose as (position, rotation) from a model pose (task.h: dim 2 [x, y, theta]); false
+// for a pose that is not one (a quaternion of norm 0, a value that is not finite).
+bool pose_of(const model::Pose& pose, bool planar, Vec3& p, Mat3& r) {
+  if (!pose.allFinite()) return false;
   if (planar) {
     p = Vec3(pose[0], pose[1], 0);
     r = Eigen::AngleAxisd(pose[2], Vec3::UnitZ()).toRotationMatrix();
-    return;
+    return true;
   }
   p = pose.head<3>();
   Eigen::Quaterniond q(pose[3], pose[4], pose[5], pose[6]);
-  if (!(q.norm() > 0)) throw InputError("model: a pose sample's quaternion has norm 0");
+  if (!(q.norm() > 1e-9)) return false;
   r = q.normalized().toRotationMatrix();
+  return true;
 }
 
 }  // namespace
@@ -75,12 +78,17 @@ PoseWitness::PoseWitness(const model::Model& model, const FilterParams& params)
   pose_r_.assign(9 * n, 0);
   spread_.assign(36 * n, 0);
   spacing_.assign(n, 0);
+  posed_.assign(n, 0);
   size_t s = 1;
   for (const auto& cf : model.cfs) {
     for (const auto& sample : cf.poses) {
       Vec3 p;
       Mat3 r;
-      pose_of(sample.pose, planar_, p, r);
+      if (!pose_of(sample.pose, planar_, p, r)) {
+        ++s;  // never scored: the motion says nothing of a state without a pose
+        continue;
+      }
+      posed_[s] = 1;
       Eigen::Map<Vec3> p_out(&pose_p_[3 * s]);
       RowMap3 r_out(&pose_r_[9 * s]);
       p_out = p;
@@ -92,7 +100,7 @@ PoseWitness::PoseWitness(const model::Model& model, const FilterParams& params)
         sum_sq += dist * dist;
         Vec3 pk;
         Mat3 rk;
-        pose_of(cf.poses[k].pose, planar_, pk, rk);
+        if (!pose_of(cf.poses[k].pose, planar_, pk, rk)) continue;
         Vec6 d;
         d << pk - p, log_rotation(rk * r.transpose());
         spread += d * d.transpose();
@@ -126,6 +134,7 @@ void PoseWitness::prepare(const MotionSample& sample, const PoseMeasurement* pre
 }
 
 void PoseWitness::widen(int state, AnchorBelief& belief) const {
+  if (!posed_[state]) return;
   const Eigen::Map<const Vec3> p(&pose_p_[3 * state]);
   const ConstRowMap3 ra(belief.r);
   Mat6 j = Mat6::Zero();
@@ -180,6 +189,10 @@ void PoseWitness::leave(const int* states, int count, const double* weights,
 
 double PoseWitness::update(int state, const PoseMeasurement& m, const AnchorBelief& prior,
                            AnchorBelief& post) const {
+  if (!posed_[state]) {
+    if (&post != &prior) post = prior;
+    return 0;
+  }
   const Eigen::Map<const Vec3> p(&pose_p_[3 * state]);
   const ConstRowMap3 rp(&pose_r_[9 * state]);
   const ConstRowMap6 spread(&spread_[36 * state]);

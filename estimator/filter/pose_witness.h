@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <vector>
 
 #include "common/motion.h"
@@ -56,9 +57,8 @@ struct PoseMeasurement {
 
 class PoseWitness {
  public:
-  // Tables per state of the StateSpace numbering (state 0, "no contact", has none).
-  // Throws cfid::InputError when the model's pose samples are not poses (a quaternion of
-  // norm 0).
+  // Tables per state of the StateSpace numbering (state 0, "no contact", has none). A pose
+  // sample that is not a pose (a quaternion of norm 0) is a state the motion never scores.
   PoseWitness(const model::Model& model, const FilterParams& params);
 
   bool enabled() const { return enabled_; }
@@ -81,7 +81,9 @@ class PoseWitness {
   double update(int state, const PoseMeasurement& m, const AnchorBelief& prior,
                 AnchorBelief& post) const;
   size_t bytes() const;
-  static size_t bytes_for(int n_states) { return static_cast<size_t>(n_states) * 49 * sizeof(double); }
+  static size_t bytes_for(int n_states) {
+    return static_cast<size_t>(n_states) * (49 * sizeof(double) + sizeof(uint8_t));
+  }
 
  private:
   bool enabled_ = false;
@@ -94,6 +96,7 @@ class PoseWitness {
   std::vector<double> pose_r_;  // per state: its rotation, row-major (9)
   std::vector<double> spread_;  // per state: the true pose's spread around it, A's frame (36)
   std::vector<double> spacing_; // per state: RMS pose distance to its neighbours (m)
+  std::vector<uint8_t> posed_;  // per state: its sample is a pose
   // Widens `belief` by state s's spread carried into T_A: J N J^T, J = H_s^-1 G.
   void widen(int state, AnchorBelief& belief) const;
 };

@@ -266,7 +266,8 @@ TEST_CASE("memory: required_bytes is what the filter holds; over budget it refus
   {
     ParticleFilter pf(m, p);
     CHECK(pf.memory().total == need);
-    CHECK(pf.workspace().bytes() + pf.states().bytes() == need);
+    CHECK(pf.workspace().bytes() + pf.states().bytes() + pf.motion_bytes() == need);
+    CHECK(pf.motion_bytes() > 0);  // the shipped default scores the motion when it comes
     CHECK(need >= static_cast<size_t>(p.particles) * 16);  // 2 state buffers (int32), weights (double)
   }
   p.memory_budget = need - 100;
