@@ -17,6 +17,21 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# The libFuzzer harnesses (tests/fuzz/): with clang only. Everything compiled in this build
+# carries the sanitizers, so the product code under the harnesses is checked too; undefined
+# behaviour aborts (no recovery) so that libFuzzer counts it as a crash. Build them in a build
+# directory of their own (tests/fuzz/smoke.sh, benchmarks/fuzz.sh).
+option(CFID_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
+if(CFID_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CFID_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(CFID_SANITIZERS address,undefined,float-cast-overflow)
+  add_compile_options(-fsanitize=fuzzer-no-link,${CFID_SANITIZERS} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CFID_SANITIZERS})
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fcl REQUIRED)

@@ -3,6 +3,8 @@
 # cfid into build/ (binaries in build/bin/). Safe to run again: it only adds what is missing.
 #   scripts/setup.sh            install + build
 #   CFID_SKIP_INSTALL=1 ...     build only
+#   CFID_FUZZ_TOOLS=1 ...       also clang and its runtimes, for the libFuzzer harnesses
+#                               (tests/fuzz/; scripts/test.sh sets it)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -14,11 +16,16 @@ DEBIAN_PACKAGES=(
   graphviz python3 python3-pip python3-venv
   xvfb x11-apps imagemagick
 )
+# The fuzz harnesses need clang's libFuzzer and sanitizer runtimes (libclang-rt-dev); only the
+# test set-up asks for them, so the quick start does not wait for a second compiler.
+FUZZ_PACKAGES=(clang libclang-rt-dev)
 PYTHON_PACKAGES=(python-can pyserial matplotlib)
 
 if [ "${CFID_SKIP_INSTALL:-0}" != 1 ]; then
+  wanted=("${DEBIAN_PACKAGES[@]}")
+  [ "${CFID_FUZZ_TOOLS:-0}" != 1 ] || wanted+=("${FUZZ_PACKAGES[@]}")
   missing=()
-  for p in "${DEBIAN_PACKAGES[@]}"; do
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -gt 0 ]; then

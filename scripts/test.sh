@@ -3,7 +3,7 @@
 #   scripts/test.sh [ctest args...]     e.g. scripts/test.sh -L unit
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-scripts/setup.sh
+CFID_FUZZ_TOOLS=1 scripts/setup.sh
 export PATH="$PWD/.venv/bin:$PATH"
 cd build
 ctest --output-on-failure -j 2 --timeout 600 "$@"

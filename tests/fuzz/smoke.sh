@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# CI smoke of the libFuzzer harnesses (CTest: fuzz_smoke): builds them with clang and runs each
+# for CFID_FUZZ_SMOKE_SECONDS (default 8) on its corpus. Without clang and its runtimes
+# (scripts/setup.sh installs them for the tests) it fails in CI (CI set) and is skipped
+# (exit 77, which CTest reports as skipped) elsewhere.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+probe=$(mktemp -d /tmp/cfid_fuzz_probe_XXXXXX)
+trap 'rm -rf "$probe"' EXIT
+if ! command -v clang++ >/dev/null ||
+   ! echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }' |
+     clang++ -x c++ -fsanitize=fuzzer,address,undefined - -o "$probe/probe" 2>/dev/null; then
+  if [ -n "${CI:-}" ]; then
+    echo "fuzz smoke: FAILED: clang++ with libFuzzer (Debian: clang, libclang-rt-dev) is missing"
+    exit 1
+  fi
+  echo "fuzz smoke: SKIPPED: clang++ with libFuzzer (Debian: clang, libclang-rt-dev) is missing"
+  exit 77
+fi
+exec tests/fuzz/run.sh "${CFID_FUZZ_SMOKE_SECONDS:-8}"
