@@ -29,7 +29,10 @@ CandumpLine parse_candump_line(const std::string& raw) {
   const std::string stamp = line.substr(p + 1, close - p - 1);
   char* end = nullptr;
   const double seconds = std::strtod(stamp.c_str(), &end);
-  if (stamp.empty() || *end != '\0' || !(seconds >= 0)) return bad("bad timestamp '" + stamp + "'");
+  // At most 1e10 s (the year 2286): the time becomes int64 microseconds, which a larger or an
+  // infinite stamp would overflow.
+  if (stamp.empty() || *end != '\0' || !(seconds >= 0 && seconds <= 1e10))
+    return bad("bad timestamp '" + stamp + "'");
   p = close + 1;
   while (p < line.size() && line[p] == ' ') ++p;
   size_t space = line.find(' ', p);

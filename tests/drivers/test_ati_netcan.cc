@@ -56,7 +56,10 @@ TEST_CASE("candump lines parse, malformed ones are recognised") {
   CHECK(parse_candump_line("").kind == CandumpLine::kBlank);
   for (const char* bad : {"garbage", "(1.0) can0", "(1.0) can0 123DEAD", "(1.0) can0 12#00",
                           "(1.0) can0 123#0", "(1.0) can0 123#GG", "(x) can0 123#00",
-                          "(1.0) can0 123##100", "(1.0) can0 123#000102030405060708"}) {
+                          "(1.0) can0 123##100", "(1.0) can0 123#000102030405060708",
+                          // times whose microseconds overflow int64 (found by fuzz_candump)
+                          "(170000000700000000.123456) can0 123#DEADBEEF", "(inf) can0 123#00",
+                          "(1e300) can0 123#00", "(10000000000.5) can0 123#00"}) {
     INFO(bad);
     CHECK(parse_candump_line(bad).kind == CandumpLine::kMalformed);
   }

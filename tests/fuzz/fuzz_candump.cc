@@ -1,7 +1,7 @@
 // candump log lines (drivers/transport/candump.h), built with float-cast-overflow checks like
 // the whole fuzz set (a timestamp becomes integer microseconds). Input: lines. Properties: a
 // frame line formats (format_candump_line) into a line that parses to the same frame,
-// interface and time (within the double's resolution).
+// interface and time (within the double's resolution); every malformed line says why.
 #include <cstdlib>
 #include <string>
 
@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const CandumpLine a = drivers::parse_candump_line(text.substr(start, end - start));
     start = end + 1;
     if (a.kind == CandumpLine::kMalformed) CFID_FUZZ_CHECK(!a.problem.empty());
-    if (a.kind != CandumpLine::kFrame && a.kind != CandumpLine::kErrorFrame) continue;
+    // Error frames are left out: a CanFrame has no error flag for format_candump_line to write.
+    if (a.kind != CandumpLine::kFrame) continue;
     CFID_FUZZ_CHECK(a.frame.dlc <= 8 && a.frame.device_utime >= 0);
     const std::string line = drivers::format_candump_line(a.frame, a.interface);
     const CandumpLine b = drivers::parse_candump_line(line);

@@ -11,8 +11,8 @@ using namespace cfid::drivers;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::Bytes in(data, size);
-  const double cpf = 1 + in.u32();
-  const double cpt = 1 + in.u32();
+  const double cpf = 1.0 + in.u32();
+  const double cpt = 1.0 + in.u32();
   const std::string record = in.rest();
   RawSample out;
   uint32_t seq = 0;
