@@ -37,6 +37,11 @@ void check_keys(const YAML::Node& map, const std::string& file, const std::strin
   }
   std::vector<std::pair<std::string, YAML::Mark>> seen;
   for (const auto& kv : map) {
+    // A key that is a list or a mapping ("{[1, 2]: 3}") names nothing: as<std::string>() would
+    // throw yaml-cpp's BadConversion out of an API that promises InputError.
+    if (!kv.first.IsScalar())
+      throw InputError(where(file, kv.first) + ": '" + (context.empty() ? "document" : context) +
+                       "': a key must be a plain name, not a list or a mapping");
     const std::string k = kv.first.as<std::string>();
     // yaml-cpp keeps both entries of a repeated key and lookups see the first: refuse it
     // rather than let one of two values win silently.

@@ -1,5 +1,7 @@
 #include "lcmtypes/wire_check.h"
 
+#include <cstring>
+
 #include <limits>
 
 namespace cfid::wire {
@@ -50,6 +52,10 @@ class Walker {
                              std::to_string(remaining()) + " bytes left");
     if (p_[pos_ + static_cast<size_t>(len) - 1] != 0)
       return fail_at(at, std::string(field) + ": string is not NUL-terminated");
+    // LCM's encoder writes strlen() + 1 bytes: a NUL inside the string cannot come from it, and
+    // the decoded string would re-encode shorter than getEncodedSize() says.
+    if (std::memchr(p_ + pos_, 0, static_cast<size_t>(len) - 1) != nullptr)
+      return fail_at(at, std::string(field) + ": string holds a NUL before its end");
     pos_ += static_cast<size_t>(len);
   }
   void strings(const char* field, int32_t n) {

@@ -26,7 +26,9 @@ static std::string fuzz_string(fuzz::Bytes& in) {
   return s;
 }
 
+// Mostly numbers a plan holds (milli-units in int32 range), sometimes any 64 bits.
 static double fuzz_double(fuzz::Bytes& in) {
+  if (in.u8() & 1) return static_cast<int32_t>(in.u32()) / 1000.0;
   double d;
   uint64_t bits = static_cast<uint64_t>(in.i64());
   std::memcpy(&d, &bits, sizeof d);
@@ -89,6 +91,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     CFID_FUZZ_CHECK(back.steps[k].cf == p.steps[k].cf);
     CFID_FUZZ_CHECK(back.steps[k].contacts == p.steps[k].contacts);
   }
-  CFID_FUZZ_CHECK(plan::format_plan(back) == once);
+  if (!trusted) return 0;  // beyond kMaxAbsTime, %.6f and the reader need not agree digit by digit
+  const std::string twice = plan::format_plan(back);
+  if (twice != once) std::fprintf(stderr, "once:\n%s\ntwice:\n%s\n", once.c_str(), twice.c_str());
+  CFID_FUZZ_CHECK(twice == once);
   return 0;
 }

@@ -134,6 +134,21 @@ TEST_CASE("a string length of 0 or below is refused before the decoder throws on
   }
 }
 
+TEST_CASE("a string with a NUL before its end is refused (found by fuzz_lcm)") {
+  cfid::cf_path_t path = sample_path();
+  path.model_hash = std::string("abc\0def", 7);
+  std::vector<uint8_t> b(path.getEncodedSize());
+  // LCM 1.3.1's encoder writes strlen() + 1 bytes of the string: fewer than its size says.
+  CHECK(path.encode(b.data(), 0, static_cast<int>(b.size())) < static_cast<int>(b.size()));
+  std::vector<uint8_t> whole = bytes_of(sample_path());
+  const size_t hash_at = 8 + 8 + 4;  // fingerprint, utime, length
+  REQUIRE(whole.size() > hash_at + 2);
+  whole[hash_at + 1] = 0;
+  CHECK(wire::check_wire<cfid::cf_path_t>(whole.data(), whole.size()).find("model_hash: string holds a NUL") == 0);
+  cfid::cf_path_t out;
+  CHECK_FALSE(wire::decode_checked(whole.data(), whole.size(), out));
+}
+
 TEST_CASE("negative and huge counts are refused without allocating for them") {
   const cfid::cf_path_t p = sample_path();
   std::vector<uint8_t> b = bytes_of(p);

@@ -64,6 +64,11 @@ TEST_CASE("filter params: errors name file, line and key") {
   CHECK_THAT(error_of("filter:\n  particles: 10\n  particles: 20\n"),
              Catch::Contains("est.yaml:3:3") && Catch::Contains("given twice") &&
                  Catch::Contains("first at line 2"));
+  // A list or a mapping as a key is an InputError, not yaml-cpp's BadConversion (found by
+  // fuzz_task and fuzz_params: every params file and task goes through check_keys).
+  CHECK_THAT(error_of("filter:\n  [1, 2]: 3\n"),
+             Catch::Contains("est.yaml:2:3") && Catch::Contains("plain name"));
+  CHECK_THAT(error_of("{a: 1}: 2\nfilter: {}\n"), Catch::Contains("plain name"));
 }
 
 TEST_CASE("filter params: validated as a whole, every problem listed") {
