@@ -19,7 +19,9 @@ std::string format_frame(const CanFrame& f) {
   int n = f.extended ? std::snprintf(buf, sizeof buf, "%08X#", f.id)
                      : std::snprintf(buf, sizeof buf, "%03X#", f.id);
   if (f.remote) {
-    n += std::snprintf(buf + n, sizeof buf - n, "R");
+    // candump's "123#R3": a remote frame's DLC follows the R (none when 0).
+    n += f.dlc > 0 && f.dlc <= 8 ? std::snprintf(buf + n, sizeof buf - n, "R%d", f.dlc)
+                                 : std::snprintf(buf + n, sizeof buf - n, "R");
   } else {
     for (int i = 0; i < f.dlc && i < 8; ++i) {
       n += std::snprintf(buf + n, sizeof buf - n, "%02X", f.data[i]);

@@ -52,6 +52,12 @@ TEST_CASE("candump lines parse, malformed ones are recognised") {
   CHECK(l.interface == "can0");
   CHECK(parse_candump_line("(1.0) can0 12345678#01").frame.extended);
   CHECK(parse_candump_line("(1.0) can0 123#R").frame.remote);
+  // A remote frame keeps its DLC through the writer (found by fuzz_candump).
+  const CandumpLine r3 = parse_candump_line("(1.0) can0 123#R3");
+  REQUIRE(r3.kind == CandumpLine::kFrame);
+  CHECK(r3.frame.dlc == 3);
+  CHECK(format_candump_line(r3.frame, "can0") == "(1.000000) can0 123#R3");
+  CHECK(parse_candump_line(format_candump_line(r3.frame, "can0")).frame.dlc == 3);
   CHECK(parse_candump_line("(1.0) can0 20000040#0000000000000000").kind == CandumpLine::kErrorFrame);
   CHECK(parse_candump_line("").kind == CandumpLine::kBlank);
   for (const char* bad : {"garbage", "(1.0) can0", "(1.0) can0 123DEAD", "(1.0) can0 12#00",

@@ -5,7 +5,8 @@
 # go to a scratch folder (the repo's corpus is only read); exits 1 when a harness crashed.
 #   tests/fuzz/run.sh SECONDS [HARNESS...]       all harnesses when none are named
 # Environment: CFID_FUZZ_BUILD (build dir, default build-fuzz), CFID_FUZZ_SCRATCH (default a
-# new folder under /tmp, kept when something crashed), CFID_FUZZ_JOBS (default 2).
+# new folder under /tmp, kept when something crashed), CFID_FUZZ_JOBS (default 2),
+# CFID_FUZZ_OPT (compiler optimisation, default "-O1 -g"; read when the build dir is made).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 seconds=${1:?usage: tests/fuzz/run.sh SECONDS [HARNESS...]}
@@ -16,7 +17,7 @@ jobs=${CFID_FUZZ_JOBS:-2}
 start=$(date +%s)
 if [ ! -f "$build/build.ninja" ]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCFID_FUZZ=ON -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" >/dev/null
+    -DCMAKE_C_FLAGS_DEBUG="${CFID_FUZZ_OPT:--O1 -g}" -DCMAKE_CXX_FLAGS_DEBUG="${CFID_FUZZ_OPT:--O1 -g}" >/dev/null
 fi
 cmake --build "$build" -j "$jobs" --target cfid_fuzz_all >/dev/null
 echo "fuzz: built the harnesses in $(( $(date +%s) - start )) s ($build/fuzz/)"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# CI smoke of the libFuzzer harnesses (CTest: fuzz_smoke): builds them with clang and runs each
-# for CFID_FUZZ_SMOKE_SECONDS (default 8) on its corpus. Without clang and its runtimes
+# CI smoke of the libFuzzer harnesses (CTest: fuzz_smoke): builds them with clang at -O0 (less
+# than half the compile time of -O1; a smoke needs coverage, not speed) into build-fuzz-smoke/
+# and runs each for CFID_FUZZ_SMOKE_SECONDS (default 8) on its corpus. Without clang and its runtimes
 # (scripts/setup.sh installs them for the tests) it fails in CI (CI set) and is skipped
 # (exit 77, which CTest reports as skipped) elsewhere.
 set -euo pipefail
@@ -17,4 +18,5 @@ if ! command -v clang++ >/dev/null ||
   echo "fuzz smoke: SKIPPED: clang++ with libFuzzer (Debian: clang, libclang-rt-dev) is missing"
   exit 77
 fi
+export CFID_FUZZ_BUILD=${CFID_FUZZ_BUILD:-build-fuzz-smoke} CFID_FUZZ_OPT=${CFID_FUZZ_OPT:--O0}
 exec tests/fuzz/run.sh "${CFID_FUZZ_SMOKE_SECONDS:-8}"

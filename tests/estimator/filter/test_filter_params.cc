@@ -68,7 +68,7 @@ TEST_CASE("filter params: errors name file, line and key") {
   // fuzz_task and fuzz_params: every params file and task goes through check_keys).
   CHECK_THAT(error_of("filter:\n  [1, 2]: 3\n"),
              Catch::Contains("est.yaml:2:3") && Catch::Contains("plain name"));
-  CHECK_THAT(error_of("{a: 1}: 2\nfilter: {}\n"), Catch::Contains("plain name"));
+  CHECK_THAT(error_of("filter:\n  {a: 1}: 2\n"), Catch::Contains("plain name"));
 }
 
 TEST_CASE("filter params: validated as a whole, every problem listed") {
