@@ -63,6 +63,10 @@ void check_keys(const YAML::Node& map, const std::string& file, const std::strin
 
 static YAML::Node require(const YAML::Node& map, const char* key, const std::string& file,
                           const std::string& context) {
+  // operator[] on a scalar or a list throws yaml-cpp's BadSubscript: say what is wrong instead.
+  if (!map.IsMap())
+    throw InputError(where(file, map) + ": '" + (context.empty() ? "document" : context) +
+                     "': expected a mapping (key '" + key_name(context, key) + "')");
   YAML::Node n = map[key];
   if (!n) {
     throw InputError(where(file, map) + ": missing key '" + key_name(context, key) + "'");

@@ -64,6 +64,12 @@ TEST_CASE("plan reader: unknown keys ignored, errors with their place") {
   CHECK_THROWS_WITH(parse_plan("format: cfid-plan/1\nsteps:\n  - cf: x\n    t_start: soon\n    t_end: 1\n", "p.yaml"),
                     Catch::Contains("p.yaml:4") && Catch::Contains("t_start"));
   CHECK_THROWS_AS(parse_plan("format: cfid-plan/1\n", "p.yaml"), cfid::InputError);
+  // A guard that is a scalar, not a mapping: InputError, not yaml-cpp's BadSubscript (found by
+  // fuzz_plan).
+  CHECK_THROWS_WITH(parse_plan("format: cfid-plan/1\nsteps:\n  - cf: x\n    t_start: 0.1\n"
+                               "    t_end: 0.2\n    guard: 3\n", "p.yaml"),
+                    Catch::Contains("p.yaml:6") && Catch::Contains("guard") &&
+                        Catch::Contains("expected a mapping"));
 }
 
 TEST_CASE("plan: one step for a CF held on both sides of a gap, the gap in `gaps`") {
