@@ -1,9 +1,11 @@
 # libFuzzer harnesses, one per parser of outside data (README "Fuzzing"). In the normal build
 # this folder only registers the smoke test, which builds the harnesses with clang in a build
-# directory of its own (build-fuzz/) and runs each for a few seconds on its corpus.
+# directory of its own (build-fuzz-smoke/) and runs each for a few seconds on its corpus. Its
+# timeout covers a clang build of the libraries from scratch on a loaded 2-core machine
+# (about 9 minutes at load 10; docs/results.md "Fuzzing").
 if(NOT CFID_FUZZ)
   cfid_script_test(fuzz_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh
-                   TIMEOUT 600 LABELS fuzz)
+                   TIMEOUT 1200 LABELS fuzz)
   set_tests_properties(fuzz_smoke PROPERTIES SKIP_RETURN_CODE 77)
   return()
 endif()

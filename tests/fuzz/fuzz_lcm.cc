@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ static planner_export::Exporter* g_exporter = nullptr;
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   char tmpl[] = "/tmp/cfid_fuzz_lcm_XXXXXX";
   if (!mkdtemp(tmpl)) std::abort();
+  static const std::string scratch = tmpl;
+  std::atexit([] { std::filesystem::remove_all(scratch); });
   g_out_dir = tmpl;
   planner_export::ExporterParams params;
   params.out_dir = g_out_dir;

@@ -8,27 +8,15 @@
 #include "common/errors.h"
 #include "common/sha256.h"
 #include "estimator/model/model_file.h"
+#include "tests/fuzz/fuzz_model.h"
 #include "tests/fuzz/fuzz_util.h"
 
 using namespace cfid;
 
-static std::string wrap(const std::string& payload) {
-  std::string f("CFIDMDL\0", 8);
-  auto put = [&](uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) f.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-  };
-  put(model::kModelFormatVersion, 4);
-  put(0x01020304u, 4);
-  put(payload.size(), 8);
-  const std::string hex = sha256_hex(payload);
-  for (int i = 0; i < 32; ++i) f.push_back(static_cast<char>(std::stoi(hex.substr(2 * i, 2), nullptr, 16)));
-  return f + payload;
-}
-
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string payload(reinterpret_cast<const char*>(data), size);
   try {
-    model::Model m = model::decode_model_file(wrap(payload), "fuzz.cfm");
+    model::Model m = model::decode_model_file(fuzz::wrap_model_payload(payload), "fuzz.cfm");
     const std::string once = model::encode_model_file(m);
     model::Model again = model::decode_model_file(once, "once.cfm");
     CFID_FUZZ_CHECK(model::encode_model_file(again) == once);

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "common/errors.h"
@@ -25,6 +26,8 @@ static std::string g_exporter_yaml;
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   char tmpl[] = "/tmp/cfid_fuzz_params_XXXXXX";
   if (!mkdtemp(tmpl)) std::abort();
+  static const std::string scratch = tmpl;
+  std::atexit([] { std::filesystem::remove_all(scratch); });
   g_exporter_yaml = std::string(tmpl) + "/exporter.yaml";
   return 0;
 }

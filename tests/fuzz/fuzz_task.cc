@@ -19,6 +19,8 @@ static std::string g_task_path;
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   char tmpl[] = "/tmp/cfid_fuzz_task_XXXXXX";
   if (!mkdtemp(tmpl)) std::abort();
+  static const std::string scratch = tmpl;
+  std::atexit([] { std::filesystem::remove_all(scratch); });
   const std::filesystem::path dir = tmpl;
   const std::filesystem::path data = std::string(CFID_SOURCE_DIR) + "/tests/estimator/model/data";
   for (const auto& e : std::filesystem::directory_iterator(data))

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   g_root = argv[1];
-  const model::Model& m = fuzz::rect_model();
+  const model::Model m = fuzz::build_rect_model();
 
   put("fuzz_model_file", "rect_corner_2d.payload", model::serialize_model_payload(m));
 
