@@ -20,5 +20,6 @@ if ! command -v "$cxx" >/dev/null ||
   echo "fuzz smoke: SKIPPED: clang++ with libFuzzer (Debian: clang, libclang-rt-dev) is missing"
   exit 77
 fi
+rm -rf "$probe"  # exec below replaces this shell, and its EXIT trap with it
 export CFID_FUZZ_BUILD=${CFID_FUZZ_BUILD:-build-fuzz-smoke} CFID_FUZZ_OPT=${CFID_FUZZ_OPT:--O0}
 exec tests/fuzz/run.sh "${CFID_FUZZ_SMOKE_SECONDS:-8}"
