@@ -65,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint8_t kind = in.u8();
   const int64_t recv = in.i64();
   const std::string msg = in.rest();
-  switch (kind % 11) {
+  switch (kind % 12) {
     case 0: roundtrip<cfid::wrench_t>(msg); break;
     case 1: roundtrip<cfid::ft_raw_t>(msg); break;
     case 2: roundtrip<cfid::ft_command_t>(msg); break;
@@ -84,6 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       clean_out_dir();
       break;
     }
+    case 11: roundtrip<cfid::object_pose_t>(msg); break;
   }
   return 0;
 }
