@@ -93,8 +93,9 @@ est_received=$(summary_count "$out/estimator.out" 'wrenches received')
 est_steps=$(summary_count "$out/estimator.out" steps)
 [ $((est_steps + est_invalid)) = "$est_received" ] ||
   fail "estimator: $est_steps steps + $est_invalid invalid != $est_received wrenches received"
+# A value-fuzzed message can fail the wire check too (a string with a NUL inside it).
 within "exporter: undecodable CF_PATH / CF_MODEL" "$(summary_count "$out/exporter.err" undecodable)" 1 \
-  $(( $(sent CF_PATH wire) + $(sent CF_MODEL wire) ))
+  $(( $(sent CF_PATH wire values) + $(sent CF_MODEL wire values) ))
 within "exporter: malformed CF_PATH" "$(summary_count "$out/exporter.err" malformed)" 1 "$(sent CF_PATH values wire)"
 within "exporter: out of order" "$(summary_count "$out/exporter.err" 'out of order')" 1 \
   $(( $(sent CF_PATH order) + $(sent CF_MODEL order) ))
