@@ -19,6 +19,7 @@
 #include "common/errors.h"
 #include "common/rng.h"
 #include "estimator/filter/particle_filter.h"
+#include "estimator/model/geometry.h"
 #include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
 
@@ -62,16 +63,11 @@ std::vector<Wrench> demo_of(const model::Model& m, int n, uint64_t seed,
     for (int i = 0; i < 6; ++i) w[i] += (i < 3 ? 0.05 : 0.002) * (rng.uniform() + rng.uniform() - 1) * 2.45;
     out.push_back(w);
     if (motion != nullptr && pose >= 0) {
-      const model::Pose& q = m.cfs[cf].poses[pose].pose;
+      const Eigen::Isometry3d b = model::pose_transform(m.cfs[cf].poses[pose].pose, m.task.dim);
       MotionSample ms;
       ms.t = 0.001 * k;
-      if (m.task.dim == 2) {
-        ms.p = ra * Eigen::Vector3d(q[0], q[1], 0);
-        ms.q = Eigen::Quaterniond(ra * Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitZ()));
-      } else {
-        ms.p = ra * q.head<3>();
-        ms.q = Eigen::Quaterniond(ra) * Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized();
-      }
+      ms.p = ra * b.translation();
+      ms.q = Eigen::Quaterniond(ra * b.linear());
       motion->push_back(ms);
     } else if (motion != nullptr) {
       motion->push_back(MotionSample{});

@@ -37,8 +37,7 @@ int run_robot_state(const Args& args) {
     const drivers::DriverParams d = drivers::load_driver_params(p.get("driver-config"));
     const std::vector<MotionSample> motion = read_motion_csv(p.get("motion"));
     const std::string channel = p.has("channel") ? p.get("channel") : d.robot_state_channel;
-    const drivers::RigidTransform object_T_flange =
-        (d.mount.flange_T_sensor * d.sensor_T_gripper * d.gripper_T_object).inverse();
+    const drivers::RigidTransform object_T_flange = d.flange_T_object().inverse();
     cli::install_stop_signals();
     lcm::LCM lcm(cli::resolve_lcm_url(p.get("lcm-url")));
     if (!lcm.good()) throw IoError("LCM: cannot initialise (check --lcm-url)");

@@ -102,6 +102,10 @@ struct DriverParams {
 
   // The compensator these parameters describe.
   CompensatorParams compensator() const;
+  // B's frame in the flange's: mount, then frames (OBJECT_POSE, cfid robot-state).
+  RigidTransform flange_T_object() const {
+    return mount.flange_T_sensor * sensor_T_gripper * gripper_T_object;
+  }
 };
 
 DriverParams load_driver_params(const std::string& path);

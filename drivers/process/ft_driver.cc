@@ -62,6 +62,7 @@ FtDriver::FtDriver(const DriverParams& params, lcm::LCM& lcm, std::unique_ptr<Ca
   raw_buffer_.resize(static_cast<size_t>(cfid::ft_raw_t().getEncodedSize()));
   wrench_buffer_.resize(static_cast<size_t>(cfid::wrench_t().getEncodedSize()));
   pose_buffer_.resize(static_cast<size_t>(cfid::object_pose_t().getEncodedSize()));
+  flange_T_object_ = params_.flange_T_object();
   command_sub_ = lcm_.subscribe(params_.channels.command, &FtDriver::on_command_message, this);
   if (params_.gravity_from_robot || params_.publish_object_pose) {
     state_sub_ = lcm_.subscribe(params_.robot_state_channel, &FtDriver::on_robot_state_message, this);
@@ -365,8 +366,7 @@ void FtDriver::on_robot_state(const cfid::robot_state_t& state) {
 
 void FtDriver::publish_object_pose(int64_t utime, int64_t seq) {
   if (!have_flange_pose_) return;
-  const RigidTransform base_T_object = base_T_flange_ * params_.mount.flange_T_sensor *
-                                       params_.sensor_T_gripper * params_.gripper_T_object;
+  const RigidTransform base_T_object = base_T_flange_ * flange_T_object_;
   cfid::object_pose_t m;
   m.utime = utime;
   m.seq = seq;

@@ -99,6 +99,7 @@ class FtDriver {
   std::vector<uint8_t> raw_buffer_, wrench_buffer_, pose_buffer_;
   // The flange's pose from the last robot state that had a position (OBJECT_POSE).
   RigidTransform base_T_flange_;
+  RigidTransform flange_T_object_;  // params_.flange_T_object(), once
   bool have_flange_pose_ = false;
   // B's pose in the base frame for the sample `seq`, on OBJECT_POSE, before its wrench.
   void publish_object_pose(int64_t utime, int64_t seq);

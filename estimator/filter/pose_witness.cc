@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "common/errors.h"
+#include "estimator/model/geometry.h"
 
 namespace cfid::filter {
 
@@ -31,7 +31,10 @@ Mat3 skew(const Vec3& v) {
   return s;
 }
 
-Vec3 log_rotation(const Mat3& r) { return Eigen::AngleAxisd(r).angle() * Eigen::AngleAxisd(r).axis(); }
+Vec3 log_rotation(const Mat3& r) {
+  const Eigen::AngleAxisd aa(r);
+  return aa.angle() * aa.axis();
+}
 
 Mat3 exp_rotation(const Vec3& w) {
   const double angle = w.norm();
@@ -39,19 +42,14 @@ Mat3 exp_rotation(const Vec3& w) {
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
-// B's pose as (position, rotation) from a model pose (task.h: dim 2 [x, y, theta]); false
-// for a pose that is not one (a quaternion of norm 0, a value that is not finite).
-bool pose_of(const model::Pose& pose, bool planar, Vec3& p, Mat3& r) {
+// B's pose as (position, rotation) from a model pose (model::pose_transform); false for a
+// pose that is not one (a quaternion of norm 0, a value that is not finite).
+bool pose_of(const model::Pose& pose, int dim, Vec3& p, Mat3& r) {
   if (!pose.allFinite()) return false;
-  if (planar) {
-    p = Vec3(pose[0], pose[1], 0);
-    r = Eigen::AngleAxisd(pose[2], Vec3::UnitZ()).toRotationMatrix();
-    return true;
-  }
-  p = pose.head<3>();
-  Eigen::Quaterniond q(pose[3], pose[4], pose[5], pose[6]);
-  if (!(q.norm() > 1e-9)) return false;
-  r = q.normalized().toRotationMatrix();
+  if (dim == 3 && !(pose.segment<4>(3).norm() > 1e-9)) return false;
+  const Eigen::Isometry3d t = model::pose_transform(pose, dim);
+  p = t.translation();
+  r = t.linear();
   return true;
 }
 
@@ -84,7 +82,7 @@ PoseWitness::PoseWitness(const model::Model& model, const FilterParams& params)
     for (const auto& sample : cf.poses) {
       Vec3 p;
       Mat3 r;
-      if (!pose_of(sample.pose, planar_, p, r)) {
+      if (!pose_of(sample.pose, model.task.dim, p, r)) {
         ++s;  // never scored: the motion says nothing of a state without a pose
         continue;
       }
@@ -100,7 +98,7 @@ PoseWitness::PoseWitness(const model::Model& model, const FilterParams& params)
         sum_sq += dist * dist;
         Vec3 pk;
         Mat3 rk;
-        if (!pose_of(cf.poses[k].pose, planar_, pk, rk)) continue;
+        if (!pose_of(cf.poses[k].pose, model.task.dim, pk, rk)) continue;
         Vec6 d;
         d << pk - p, log_rotation(rk * r.transpose());
         spread += d * d.transpose();
@@ -204,7 +202,7 @@ double PoseWitness::update(int state, const PoseMeasurement& m, const AnchorBeli
     Mat6 g = Mat6::Zero();
     g.topLeftCorner<3, 3>() = ra;
     g.bottomRightCorner<3, 3>() = ra;
-    return Mat6(share * (g * spread * g.transpose()) + sensor_);
+    return share > 0 ? Mat6(share * (g * spread * g.transpose()) + sensor_) : sensor_;
   };
   const double spacing = spacing_[state];
   const double share =

@@ -4,25 +4,11 @@
 #include <string>
 
 #include "common/errors.h"
+#include "estimator/model/geometry.h"
 #include "estimator/simulate/sim_rng.h"
 
 namespace cfid::simulate {
 
-namespace {
-
-Eigen::Isometry3d pose_of(const model::Model& model, const model::Pose& pose) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  if (model.task.dim == 2) {
-    t.translation() = Eigen::Vector3d(pose[0], pose[1], 0);
-    t.linear() = Eigen::AngleAxisd(pose[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  } else {
-    t.translation() = pose.head<3>();
-    t.linear() = Eigen::Quaterniond(pose[3], pose[4], pose[5], pose[6]).normalized().toRotationMatrix();
-  }
-  return t;
-}
-
-}  // namespace
 
 std::vector<MotionSample> simulate_motion(const model::Model& model, const SimulatedDemo& demo,
                                           const MotionParams& params) {
@@ -61,7 +47,7 @@ std::vector<MotionSample> simulate_motion(const model::Model& model, const Simul
   std::vector<MotionSample> out(n);
   for (size_t i = 0; i < n; ++i) {
     Eigen::Isometry3d t_b = t_a;
-    if (cf[i] >= 0) t_b = t_a * pose_of(model, model.cfs[cf[i]].poses[pose[i]].pose);
+    if (cf[i] >= 0) t_b = t_a * model::pose_transform(model.cfs[cf[i]].poses[pose[i]].pose, model.task.dim);
     Eigen::Vector3d dp(rng.normal(), rng.normal(), rng.normal());
     Eigen::Vector3d dw(rng.normal(), rng.normal(), rng.normal());
     dp *= params.sigma_position;
