@@ -5,9 +5,9 @@
 # turns it back into B's pose on OBJECT_POSE, one per wrench; cfid-estimator takes both; the
 # exporter writes the plan; lcm-logger records. Then lcm-logplayer plays the driver's channels
 # with OBJECT_POSE into a fresh estimator and exporter. Checks:
-# - OBJECT_POSE reached the estimator with its wrenches (at least half of the samples went to
-#   the filter with their pose: the robot state starts with the driver, so its first samples
-#   have none, and on a starved machine a late robot state makes poses stale; 94 % on a quiet one);
+# - OBJECT_POSE reached the estimator with its wrenches (most of the in-flight samples went
+#   to the filter with their pose: the robot state starts with the driver, so its first
+#   samples have none);
 # - the live plan checks against the model and is within edit distance 1 of the demonstration;
 # - the replay's plan has the same CF sequence as the live one, and its estimator got the
 #   poses (the motion replays from the log too).
@@ -46,7 +46,7 @@ wrenches=$(summary_count "$out/live_estimator.out" "wrenches received")
 with_pose=$(sed -n 's/.* poses (\([0-9]*\) with their wrench).*/\1/p' "$out/live_estimator.out" | tail -1)
 [ -n "$with_pose" ] || fail "the estimator's summary has no pose count"
 echo "wrenches $wrenches, with their pose $with_pose"
-awk -v a="$with_pose" -v b="$wrenches" 'BEGIN {exit !(b > 0 && a >= 0.5 * b)}' ||
+awk -v a="$with_pose" -v b="$wrenches" 'BEGIN {exit !(b > 0 && a >= 0.8 * b)}' ||
   fail "only $with_pose of $wrenches wrenches came with their pose"
 live_plan=$(plans_of "$out/live_exporter.out" | tail -1)
 [ -n "$live_plan" ] && [ -f "$live_plan" ] || fail "the live exporter wrote no plan: $(cat "$out/live_exporter.err")"
