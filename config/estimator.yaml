@@ -8,6 +8,13 @@ filter:
                             # mass (2D: ~40 us a step); particle: a particle filter over them
                             # (3D: the exact one takes milliseconds a step); auto: exact in
                             # 2D, particle in 3D
+  sample_rate_hz: auto      # the input's rate: auto = from the demonstration's times (cfid
+                            # identify, eval), process.nominal_rate_hz (cfid-estimator). The
+                            # per-step values below are per 1 ms; at another rate the filter
+                            # turns them into that rate's steps and weighs each sample's
+                            # evidence by its share of 1 ms (docs/design.md, "Time, not samples")
+  decimate: auto            # samples per engine step, on their mean: auto = 1 in 2D, 8 with the
+                            # exact engine in 3D (its step takes milliseconds there)
   particles: 10000          # particle engine: particles over hybrid (CF, pose sample) states
   seed: 1                   # particle engine
   # System model (paper eq. 10), per 1 kHz step; the three sum to 1.

@@ -144,7 +144,7 @@ int run_eval(const Args& args) {
       decode::Truth& truth = truths[static_cast<size_t>(i)];
       truth = d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
       // --estimate-grip: the filter runs on g's corrected samples with g's params.
-      filter::FilterParams fp = setup.filter;
+      filter::FilterParams fp = offline::at_input_rate(setup.filter, samples);
       const std::vector<WrenchSample>* input = &samples;
       offline::GripCorrection g;
       if (p.has("estimate-grip")) {

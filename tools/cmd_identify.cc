@@ -130,6 +130,7 @@ int run_identify(const Args& args) {
         throw InputError(p.get("labels") + ": CF '" + l.cf + "' is not in the model");
     const std::string python = p.has("plot") ? plotting_python() : std::string();
 
+    setup.filter = offline::at_input_rate(setup.filter, samples);
     if (p.has("estimate-grip")) {
       offline::GripCorrection g = offline::correct_grip_offset(setup.model, setup.filter, setup.decoder, samples);
       if (g.grip.ok) {

@@ -60,14 +60,15 @@ decode::DecoderParams decoder_with(const decode::DecoderParams& base,
   d["belief_floor"] = base.belief_floor;
   d["goal_end_penalty"] = base.goal_end_penalty;
   d["lag_s"] = base.lag_s;
-  d["sample_rate_hz"] = base.sample_rate_hz;
   d["max_steps"] = base.max_steps;
   for (const auto& kv : overrides) {
     const size_t eq = kv.find('=');
     d[kv.substr(0, eq)] = YAML::Load(kv.substr(eq + 1));
   }
   doc["decoder"] = d;
-  return decode::parse_decoder_params(doc, "--decoder-grid");
+  decode::DecoderParams p = decode::parse_decoder_params(doc, "--decoder-grid");
+  p.sample_rate_hz = base.sample_rate_hz;  // the input's, not a key
+  return p;
 }
 
 EstimatorConfig load_estimator_config(const std::string& path,

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "common/sample_rate.h"
 #include "common/yaml_params.h"
 #include "estimator/decode/fixed_lag.h"
 #include "estimator/decode/trellis.h"
@@ -38,7 +39,7 @@ DecoderParams parse_decoder_params(const YAML::Node& document, const std::string
   const std::string ctx = "decoder";
   cfid::yaml::check_keys(node, file, ctx,
                          {"method", "min_step_s", "transition_penalty", "paper_penalty", "belief_floor", "lag_s",
-                          "sample_rate_hz", "max_steps", "goal_end_penalty"});
+                          "max_steps", "goal_end_penalty"});
   if (node["method"])
     p.method = parse_method(cfid::yaml::get_string(node, "method", file, ctx),
                             cfid::yaml::where(file, node["method"]) + ": key 'decoder.method'");
@@ -48,7 +49,6 @@ DecoderParams parse_decoder_params(const YAML::Node& document, const std::string
   cfid::yaml::read(node, "belief_floor", p.belief_floor, file, ctx);
   cfid::yaml::read(node, "goal_end_penalty", p.goal_end_penalty, file, ctx);
   cfid::yaml::read(node, "lag_s", p.lag_s, file, ctx);
-  cfid::yaml::read(node, "sample_rate_hz", p.sample_rate_hz, file, ctx);
   cfid::yaml::read(node, "max_steps", p.max_steps, file, ctx);
   validate(p, file);
   return p;
@@ -197,7 +197,8 @@ std::vector<PlanStep> decode_viterbi(const BeliefTrace& trace, const model::Mode
   if (n == 0) return {};
   const double dt = median_dt(trace);
   const int k = std::max(1, static_cast<int>(std::lround(params.min_step_s / dt)));
-  const Trellis trellis(model, k, params.transition_penalty, params.belief_floor);
+  const Trellis trellis(model, k, params.transition_penalty, params.belief_floor,
+                        step_share(1.0 / dt));
   const int s = trellis.n_states();
   std::vector<double> a(s), b(s);
   std::vector<int32_t> ints(n * trellis.ints_per_slice());
@@ -249,6 +250,7 @@ std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model&
   const int n_cf = trace.n_cf;
   if (n == 0) return {};
   const double dt = median_dt(trace);
+  const double share = step_share(1.0 / dt);  // a sample's evidence: its share of 1 ms
   // Clusters: maximal in-contact runs with one arg-max; `gap_before` when no-contact samples
   // precede the cluster.
   struct Cluster {
@@ -304,7 +306,7 @@ std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model&
     const double len = static_cast<double>(c.end - c.begin);
     const double mean = c.weight[j] / len;
     if (!(mean > 0)) return inf;
-    return -len * std::log(std::max(mean, params.belief_floor));
+    return -len * share * std::log(std::max(mean, params.belief_floor));
   };
   for (int j = 0; j < n_cf; ++j) cost[j] = node_cost(clusters[0], j);
   for (size_t i = 1; i < nc; ++i) {

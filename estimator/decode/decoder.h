@@ -54,7 +54,11 @@ struct DecoderParams {
   // task without a goal: no such prior. Online decoders do not know where the end is.
   double goal_end_penalty = 0;
   double lag_s = 1.0;                // fixed-lag: decision delay
-  double sample_rate_hz = 1000;      // fixed-lag online: nominal rate (lag and min duration in samples)
+  // The input's rate, not a config key: cfid-estimator sets it from filter.sample_rate_hz (so
+  // process.nominal_rate_hz), the offline decoders from the samples' times. The fixed-lag
+  // decoder counts its lag and minimum duration in samples, and every decoder weighs a
+  // sample's evidence by its share of a 1 kHz step (common/sample_rate.h).
+  double sample_rate_hz = 1000;
   int max_steps = 4096;              // fixed-lag online: steps kept (oldest final ones dropped)
 };
 

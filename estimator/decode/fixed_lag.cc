@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/sample_rate.h"
+
 namespace cfid::decode {
 
 namespace {
@@ -16,7 +18,8 @@ int min_samples_of(const DecoderParams& p) {
 
 FixedLagDecoder::FixedLagDecoder(const model::Model& model, const DecoderParams& params)
     : model_(model), params_(params),
-      trellis_(model, min_samples_of(params), params.transition_penalty, params.belief_floor) {
+      trellis_(model, min_samples_of(params), params.transition_penalty, params.belief_floor,
+               step_share(params.sample_rate_hz)) {
   validate(params);
   lag_ = lag_samples_of(params);
   ring_ = lag_ + 1;

@@ -9,9 +9,10 @@ namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 }
 
-Trellis::Trellis(const model::Model& model, int min_samples, double penalty, double floor)
+Trellis::Trellis(const model::Model& model, int min_samples, double penalty, double floor,
+                 double emission_weight)
     : n_cf_(model.n_cf()), k_(min_samples < 1 ? 1 : min_samples), penalty_(penalty),
-      log_floor_(std::log(floor)), floor_(floor) {
+      log_floor_(std::log(floor)), floor_(floor), weight_(emission_weight) {
   nb_offset_.push_back(0);
   for (const auto& cf : model.cfs) {
     for (int j : cf.neighbours)
@@ -26,7 +27,8 @@ double Trellis::emission(const double* belief, bool contact, int cf) const {
   if (cf < 0) return contact ? kNegInf : 0.0;
   if (!contact) return kNegInf;
   const double p = belief[cf];
-  return p > floor_ ? std::log(p) : log_floor_;
+  const double e = p > floor_ ? std::log(p) : log_floor_;
+  return weight_ == 1.0 ? e : weight_ * e;
 }
 
 void Trellis::start(const double* belief, bool contact, double* delta) const {

@@ -2,7 +2,8 @@
 // smoother: states {no contact} + every CF as a chain of K sub-states (a minimum duration of
 // K samples before the CF can be left for another CF; contact may end at any time).
 //
-// Scores (log domain): emission log max(p_c, floor) for CF states, and for "no contact"
+// Scores (log domain): emission w log max(p_c, floor) for CF states (w the sample's share of a
+// 1 kHz step), and for "no contact"
 // 0 without contact / log floor in contact (so a non-neighbour jump can pass through it at a
 // price); CF states are impossible without contact. Each change of state costs `penalty`.
 // CF -> CF' only along graph edges. Back-pointers per sample: the predecessor of each CF's
@@ -19,7 +20,10 @@ namespace cfid::decode {
 
 class Trellis {
  public:
-  Trellis(const model::Model& model, int min_samples, double penalty, double floor);
+  // emission_weight: one sample's share of a 1 kHz step (common/sample_rate.h step_share):
+  // the emissions are evidence per unit of time, the penalties per change.
+  Trellis(const model::Model& model, int min_samples, double penalty, double floor,
+          double emission_weight = 1.0);
 
   int n_states() const { return 1 + n_cf_ * k_; }
   int n_cf() const { return n_cf_; }
@@ -45,6 +49,7 @@ class Trellis {
   double penalty_ = 0;
   double log_floor_ = 0;
   double floor_ = 0;
+  double weight_ = 1;
   std::vector<int> nb_offset_, nb_;
 };
 

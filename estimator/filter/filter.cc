@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "estimator/filter/block_filter.h"
 #include "estimator/filter/exact_filter.h"
 #include "estimator/filter/particle_filter.h"
 
@@ -23,7 +24,7 @@ std::string MemoryReport::describe() const {
 }
 
 MemoryReport memory_report(const model::Model& model, const FilterParams& params) {
-  const StateSpace space(model, params);
+  const StateSpace space(model, params);  // the block filter's own state is a few bytes
   return resolve_engine(params.engine, model.task.dim) == Engine::kExact
              ? ExactFilter::memory_for(space, params)
                                          : ParticleFilter::memory_for(space, params);
@@ -43,10 +44,30 @@ InputProblem input_problem(const Wrench& z, const FilterParams& params) {
   return InputProblem::kNone;
 }
 
-std::unique_ptr<Filter> make_filter(const model::Model& model, const FilterParams& params) {
+namespace {
+
+std::unique_ptr<Filter> make_engine(const model::Model& model, const FilterParams& params) {
   if (resolve_engine(params.engine, model.task.dim) == Engine::kExact)
     return std::make_unique<ExactFilter>(model, params, params.exact_prune);
   return std::make_unique<ParticleFilter>(model, params);
+}
+
+// The engine's params for blocks of n samples: the block's rate.
+FilterParams block_params(const FilterParams& params, int n) {
+  FilterParams p = params;
+  const double rate = params.sample_rate_hz > 0 ? params.sample_rate_hz : kReferenceRateHz;
+  p.sample_rate_hz = rate / n;
+  p.decimate = 1;
+  return p;
+}
+
+}  // namespace
+
+std::unique_ptr<Filter> make_filter(const model::Model& model, const FilterParams& params) {
+  validate(params);
+  const int n = resolve_decimate(params, model.task.dim);
+  if (n <= 1) return make_engine(model, params);
+  return std::make_unique<BlockFilter>(make_engine(model, block_params(params, n)), n);
 }
 
 }  // namespace cfid::filter

@@ -1,6 +1,7 @@
 #include "estimator/filter/filter_params.h"
 #include "estimator/filter/filter_params_yaml.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -76,7 +77,7 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   if (node.IsNull()) return p;
   cfid::yaml::check_keys(
       node, file, kContext,
-      {"engine", "exact_prune", "particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
+      {"engine", "sample_rate_hz", "decimate", "exact_prune", "particles", "seed", "p_stay", "p_neighbour", "p_through_none", "p_relocate", "pose_move", "neighbour_pose",
        "through_none_pose", "motion_gate", "motion_gate_floor", "landing_distance",
        "motion_witness", "motion_every", "motion_position_sigma", "motion_rotation_sigma",
        "motion_outlier",
@@ -90,6 +91,15 @@ FilterParams parse_filter_params(const YAML::Node& document, const std::string& 
   p.engine = parse_choice<Engine>(node, "engine", file,
                                  {{"particle", Engine::kParticle}, {"exact", Engine::kExact}, {"auto", Engine::kAuto}},
                                  p.engine);
+  if (node["sample_rate_hz"] && node["sample_rate_hz"].IsScalar() &&
+      node["sample_rate_hz"].Scalar() == "auto")
+    p.sample_rate_hz = 0;
+  else
+    read(node, "sample_rate_hz", p.sample_rate_hz, file, kContext);
+  if (node["decimate"] && node["decimate"].IsScalar() && node["decimate"].Scalar() == "auto")
+    p.decimate = 0;
+  else
+    read(node, "decimate", p.decimate, file, kContext);
   read(node, "exact_prune", p.exact_prune, file, kContext);
   read(node, "particles", p.particles, file, kContext);
   if (node["seed"]) p.seed = parse_seed(node, "seed", file);
@@ -175,6 +185,10 @@ void validate(const FilterParams& p, const std::string& where) {
     need(std::isfinite(v) && v >= 0 && v <= 1,
          std::string("filter.") + name + ": must be in [0, 1], got " + num(v));
   };
+  need(std::isfinite(p.sample_rate_hz) && p.sample_rate_hz >= 0 && p.sample_rate_hz <= 1e6,
+       "filter.sample_rate_hz: must be auto (0) or in (0, 1e6] Hz, got " + num(p.sample_rate_hz));
+  need(p.decimate >= 0 && p.decimate <= 100,
+       "filter.decimate: must be auto (0) or 1-100 samples a step, got " + std::to_string(p.decimate));
   need(std::isfinite(p.exact_prune) && p.exact_prune >= 0 && p.exact_prune < 1,
        "filter.exact_prune: must be in [0, 1), got " + num(p.exact_prune));
   need(p.particles >= 1, "filter.particles: must be >= 1, got " + std::to_string(p.particles));
@@ -250,6 +264,22 @@ void validate(const FilterParams& p, const std::string& where) {
   if (!problems.empty()) throw InputError(where + ": " + problems);
 }
 
+FilterParams per_sample_constants(const FilterParams& params) {
+  const double k = step_share(params.sample_rate_hz);
+  if (k == 1.0) return params;
+  FilterParams p = params;
+  const auto per_sample = [k](double q) { return -std::expm1(k * std::log1p(-q)); };
+  p.p_neighbour = per_sample(params.p_neighbour);
+  p.p_through_none = per_sample(params.p_through_none);
+  p.p_relocate = params.p_through_none > 0
+                     ? params.p_relocate * (p.p_through_none / params.p_through_none)
+                     : 0.0;
+  p.p_stay = 1.0 - p.p_neighbour - p.p_through_none;
+  p.pose_move = per_sample(params.pose_move);
+  p.motion_every = std::max(1, static_cast<int>(std::lround(params.motion_every / k)));
+  return p;
+}
+
 double sensor_torque_sigma(const FilterParams& p) {
   return p.torque_scale == TorqueScale::kNoise ? p.sigma_torque
                                                : p.sigma_force * p.characteristic_length;
@@ -260,6 +290,13 @@ const char* to_string(MeasurementModel m) {
 }
 const char* to_string(Engine e) {
   return e == Engine::kExact ? "exact" : e == Engine::kAuto ? "auto" : "particle";
+}
+
+int resolve_decimate(const FilterParams& params, int dim) {
+  if (params.decimate > 0) return params.decimate;
+  return dim == 3 && resolve_engine(params.engine, dim) == Engine::kExact
+             ? FilterParams::kExactBlock3d
+             : 1;
 }
 
 Engine resolve_engine(Engine engine, int dim) {

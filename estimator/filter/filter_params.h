@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/sample_rate.h"
+
 namespace cfid::filter {
 
 enum class MeasurementModel {
@@ -23,6 +25,9 @@ enum class Engine {
 };
 // The engine `engine` resolves to for a task of this dim (kAuto by dim, the others as named).
 Engine resolve_engine(Engine engine, int dim);
+struct FilterParams;
+// The block params.decimate resolves to for a task of this dim (filter_params.h decimate).
+int resolve_decimate(const FilterParams& params, int dim);
 enum class MotionGate { kOff, kOn, kAuto };
 enum class MotionWitness { kOff, kRotation, kPose };
 enum class TorqueScale {
@@ -37,10 +42,25 @@ enum class NeighbourPose {
   kUniform,  // a uniform pose sample of the new CF
 };
 
+// The per-step constants below (the system model's probabilities, pose_move, motion_every,
+// occam_weight) are quoted for one step of kReferenceRateHz (common/sample_rate.h); each
+// sample's log-likelihood counts as its share of such a step.
 struct FilterParams {
   Engine engine = Engine::kParticle;  // the config ships auto
+  // The input's sample rate (Hz); 0: not given, read as kReferenceRateHz. `cfid identify` and
+  // `cfid eval` set it from a demonstration's timestamps, cfid-estimator from
+  // process.nominal_rate_hz (config `auto`). The state space turns the per-step constants
+  // into this rate's steps and weighs each sample's log-likelihood by step_share, so a 4 kHz
+  // sensor and a 250 Hz one give the model the same evidence and the same dwell times per
+  // second as 1 kHz does (state_space.h).
+  double sample_rate_hz = 0;
   int particles = 10000;  // particle engine
   uint64_t seed = 1;      // particle engine
+  // Samples per engine step (block_filter.h): the engine steps once per block of `decimate`
+  // in-contact samples, on their mean, built for the block's rate. 0 (auto): 1 in 2D; in 3D
+  // with the exact engine kExactBlock3d, the block whose step fits the stream (docs/results.md).
+  int decimate = 0;
+  static constexpr int kExactBlock3d = 8;
   // exact engine: a state whose posterior falls below exact_prune times the largest is
   // dropped (it would need -log(exact_prune) nats of evidence to matter); 0 keeps every state.
   double exact_prune = 1e-30;
@@ -163,6 +183,14 @@ FilterParams load_filter_params(const std::string& path);
 // Throws cfid::InputError listing every inconsistent or out-of-range value ("filter.particles:
 // must be >= 1, got 0; filter.p_stay + ...").  `where` prefixes the message (a file name).
 void validate(const FilterParams& params, const std::string& where = "filter");
+
+// `params` with its per-step constants turned from one reference step into one sample at
+// params.sample_rate_hz (share k = step_share): a probability q of leaving per reference step
+// becomes 1 - (1 - q)^k per sample (p_neighbour, p_through_none, pose_move; p_relocate keeps
+// its part of p_through_none, p_stay the rest), motion_every counts samples of the same
+// duration. The evidence weight k itself is applied by the state space. At the reference
+// rate (k = 1) `params` unchanged, to the bit.
+FilterParams per_sample_constants(const FilterParams& params);
 
 // The sensor's torque noise scale of the noise-aware model: sigma_torque, or sigma_force *
 // characteristic_length with torque_scale: length (before any grip widening).

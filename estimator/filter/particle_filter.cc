@@ -373,7 +373,7 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
       ll[s] = space_.log_likelihood(s, m);
       ws_.state_step_stamp[s] = ws_.stamp;
     } else {
-      ll[s] = StateSpace::with_floor(ll[s], m);
+      ll[s] = space_.weighted(StateSpace::with_floor(ll[s], m));
     }
     best = std::max(best, ll[s]);
   }
@@ -518,9 +518,11 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* motion) {
   std::fill(cf_sum, cf_sum + slots, 0.0);
   if (top > kNegInf) {
     const double floor_lik = std::exp(floor - top);  // 0 for the paper model
+    const double weight = space_.evidence_weight();
     for (int t = 0; t < n_touched; ++t) {
       const int s = touched[t];
       double l = s == 0 ? 0.0 : std::exp(main[s] - top) + floor_lik;
+      if (weight != 1.0 && s != 0) l = std::pow(l, weight);  // evidence_weight (state_space.h)
       if (measure_pose && s != 0) l = state_w[s] > 0 ? l * std::exp(pose_ll_[s] - pose_top) : 0.0;
       lik[s] = l;
       const double mass = state_w[s] * l;

@@ -155,7 +155,8 @@ void blurred_fractions(const Eigen::MatrixXd& f, const Eigen::MatrixXd& e, int s
 
 }  // namespace
 
-StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : params_(params) {
+StateSpace::StateSpace(const model::Model& model, const FilterParams& params)
+    : params_(per_sample_constants(params)), evidence_weight_(step_share(params.sample_rate_hz)) {
   validate(params);
   n_cf_ = model.n_cf();
   dim_ = model.wrench_dim();
@@ -580,11 +581,11 @@ bool memo_block_max(const T* blocks, int n_blocks, int n, const double* w, doubl
 }  // namespace
 
 double StateSpace::log_likelihood(int s, const Measurement& m) const {
-  return with_floor(evaluate(s, m, nullptr), m);
+  return weighted(with_floor(evaluate(s, m, nullptr), m));
 }
 
 double StateSpace::log_likelihood(int s, const Measurement& m, LikelihoodMemo& memo) const {
-  return with_floor(evaluate(s, m, &memo), m);
+  return weighted(with_floor(evaluate(s, m, &memo), m));
 }
 
 double StateSpace::evaluate(int s, const Measurement& m, LikelihoodMemo* memo) const {

@@ -171,12 +171,22 @@ class StateSpace {
   double force_threshold() const { return force_threshold_; }
   const FilterParams& params() const { return params_; }
 
+  // The weight of one sample's log-likelihood: its share of a reference step
+  // (filter_params.h step_share; 1 at 1 kHz). log_likelihood returns the weighted value;
+  // log_likelihood_main and with_floor the unweighted terms, to be weighted by the caller
+  // (the likelihood itself: its power evidence_weight()).
+  double evidence_weight() const { return evidence_weight_; }
+  double weighted(double log_likelihood) const {
+    return evidence_weight_ == 1.0 ? log_likelihood : evidence_weight_ * log_likelihood;
+  }
+
   // False for a sample with a NaN or infinite component.
   // input_problem(z, params()) == kNone (filter.h).
   bool valid(const Wrench& z) const;
   bool in_contact(const Wrench& z) const;
   void prepare(const Wrench& z, Measurement& m) const;
-  // log p(z | state) for an in-contact measurement; -inf for "no contact".
+  // log p(z | state) for an in-contact measurement, weighted (evidence_weight); -inf for "no
+  // contact".
   double log_likelihood(int state, const Measurement& m) const;
   // The same value, to the last bit, reading and updating `memo` (allocated for this space).
   double log_likelihood(int state, const Measurement& m, LikelihoodMemo& memo) const;
@@ -248,7 +258,8 @@ class StateSpace {
  private:
   double evaluate(int state, const Measurement& m, LikelihoodMemo* memo) const;  // main
 
-  FilterParams params_;
+  FilterParams params_;  // per-step constants per sample (per_sample_constants)
+  double evidence_weight_ = 1;
   int n_cf_ = 0;
   int dim_ = 3;        // wrench dimension: 3 (fx, fy, tz) or 6
   int force_dim_ = 2;  // 2 or 3

@@ -1,5 +1,7 @@
 #include "estimator/offline/identify.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "common/errors.h"
@@ -38,6 +40,26 @@ IdentifySetup load_identify_setup(const IdentifyConfig& c,
     progress("note: the model has no similarity index (cfid model build --similarity on); the "
              "paper decoder runs without its similarity reduction");
   return s;
+}
+
+double sample_rate_of(const std::vector<WrenchSample>& samples) {
+  if (samples.size() < 2) return 0;
+  std::vector<double> d(samples.size() - 1);
+  for (size_t k = 1; k < samples.size(); ++k) d[k - 1] = samples[k].t - samples[k - 1].t;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const double dt = d[d.size() / 2];
+  return dt > 0 && std::isfinite(dt) ? 1.0 / dt : 0;
+}
+
+filter::FilterParams at_input_rate(const filter::FilterParams& params,
+                                   const std::vector<WrenchSample>& samples) {
+  filter::FilterParams p = params;
+  if (p.sample_rate_hz == 0) {
+    const double rate = sample_rate_of(samples);
+    // Outside the filter's range (a file with one sample, absurd times): the reference.
+    p.sample_rate_hz = rate >= 1 && rate <= 1e6 ? rate : kReferenceRateHz;
+  }
+  return p;
 }
 
 decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples,

@@ -40,6 +40,13 @@ struct IdentifySetup {
 IdentifySetup load_identify_setup(const IdentifyConfig& config,
                                   const std::function<void(const std::string&)>& progress = {});
 
+// The demonstration's sample rate (1 / the median interval of its times; 0 for fewer than
+// two samples or no positive interval).
+double sample_rate_of(const std::vector<WrenchSample>& samples);
+// `params` with sample_rate_hz set from the samples when it is 0 (config `auto`).
+filter::FilterParams at_input_rate(const filter::FilterParams& params,
+                                   const std::vector<WrenchSample>& samples);
+
 // One filter step per sample, from the filter's current state (call filter.reset() first
 // for a fresh run). With `motion` (B's pose in the base frame on the wrench's clock), each
 // step gets the latest pose at its time (within kMotionClockSlack after it), unless that pose

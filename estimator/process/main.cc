@@ -43,9 +43,13 @@ int run(int argc, char** argv) {
   // The whole configuration is checked before anything starts.
   const std::string config_path = parser.get("config");
   const config::EstimatorConfig config = config::load_estimator_config(config_path);
-  const filter::FilterParams& filter_params = config.filter;
-  const decode::DecoderParams& decoder_params = config.decoder;
   const process::ProcessParams params = process::load_process_params(config_path);
+  // filter.sample_rate_hz auto: the input's nominal rate; the fixed-lag decoder counts its
+  // lag and minimum step in samples of the same rate.
+  filter::FilterParams filter_params = config.filter;
+  if (filter_params.sample_rate_hz == 0) filter_params.sample_rate_hz = params.nominal_rate_hz;
+  decode::DecoderParams decoder_params = config.decoder;
+  decoder_params.sample_rate_hz = filter_params.sample_rate_hz;
   const model::Model model = model::load_model(parser.get("model"));
   // CF_PATH: the online fixed-lag smoother (decoder.lag_s after a step ends, it is final).
   auto decoder = std::make_unique<decode::FixedLagDecoder>(model, decoder_params);
