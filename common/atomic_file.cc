@@ -1,6 +1,7 @@
 #include "common/atomic_file.h"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2
 #include <unistd.h>
 
 #include <cerrno>
@@ -66,12 +67,41 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
   sync_dir(path);
 }
 
+namespace {
+
+// link(2) refused by the filesystem itself (vfat, some FUSE and network filesystems), not by
+// the name: another way to a no-overwrite rename is tried.
+bool link_unsupported(int err) {
+  return err == EPERM || err == ENOTSUP || err == EOPNOTSUPP || err == ENOSYS || err == EMLINK ||
+         err == EINVAL;
+}
+
+}  // namespace
+
 void write_new_file_atomically(const std::string& path, std::string_view contents) {
   std::string tmp = write_temporary(path, contents);
   // link(2) fails with EEXIST instead of replacing: an earlier file is never overwritten.
   int rc = ::link(tmp.c_str(), path.c_str());
   int err = errno;
-  ::unlink(tmp.c_str());
+  if (rc != 0 && link_unsupported(err)) {
+    // renameat2(RENAME_NOREPLACE): atomic and no overwrite, where the filesystem has it.
+    rc = ::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, path.c_str(), RENAME_NOREPLACE);
+    err = errno;
+    if (rc != 0 && (err == EINVAL || err == ENOSYS || err == ENOTSUP || err == EOPNOTSUPP)) {
+      // Neither: the name is taken with O_EXCL (EEXIST if it exists), then the temporary
+      // renamed over that empty placeholder of our own.
+      const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+      err = errno;
+      rc = fd < 0 ? -1 : 0;
+      if (fd >= 0) {
+        ::close(fd);
+        rc = ::rename(tmp.c_str(), path.c_str());
+        err = errno;
+        if (rc != 0) ::unlink(path.c_str());
+      }
+    }
+  }
+  ::unlink(tmp.c_str());  // after link(2); gone already after a rename
   if (rc != 0) {
     if (err == EEXIST) throw IoError(path + ": exists already; not overwriting it");
     throw IoError(path + ": cannot create: " + std::strerror(err));

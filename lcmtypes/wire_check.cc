@@ -154,7 +154,7 @@ template <> std::string check_wire<cfid::cf_path_t>(const void* d, size_t n) {
   w.skip(8, "utime");
   w.string("model_hash");
   w.string("decoder");
-  w.skip(8 + 8 + 1, "t_now, t_last_contact, in_contact");
+  w.skip(8 + 8 + 1 + 8 + 8, "t_now .. first_step");
   const size_t step_bytes = static_cast<size_t>(cfid::cf_path_step_t{}._getEncodedSizeNoHash());
   int32_t n_steps = 0;
   w.count("n_steps", &n_steps, step_bytes);

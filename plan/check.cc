@@ -68,7 +68,7 @@ std::vector<std::string> check_plan(const Plan& plan, const model::Model& model,
   std::vector<std::string> problems;
   const std::pair<const char*, const std::string*> header[] = {
       {"task", &plan.task}, {"model", &plan.model_hash}, {"source", &plan.source},
-      {"created", &plan.created}, {"method", &plan.method}};
+      {"created", &plan.created}, {"method", &plan.method}, {"truncated", &plan.truncated}};
   for (const auto& [key, value] : header)
     if (std::string p = control_byte_problem(*value); !p.empty()) problems.push_back(std::string(key) + ": " + p);
   if (!plan.model_hash.empty() && plan.model_hash != model.hash)

@@ -86,6 +86,7 @@ std::string format_plan(const Plan& p) {
   out += "source: " + quoted(p.source) + "\n";
   out += "created: " + p.created + "\n";
   out += "method: " + quoted(p.method) + "\n";
+  if (!p.truncated.empty()) out += "truncated: " + quoted(p.truncated) + "\n";
   if (p.steps.empty()) return out + "steps: []\n";
   out += "steps:\n";
   for (const auto& s : p.steps) {
@@ -137,6 +138,7 @@ Plan parse_plan(const std::string& text, const std::string& name) {
   cfid::yaml::read(doc, "source", p.source, name, "");
   cfid::yaml::read(doc, "created", p.created, name, "");
   cfid::yaml::read(doc, "method", p.method, name, "");
+  cfid::yaml::read(doc, "truncated", p.truncated, name, "");
   const YAML::Node steps = doc["steps"];
   if (!steps) throw InputError(name + ": missing key 'steps'");
   if (!steps.IsSequence()) throw InputError(cfid::yaml::where(name, steps) + ": 'steps': expected a list");

@@ -52,6 +52,10 @@ struct Plan {
   std::string source;
   std::string created;  // ISO 8601 UTC
   std::string method;
+  // Empty, or why the plan is not the whole demonstration ("the estimator run ended before
+  // the demonstration did", "steps 1024..1030 of the path never reached the exporter"):
+  // written as `truncated:`, absent otherwise.
+  std::string truncated;
   std::vector<Step> steps;
 };
 

@@ -5,10 +5,16 @@
 
 #include <sys/stat.h>
 
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <fstream>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
@@ -67,6 +73,8 @@ std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::
       throw InputError("CF_PATH: decoder name " + shown + " is not paper, viterbi or fixed-lag");
     }
   }
+  if (msg.first_step < 0 || msg.first_step > (int64_t{1} << 48))
+    throw InputError("CF_PATH: first_step " + std::to_string(msg.first_step) + " outside 0..2^48");
   if (!std::isfinite(msg.t_now) || !std::isfinite(msg.t_last_contact) ||
       std::abs(msg.t_now) > plan::kMaxAbsTime || std::abs(msg.t_last_contact) > plan::kMaxAbsTime)
     throw InputError("CF_PATH: t_now or t_last_contact is not a finite time within " +
@@ -94,12 +102,88 @@ std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::
   return steps;
 }
 
+std::string state_file_for(const std::string& out_dir, const std::string& model_hash) {
+  return out_dir + "/.cfid-exporter-" + file_name_of_task(model_hash.substr(0, 12)) + ".state";
+}
+
+namespace {
+
+int64_t mono_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+constexpr double kFirstBackoffS = 0.5, kMaxBackoffS = 30;
+constexpr const char* kStateFormat = "cfid-exporter-state/1";
+
+}  // namespace
+
 Exporter::Exporter(const model::Model& model, const ExporterParams& params)
     : model_(model), params_(params) {
   validate(params_);
   if (::mkdir(params_.out_dir.c_str(), 0755) != 0 && errno != EEXIST)
     throw IoError(params_.out_dir + ": cannot create the plan directory: " + std::strerror(errno));
+  probe_out_dir();
   remove_orphan_temporaries();
+  load_state();
+}
+
+// A plan must be writable when the demonstration ends: a read-only or full directory is
+// found now, not after the first demonstration.
+void Exporter::probe_out_dir() const {
+  const std::string probe = params_.out_dir + "/.cfid-exporter-probe." + std::to_string(::getpid());
+  ::unlink(probe.c_str());
+  try {
+    write_new_file_atomically(probe, "probe\n");
+  } catch (const IoError& e) {
+    throw IoError(params_.out_dir + ": plans cannot be written there (" + e.what() + ")");
+  }
+  ::unlink(probe.c_str());
+}
+
+// The state file: the run and the first step index not yet in a plan, and the plan being
+// written (its name and the index after it), saved before that plan is: at start, a pending
+// plan that exists was written; one that does not was not. So no kill, between or during the
+// two writes, makes a plan be written twice or lost.
+void Exporter::load_state() {
+  if (params_.state_file.empty()) return;
+  std::ifstream in(params_.state_file);
+  if (!in) return;  // none yet
+  std::string format, model_key, hash, run_key, index_key, pending_index_key, pending_key, pending;
+  long long run = 0, index = 0, pending_index = 0;
+  const bool read = static_cast<bool>(in >> format >> model_key >> hash >> run_key >> run >> index_key >> index >>
+                                      pending_index_key >> pending_index >> pending_key) &&
+                    std::getline(in >> std::ws, pending);
+  if (!read || format != kStateFormat || model_key != "model:" || run_key != "run_id:" ||
+      index_key != "next_index:" || pending_index_key != "pending_next_index:" || pending_key != "pending_plan:" ||
+      index < 0 || pending_index < index) {
+    ++counters_.state_errors;
+    counters_.last_error = params_.state_file + ": not an exporter state file, ignored";
+    return;
+  }
+  if (hash != model_.hash) return;  // another model's
+  struct stat st;
+  if (pending != "-" && ::stat(pending.c_str(), &st) == 0) index = pending_index;
+  have_saved_ = true;
+  saved_run_ = state_run_ = run;
+  saved_index_ = state_index_ = index;
+}
+
+bool Exporter::save_state(int64_t pending_index, const std::string& pending_plan) {
+  if (params_.state_file.empty()) return true;
+  try {
+    write_file_atomically(params_.state_file,
+                          std::string(kStateFormat) + "\nmodel: " + model_.hash + "\nrun_id: " +
+                              std::to_string(state_run_) + "\nnext_index: " + std::to_string(state_index_) +
+                              "\npending_next_index: " + std::to_string(pending_index) +
+                              "\npending_plan: " + (pending_plan.empty() ? "-" : pending_plan) + "\n");
+    return true;
+  } catch (const IoError& e) {
+    ++counters_.state_errors;
+    counters_.last_error = std::string("exporter state not saved: ") + e.what();
+    return false;
+  }
 }
 
 // Temporaries of an exporter killed while writing (PLAN.yaml.tmp.PID, common/atomic_file.h):
@@ -109,9 +193,18 @@ void Exporter::remove_orphan_temporaries() {
   if (!dir) return;
   while (const dirent* e = ::readdir(dir)) {
     const std::string name = e->d_name;
-    const size_t at = name.rfind(".yaml.tmp.");
-    if (at == std::string::npos) continue;
-    const std::string pid_text = name.substr(at + 10);
+    // PLAN.yaml.tmp.PID, the state's .state.tmp.PID, the start's probe .cfid-exporter-probe.PID
+    // (and its temporary .cfid-exporter-probe.PID.tmp.PID).
+    static const std::string kProbe = ".cfid-exporter-probe.";
+    std::string pid_text;
+    if (name.rfind(kProbe, 0) == 0) {
+      pid_text = name.substr(kProbe.size(), name.find('.', kProbe.size()) - kProbe.size());
+    } else {
+      size_t at = name.rfind(".yaml.tmp.");
+      if (at == std::string::npos) at = name.rfind(".state.tmp.");
+      if (at == std::string::npos) continue;
+      pid_text = name.substr(name.find(".tmp.", at) + 5);
+    }
     if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
     const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
     if (pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;  // alive
@@ -185,24 +278,81 @@ std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg, int64_t
                            model_.hash.substr(0, 12) + ")";
     return std::nullopt;
   }
+  std::vector<decode::PlanStep> steps;
   try {
-    (void)steps_of(msg, model_);
+    steps = steps_of(msg, model_);
   } catch (const InputError& e) {
     ++counters_.malformed_paths;
     counters_.last_error = e.what();
     return std::nullopt;
   }
   if (!in_order(msg.utime, recv_utime, &last_path_utime_, "CF_PATH")) return std::nullopt;
-  latest_ = msg;
   if (!msg.decoder.empty()) decoder_ = msg.decoder;
-  // The demonstration has ended when nothing touched for end_after_s.
-  if (!msg.in_contact && msg.t_now - msg.t_last_contact >= params_.end_after_s) {
-    return export_pending(false);
+
+  std::optional<std::string> written;
+  // A new estimator run: what the old one left pending is all there will be of it.
+  if (have_run_ && msg.run_id != run_id_) {
+    export_ready(true, true, true, "the estimator run ended before the demonstration did (a restarted estimator)");
+    pending_.clear();
+    have_run_ = false;
+    have_latest_ = false;
   }
-  return std::nullopt;
+  if (!have_run_) {
+    have_run_ = true;
+    ++counters_.estimator_runs;
+    run_id_ = msg.run_id;
+    // The run this exporter (or the one before its restart) exported from last.
+    next_index_ = have_saved_ && saved_run_ == run_id_ ? saved_index_ : 0;
+  }
+  // The message's steps replace what it covers (a step may have changed, or been withdrawn
+  // at the tail); steps before its window stay.
+  const int64_t first = msg.first_step;
+  while (!pending_.empty() && pending_.back().index >= first) pending_.pop_back();
+  int64_t expected = pending_.empty() ? next_index_ : pending_.back().index + 1;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const int64_t index = first + static_cast<int64_t>(i);
+    if (index < next_index_) continue;  // exported already
+    Entry e;
+    e.index = index;
+    e.step = steps[i];
+    if (index > expected) {
+      e.lost_before = index - expected;
+      counters_.steps_lost += e.lost_before;
+      counters_.last_error = "CF_PATH steps " + std::to_string(expected) + ".." + std::to_string(index - 1) +
+                             " never arrived (the window moved past them); the plan will say so";
+    }
+    expected = index + 1;
+    pending_.push_back(e);
+  }
+  if (have_latest_ && msg.t_now == t_now_) {
+    // t_now stands still: no input reaches the estimator
+  } else {
+    t_now_changed_recv_ = recv_utime;
+  }
+  have_latest_ = true;
+  t_now_ = msg.t_now;
+  t_last_contact_ = msg.t_last_contact;
+  in_contact_ = msg.in_contact;
+  // The demonstration has ended when nothing touched for end_after_s: on its own clock, or,
+  // when its clock stopped (no input) after the contact ended, on the receipt clock.
+  const bool by_clock = !msg.in_contact && msg.t_now - msg.t_last_contact >= params_.end_after_s;
+  const double stopped_s = recv_utime != kNoReceipt && t_now_changed_recv_ != kNoReceipt
+                               ? (recv_utime - t_now_changed_recv_) * 1e-6 : 0;
+  const bool by_stop = !msg.in_contact && stopped_s > 0 &&
+                       msg.t_now - msg.t_last_contact + stopped_s >= params_.end_after_s;
+  // Steps not final are taken as they are only when the input stopped for end_after_s: the
+  // decoder gets no samples to decide them (a slow sensor still does).
+  export_ready(by_clock || by_stop, stopped_s >= params_.end_after_s, false, "");
+  if (auto w = write_pending(false)) written = w;
+  return written;
 }
 
-std::optional<std::string> Exporter::flush() { return export_pending(true); }
+std::optional<std::string> Exporter::flush() {
+  export_ready(true, true, true, "");
+  return write_pending(true);
+}
+
+std::optional<std::string> Exporter::tick() { return write_pending(false); }
 
 std::string Exporter::next_plan_path() const {
   std::time_t now = std::time(nullptr);
@@ -213,36 +363,95 @@ std::string Exporter::next_plan_path() const {
   return params_.out_dir + "/" + file_name_of_task(model_.task.name) + "_" + stamp;
 }
 
-std::optional<std::string> Exporter::export_pending(bool explicit_end) {
-  if (!latest_) return std::nullopt;
-  std::vector<decode::PlanStep> all = steps_of(*latest_, model_);
-  std::vector<decode::PlanStep> steps;
-  for (const auto& s : all)
-    if (s.t_start > exported_until_) steps.push_back(s);
-  if (steps.empty()) return std::nullopt;
-  if (!explicit_end) {
-    for (const auto& s : steps)
-      if (!s.is_final) return std::nullopt;  // the decoder may still change them
-  }
-  const plan::Plan plan = make_plan(model_, steps, params_.source, decoder_);
-  const std::string text = plan::format_plan(plan);
-  // Never overwrite an earlier plan: a name taken already gets a suffix.
-  const std::string base = next_plan_path();
-  std::string path;
-  for (int k = 0;; ++k) {
-    path = base + (k ? "_" + std::to_string(k) : "") + ".yaml";
-    try {
-      write_new_file_atomically(path, text);
-      break;
-    } catch (const IoError& e) {
-      struct stat st;
-      if (::stat(path.c_str(), &st) != 0 || k > 1000) throw;  // not a name clash
+void Exporter::export_ready(bool last_ended, bool as_is, bool explicit_end,
+                                                  const std::string& truncated) {
+  // Demonstrations: runs of pending steps without a no-contact gap of end_after_s.
+  size_t begin = 0;
+  while (begin < pending_.size()) {
+    size_t end = begin + 1;
+    // Where steps never arrived, what lay between is unknown: no split there (the plan says
+    // it is truncated).
+    while (end < pending_.size() &&
+           (pending_[end].step.t_start - pending_[end - 1].step.t_end < params_.end_after_s ||
+            pending_[end].lost_before > 0))
+      ++end;
+    const bool last = end == pending_.size();
+    if (last && !last_ended && !explicit_end) break;
+    bool final_steps = true;
+    for (size_t i = begin; i < end; ++i) final_steps = final_steps && pending_[i].step.is_final;
+    if (!final_steps && !as_is && !explicit_end) break;  // the decoder may still change them
+    std::vector<decode::PlanStep> steps;
+    int64_t lost = 0, lost_first = -1;
+    for (size_t i = begin; i < end; ++i) {
+      steps.push_back(pending_[i].step);
+      if (pending_[i].lost_before > 0) {
+        if (lost_first < 0) lost_first = pending_[i].index - pending_[i].lost_before;
+        lost += pending_[i].lost_before;
+      }
     }
+    plan::Plan plan = make_plan(model_, steps, params_.source, decoder_);
+    std::string why = last ? truncated : "";
+    if (lost > 0)
+      why += std::string(why.empty() ? "" : "; ") + std::to_string(lost) + " step(s) of the path from index " +
+             std::to_string(lost_first) + " never reached the exporter";
+    plan.truncated = why;
+    if (!why.empty()) ++counters_.truncated_plans;
+    next_index_ = pending_[end - 1].index + 1;
+    writes_.push_back({plan::format_plan(plan), run_id_, next_index_});
+    begin = end;
   }
-  exported_until_ = steps.back().t_end;
-  ++counters_.plans_written;
-  written_.push_back(path);
-  return path;
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(begin));
+  counters_.plans_pending = static_cast<int64_t>(writes_.size());
+}
+
+std::optional<std::string> Exporter::write_pending(bool force) {
+  std::optional<std::string> last;
+  if (writes_.empty()) return last;
+  if (!force && next_retry_ns_ != 0 && mono_ns() < next_retry_ns_) return last;
+  while (!writes_.empty()) {
+    const PendingWrite& w = writes_.front();
+    // Never overwrite an earlier plan: a name taken already gets a suffix.
+    const std::string base = next_plan_path();
+    std::string path;
+    struct stat st;
+    for (int k = 0; k <= 1000; ++k) {
+      path = base + (k ? "_" + std::to_string(k) : "") + ".yaml";
+      if (::stat(path.c_str(), &st) != 0) break;
+    }
+    std::string error;
+    if (w.run_id != state_run_) {
+      state_run_ = w.run_id;  // a new run: nothing of it exported yet
+      state_index_ = 0;
+    }
+    if (!save_state(w.next_index, path)) {
+      error = counters_.last_error;
+    } else {
+      try {
+        write_new_file_atomically(path, w.text);
+      } catch (const IoError& e) {
+        error = e.what();
+      }
+    }
+    if (!error.empty()) {
+      ++counters_.write_errors;
+      backoff_s_ = backoff_s_ == 0 ? kFirstBackoffS : std::min(kMaxBackoffS, 2 * backoff_s_);
+      next_retry_ns_ = mono_ns() + static_cast<int64_t>(backoff_s_ * 1e9);
+      char text[64];
+      std::snprintf(text, sizeof text, "%.1f", backoff_s_);
+      counters_.last_error = error + ": " + std::to_string(writes_.size()) +
+                             " plan(s) kept in memory, retried in " + text + " s";
+      break;
+    }
+    backoff_s_ = 0;
+    next_retry_ns_ = 0;
+    state_index_ = w.next_index;
+    writes_.pop_front();
+    ++counters_.plans_written;
+    written_.push_back(path);
+    last = path;
+  }
+  counters_.plans_pending = static_cast<int64_t>(writes_.size());
+  return last;
 }
 
 }  // namespace cfid::planner_export

@@ -2,15 +2,34 @@
 // demonstration, written atomically once the path is final. The same state machine serves
 // the `cfid-exporter` process (live LCM) and `cfid export LOG` (an LCM log offline).
 //
-// A demonstration ends when the estimator has seen no contact for `end_after_s` (on the
-// demonstration's clock: CF_PATH t_now − t_last_contact), or on command (SIGUSR1 to the
-// process, --flush offline, and at shutdown). Its plan holds the path's steps that started
-// after the previous plan's last step; steps not yet final are taken as they are at an
-// explicit end (command, shutdown, end of log) and wait otherwise.
+// The exporter keeps the steps of the estimator's run that it has not exported yet, by their
+// index in the run's path (CF_PATH first_step), so a demonstration longer than the message's
+// window (process.path_max_steps) is whole, and a re-published path adds nothing twice. Steps
+// that never arrived (a window that moved past them between two messages) are named in the
+// plan's `truncated:` key, as is a demonstration whose estimator run ended (a CF_PATH of a new
+// run_id) before it did.
+//
+// Demonstrations: the pending steps split where no contact lasted `end_after_s` between two
+// steps; the last one ends when the estimator has seen no contact for `end_after_s` on the
+// demonstration's clock (CF_PATH t_now − t_last_contact; the estimator re-publishes CF_PATH at
+// process.path_refresh_hz, so t_now advances whatever the decoder's lag), or when the input
+// stopped after the contact ended (t_now stands still while CF_PATH keeps arriving for
+// end_after_s on the receipt clock), or on command (SIGUSR1 to the process, --flush offline,
+// and at shutdown). Steps not yet final are taken as they are at an explicit end or a stopped
+// input, and waited for otherwise.
+//
+// Writing: a plan that cannot be written (disk full, read-only, permission, link(2) refused)
+// stays in memory and is retried with back-off (0.5 s doubling to 30 s), counted and named in
+// last_error; out_dir's writability is probed at start (IoError). With a state file (the
+// process: out_dir/.cfid-exporter-<model hash>.state) the run and step index exported last
+// survive a restart of the exporter: no plan is written twice. The state names the plan
+// being written before it is written, so a kill between the two loses nothing and repeats
+// nothing.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,7 +46,13 @@ struct ExporterParams {
   std::string out_dir = "plans";   // plans land here as <task>_<UTC time>.yaml
   double end_after_s = 1.0;        // no contact this long ends a demonstration
   std::string source = "lcm";      // the plan's `source:` (the log file offline)
+  // Where the exporter keeps what it exported last (run_id, next step index); empty: nowhere
+  // (offline export). state_file_for() names the process' one.
+  std::string state_file;
 };
+
+// out_dir/.cfid-exporter-<first 12 bytes of the model hash>.state
+std::string state_file_for(const std::string& out_dir, const std::string& model_hash);
 
 // Loads params from YAML (keys: out_dir, end_after_s); unknown keys are errors.
 ExporterParams load_exporter_params(const std::string& path);
@@ -46,6 +71,12 @@ struct ExporterCounters {
   // of its receipt: skipped
   int64_t out_of_order_messages = 0;
   int64_t plans_written = 0;
+  int64_t truncated_plans = 0;       // plans written with a `truncated:` key
+  int64_t estimator_runs = 0;        // CF_PATH run_ids seen (a restarted estimator adds one)
+  int64_t steps_lost = 0;            // step indices that never arrived in any CF_PATH
+  int64_t write_errors = 0;          // failed attempts to write a plan (kept, retried)
+  int64_t state_errors = 0;          // failed writes of the state file (the plan waits), or a state file not read
+  int64_t plans_pending = 0;         // plans made but not written yet
   std::string last_error;
 };
 
@@ -70,8 +101,11 @@ class Exporter {
   std::optional<std::string> on_path_message(const void* data, size_t size, int64_t recv_utime,
                                              const std::string& where);
   void on_model_message(const void* data, size_t size, int64_t recv_utime, const std::string& where);
-  // Ends the current demonstration now (command, shutdown, end of a log).
+  // Ends the current demonstration now (command, shutdown, end of a log); writes whatever is
+  // pending now, back-off or not.
   std::optional<std::string> flush();
+  // Retries the plans not written yet when their back-off has passed (call it often).
+  std::optional<std::string> tick();
 
   const ExporterCounters& counters() const { return counters_; }
   const std::vector<std::string>& written() const { return written_; }
@@ -79,8 +113,27 @@ class Exporter {
   const std::vector<std::string>& removed_temporaries() const { return removed_temporaries_; }
 
  private:
+  struct Entry {
+    int64_t index = 0;       // in the run's path
+    int64_t lost_before = 0; // step indices before this one that never arrived
+    decode::PlanStep step;
+  };
+  struct PendingWrite {
+    std::string text;
+    int64_t run_id = 0, next_index = 0;  // the state once it is written
+  };
+
   void remove_orphan_temporaries();
-  std::optional<std::string> export_pending(bool explicit_end);
+  void probe_out_dir() const;
+  void load_state();
+  // Saves the state with the plan about to be written; false (counted, in last_error) when
+  // it cannot.
+  bool save_state(int64_t pending_index, const std::string& pending_plan);
+  // Makes plans of the pending demonstrations that have ended (all of them with
+  // `explicit_end`; as they are, final or not, with `as_is`) and queues them for
+  // write_pending; `truncated` goes into the last one's `truncated:` key.
+  void export_ready(bool last_ended, bool as_is, bool explicit_end, const std::string& truncated);
+  std::optional<std::string> write_pending(bool force);
   std::string next_plan_path() const;
 
   const model::Model& model_;
@@ -90,10 +143,26 @@ class Exporter {
   // reports it otherwise.
   bool in_order(int64_t utime, int64_t recv_utime, int64_t* last, const char* channel);
 
-  std::optional<cfid::cf_path_t> latest_;
   int64_t last_path_utime_ = INT64_MIN, last_model_utime_ = INT64_MIN;
   std::string decoder_ = "fixed-lag";
-  double exported_until_ = -1e300;   // t_end of the last exported step
+  // The estimator run being followed and its steps not exported yet.
+  bool have_run_ = false;
+  int64_t run_id_ = 0;
+  int64_t next_index_ = 0;           // first step index of run_id_ not exported yet
+  std::vector<Entry> pending_;
+  // The newest CF_PATH's view.
+  bool have_latest_ = false;
+  double t_now_ = 0, t_last_contact_ = 0;
+  bool in_contact_ = false;
+  int64_t t_now_changed_recv_ = 0;   // receipt time at which t_now last changed
+  // State read at start (the run and index exported last).
+  bool have_saved_ = false;
+  int64_t saved_run_ = 0, saved_index_ = 0;
+  int64_t state_run_ = 0, state_index_ = 0;  // the run and index written up to
+  // Plans made and not written yet, oldest first.
+  std::deque<PendingWrite> writes_;
+  double backoff_s_ = 0;
+  int64_t next_retry_ns_ = 0;        // monotonic
   std::vector<std::string> written_;
   std::vector<std::string> removed_temporaries_;
 };

@@ -1,6 +1,8 @@
 // cfid-exporter: subscribes CF_PATH and CF_MODEL and writes one plan file per demonstration,
 // atomically, once its path is final. SIGUSR1 ends the current demonstration now;
-// SIGINT/SIGTERM export what is pending and exit 0.
+// SIGINT/SIGTERM export what is pending and exit 0 (1 when plans could not be written: they
+// stay in the estimator's re-published path, and a restarted exporter writes them). What it
+// exported last is kept in out_dir/.cfid-exporter-<model hash>.state across restarts.
 #include <lcm/lcm-cpp.hpp>
 
 #include <cerrno>
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
     if (p.has("end-after")) params.end_after_s = p.get_double("end-after");
     planner_export::validate(params);
     const model::Model model = model::load_model(p.get("model"));
+    params.state_file = planner_export::state_file_for(params.out_dir, model.hash);
 
     const std::string url = cli::resolve_lcm_url(p.get("lcm-url"));
     lcm::LCM lcm(url);
@@ -43,12 +46,17 @@ int main(int argc, char** argv) {
     const bool quiet = p.has("quiet");
 
     // Raw handlers: every message is checked (lcmtypes/wire_check.h) before it is decoded.
+    // Every plan written is printed once, whichever call wrote it.
+    size_t printed = 0;
+    auto print_written = [&] {
+      for (; printed < exporter.written().size(); ++printed)
+        std::printf("plan: %s\n", exporter.written()[printed].c_str());
+      std::fflush(stdout);
+    };
     struct Handler {
       planner_export::Exporter& exporter;
       void on_path(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-        if (auto written = exporter.on_path_message(rbuf->data, rbuf->data_size, rbuf->recv_utime, channel))
-          std::printf("plan: %s\n", written->c_str());
-        std::fflush(stdout);
+        exporter.on_path_message(rbuf->data, rbuf->data_size, rbuf->recv_utime, channel);
       }
       void on_model(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
         exporter.on_model_message(rbuf->data, rbuf->data_size, rbuf->recv_utime, channel);
@@ -72,23 +80,29 @@ int main(int argc, char** argv) {
       // A signal interrupts the wait (EINTR): that is how SIGTERM and SIGUSR1 arrive.
       const bool flush = cli::take_flush_request();
       if (rc < 0 && errno != EINTR && !stop.load() && !flush) throw IoError("LCM receive failed: " + std::string(std::strerror(errno)));
-      if (flush) {
-        if (auto written = exporter.flush()) std::printf("plan: %s\n", written->c_str());
-        std::fflush(stdout);
-      }
-      if (!quiet && exporter.counters().last_error != last_error) {
+      if (flush) exporter.flush();
+      exporter.tick();  // plans not written yet, after their back-off
+      print_written();
+      // Write errors are reported even with --quiet: a plan is waiting.
+      if ((!quiet || exporter.counters().plans_pending > 0) && exporter.counters().last_error != last_error) {
         last_error = exporter.counters().last_error;
         std::fprintf(stderr, "cfid-exporter: %s\n", last_error.c_str());
       }
     }
-    if (auto written = exporter.flush()) std::printf("plan: %s\n", written->c_str());
+    exporter.flush();
+    print_written();
     const auto& c = exporter.counters();
     if (!quiet)
       std::fprintf(stderr,
-                   "cfid-exporter: %lld paths, %lld plans, %lld foreign-model paths, %lld malformed, %lld undecodable, %lld out of order\n",
-                   (long long)c.paths_received, (long long)c.plans_written,
+                   "cfid-exporter: %lld paths, %lld plans (%lld truncated), %lld foreign-model paths, %lld malformed, "
+                   "%lld undecodable, %lld out of order, %lld estimator runs, %lld steps lost, %lld write errors\n",
+                   (long long)c.paths_received, (long long)c.plans_written, (long long)c.truncated_plans,
                    (long long)c.foreign_model_paths, (long long)c.malformed_paths,
-                   (long long)c.malformed_messages, (long long)c.out_of_order_messages);
+                   (long long)c.malformed_messages, (long long)c.out_of_order_messages,
+                   (long long)c.estimator_runs, (long long)c.steps_lost, (long long)c.write_errors);
+    if (c.plans_pending > 0)
+      throw IoError(std::to_string(c.plans_pending) + " plan(s) could not be written (" + c.last_error +
+                    "); a restarted exporter writes them from the estimator's path");
     return kExitOk;
   });
 }

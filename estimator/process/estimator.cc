@@ -194,6 +194,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   model_msg_ = model_message(model_);
   no_belief_ = Eigen::VectorXd::Zero(model_.n_cf());
   path_msg_ = sized_path(model_, params_);
+  path_msg_.run_id = wall_utime();  // this run; a restarted estimator has another
   path_msg_.decoder.assign(decoder_ ? decode::to_string(decode::Method::kFixedLag) : "none");
   if (path_msg_.decoder.size() > kDecoderNameCapacity) path_msg_.decoder.resize(kDecoderNameCapacity);
   path_msg_.steps.clear();  // capacity stays
@@ -202,6 +203,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
 
   status_period_ns_ = static_cast<int64_t>(1e9 / params_.status_rate_hz);
   model_period_ns_ = static_cast<int64_t>(1e9 / params_.model_rate_hz);
+  path_period_ns_ = static_cast<int64_t>(1e9 / params_.path_refresh_hz);
   stale_timeout_ns_ = static_cast<int64_t>(params_.stale_timeout_s * 1e9);
   deadline_us_ = 1e6 / params_.nominal_rate_hz;
 
@@ -364,6 +366,7 @@ void Estimator::publish_path(bool wait_for_room) {
     out.is_final = s.is_final;
   }
   path_msg_.n_steps = n - first;
+  path_msg_.first_step = static_cast<int64_t>(decoder_->dropped_steps()) + first;
   path_sent_steps_ = n;
   path_sent_cf_ = n > 0 ? steps.back().cf : -1;
   path_sent_final_ = n > 0 && steps.back().is_final;
@@ -527,6 +530,10 @@ void Estimator::housekeeping(int64_t now) {
     publish_belief(true);
     next_stale_belief_ns_ = now + status_period_ns_;
   }
+  if (now >= next_path_ns_) {
+    publish_path(false);  // unchanged or not: a lost CF_PATH is recovered, t_now advances
+    next_path_ns_ = std::max(next_path_ns_ + path_period_ns_, now - path_period_ns_ / 2);
+  }
   if (now >= next_status_ns_) {
     if (path_dirty_) publish_path(false);
     publish_status();
@@ -543,6 +550,7 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   start_ns_ = mono_ns();
   next_status_ns_ = start_ns_ + status_period_ns_;
   next_model_ns_ = start_ns_ + model_period_ns_;
+  next_path_ns_ = start_ns_ + path_period_ns_;
   publish_model();  // at start
 
   // The LCM threads never see SIGINT / SIGTERM (a signal must not fail lcm_handle with EINTR);
@@ -566,7 +574,7 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
     }
     const int64_t now = mono_ns();
     housekeeping(now);
-    int64_t next = std::min(next_status_ns_, next_model_ns_);
+    int64_t next = std::min({next_status_ns_, next_model_ns_, next_path_ns_});
     if (!stale_) next = std::min(next, (last_input_ns_ ? last_input_ns_ : start_ns_) + stale_timeout_ns_ + 1000);
     else if (have_belief_) next = std::min(next, next_stale_belief_ns_);
     input_bell_.wait(seen, std::clamp<int64_t>(next - now, 50000, 10000000));

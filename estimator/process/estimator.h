@@ -11,8 +11,9 @@
 //   When idle it sleeps on a futex doorbell (with a timeout for its timers).
 // - CF_BELIEF per wrench (with the wrench's utime and seq); CF_PATH when the decoder's path
 //   changes (a step added, its CF changed, a step final: at once; an open step that only grew
-//   longer: with the next CF_STATUS); CF_MODEL at start and at model_rate_hz; CF_STATUS at
-//   status_rate_hz.
+//   longer: with the next CF_STATUS) and at path_refresh_hz whatever happens (a lost CF_PATH
+//   is recovered by the next; its run_id names this run, first_step its window's place);
+//   CF_MODEL at start and at model_rate_hz; CF_STATUS at status_rate_hz.
 // - Stale input (no wrench for stale_timeout_s): CF_STATUS says so and the last belief is
 //   republished with `stale` set at status_rate_hz; the next wrench resumes.
 // - Wrenches whose utime does not increase, or whose seq does not increase without a pause of
@@ -179,8 +180,8 @@ class Estimator {
   bool stale_ = false;
   int64_t start_ns_ = 0;
   int64_t last_input_ns_ = 0;
-  int64_t next_status_ns_ = 0, next_model_ns_ = 0, next_stale_belief_ns_ = 0;
-  int64_t status_period_ns_ = 0, model_period_ns_ = 0, stale_timeout_ns_ = 0;
+  int64_t next_status_ns_ = 0, next_model_ns_ = 0, next_stale_belief_ns_ = 0, next_path_ns_ = 0;
+  int64_t status_period_ns_ = 0, model_period_ns_ = 0, stale_timeout_ns_ = 0, path_period_ns_ = 0;
   double deadline_us_ = 0;
   InputWrench last_input_;
   bool have_input_ = false;

@@ -20,7 +20,7 @@ ProcessParams parse_process_params(const std::string& text, const std::string& f
   yaml::check_keys(node, file, ctx,
                    {"ring_capacity", "lcm_queue_capacity", "out_queue_slots", "nominal_rate_hz",
                     "stale_timeout_s", "status_rate_hz", "model_rate_hz", "path_max_steps",
-                    "skip_flagged", "priority", "filter_cpu", "io_cpu", "lock_memory", "channels"});
+                    "path_refresh_hz", "skip_flagged", "priority", "filter_cpu", "io_cpu", "lock_memory", "channels"});
   yaml::read(node, "ring_capacity", p.ring_capacity, file, ctx);
   yaml::read(node, "lcm_queue_capacity", p.lcm_queue_capacity, file, ctx);
   yaml::read(node, "out_queue_slots", p.out_queue_slots, file, ctx);
@@ -29,6 +29,7 @@ ProcessParams parse_process_params(const std::string& text, const std::string& f
   yaml::read(node, "status_rate_hz", p.status_rate_hz, file, ctx);
   yaml::read(node, "model_rate_hz", p.model_rate_hz, file, ctx);
   yaml::read(node, "path_max_steps", p.path_max_steps, file, ctx);
+  yaml::read(node, "path_refresh_hz", p.path_refresh_hz, file, ctx);
   yaml::read(node, "skip_flagged", p.skip_flagged, file, ctx);
   yaml::read(node, "priority", p.priority, file, ctx);
   yaml::read(node, "filter_cpu", p.filter_cpu, file, ctx);
@@ -76,6 +77,7 @@ void validate(const ProcessParams& p, const std::string& where) {
   positive("stale_timeout_s", p.stale_timeout_s, 3600);
   positive("status_rate_hz", p.status_rate_hz, 1000);
   positive("model_rate_hz", p.model_rate_hz, 1000);
+  positive("path_refresh_hz", p.path_refresh_hz, 1000);
   for (const auto* ch : {&p.channels.wrench, &p.channels.belief, &p.channels.path,
                          &p.channels.model, &p.channels.status})
     if (ch->empty() || ch->size() > 63) bad("channels: names must have 1..63 characters");

@@ -30,6 +30,9 @@ struct ProcessParams {
   double status_rate_hz = 10;      // CF_STATUS (and the held CF_BELIEF while stale)
   double model_rate_hz = 1;        // CF_MODEL
   int path_max_steps = 1024;       // CF_PATH carries at most the newest this many steps
+  // CF_PATH is re-published this often even when unchanged (its t_now advancing), so that a
+  // lost message is recovered and the exporter sees a demonstration end at any end_after_s.
+  double path_refresh_hz = 2;
   bool skip_flagged = true;        // skip wrenches flagged SATURATED, SENSOR_ERROR or INCOMPLETE
   // Applied with --realtime only (common/realtime.h): the filter thread at `priority`
   // pinned to `filter_cpu`, the LCM receive and publish threads at priority - 1 on `io_cpu`.

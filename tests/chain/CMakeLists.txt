@@ -18,3 +18,8 @@ cfid_script_test(chain_fault_driver_restart_in_contact COMMAND bash ${CMAKE_CURR
 # listens to, during a demonstration (tests/chain/test_chain_fuzz.sh, chain_lcm.py fuzz).
 cfid_script_test(chain_fuzz_every_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_fuzz.sh 7692 TIMEOUT 120 LABELS chain)
 cfid_script_test(chain_test_motion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_motion.sh 7693 7694 TIMEOUT 240 LABELS chain)
+# The exporter loses nothing (tests/chain/test_chain_exporter.sh SCENARIO PORT): a long
+# end_after_s, a crashed estimator, a restarted exporter.
+cfid_script_test(chain_exporter_end_after_long COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh end-after-long 7701 TIMEOUT 180 LABELS chain)
+cfid_script_test(chain_exporter_estimator_crash COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh estimator-crash 7702 TIMEOUT 180 LABELS chain)
+cfid_script_test(chain_exporter_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh exporter-restart 7703 TIMEOUT 180 LABELS chain)

@@ -190,6 +190,7 @@ check_plan_dir() {
       *.yaml) "$bin/cfid" plan check "$f" --model "$model" > "$out/check_dir.txt" 2>&1 ||
                 fail "$what: $name is named like a plan but does not check: $(cat "$out/check_dir.txt")" ;;
       *.yaml.tmp.[0-9]*) ;;
+      .cfid-exporter-*.state | .cfid-exporter-*.state.tmp.[0-9]*) ;;  # what the exporter exported
       *) fail "$what: unexpected file $name in the plan folder" ;;
     esac
   done
@@ -236,6 +237,9 @@ scenario_exporter_kill() {
   local delay k=0 landed_before=0 landed_after=0
   for delay in 0 0.0005 0.002 0.005 0.010; do
     k=$((k + 1))
+    # Without its state (out_dir/.cfid-exporter-HASH.state), so that the replay makes plan 2
+    # again: with it, a plan that landed before the kill is not written twice (checked last).
+    rm -f "$dir"/.cfid-exporter-*.state
     start_exporter "$dir" "exporter_r$k"
     "$py" "$here/chain_lcm.py" kill-on-create --dir "$dir" --pid "$exporter_pid" --delay "$delay" --timeout 30 \
       > "$out/kill_$k.jsonl" & watcher=$!
@@ -258,6 +262,7 @@ scenario_exporter_kill() {
 
   note "a restarted exporter, not killed, writes a new plan of demonstration B"
   ls "$dir" | grep '\.yaml$' | sort > "$out/plans_before.txt"
+  rm -f "$dir"/.cfid-exporter-*.state
   start_exporter "$dir" exporter_final
   lcm-logplayer --lcm-url="$url" -s 4 "$out/b_paths.lcmlog" > "$out/logplayer_final.out" 2>&1 ||
     fail "lcm-logplayer: $(cat "$out/logplayer_final.out")"
@@ -273,6 +278,17 @@ scenario_exporter_kill() {
   offline=$(plans_of "$out/export.txt" | tail -1)
   [ "$(plan_cfs "$plan2")" = "$(plan_cfs "$offline")" ] ||
     fail "the restarted exporter's plan ($(plan_cfs "$plan2" | paste -sd';' -)) differs from cfid export's ($(plan_cfs "$offline" | paste -sd';' -))"
+  note "an exporter restarted with its state: the replay of demonstration B writes nothing twice"
+  local count_before
+  count_before=$(ls "$dir" | grep -c '\.yaml$' || true)
+  start_exporter "$dir" exporter_stateful
+  lcm-logplayer --lcm-url="$url" -s 4 "$out/b_paths.lcmlog" > "$out/logplayer_stateful.out" 2>&1 ||
+    fail "lcm-logplayer: $(cat "$out/logplayer_stateful.out")"
+  sleep 0.5
+  stop_child "$exporter_pid" TERM || fail "the stateful exporter exit $? on SIGTERM"
+  [ -z "$(plans_of "$out/exporter_stateful.out")" ] ||
+    fail "an exporter with its state wrote demonstration B again: $(plans_of "$out/exporter_stateful.out")"
+  [ "$(ls "$dir" | grep -c '\.yaml$' || true)" = "$count_before" ] || fail "the folder gained a plan"
   echo "plan 1: $(basename "$plan1"): $(plan_cfs "$plan1" | paste -sd';' -) (unchanged)"
   echo "new plan: $(basename "$plan2"): $(plan_cfs "$plan2" | paste -sd';' -)"
   echo "ok: exporter killed while writing $((k + 1)) times: plan 1 intact, no torn plan, the restarted exporter writes a checking plan"

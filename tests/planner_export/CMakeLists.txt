@@ -1,1 +1,2 @@
 cfid_test(planner_export_test_exporter SOURCES test_exporter.cc LIBS cfid_planner_export)
+cfid_test(planner_export_test_exporter_loses_nothing SOURCES test_exporter_loses_nothing.cc LIBS cfid_planner_export ${CMAKE_DL_LIBS})

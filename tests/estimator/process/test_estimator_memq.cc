@@ -416,3 +416,55 @@ TEST_CASE("the LCM URL: flag, then LCM_DEFAULT_URL, then the default") {
   CHECK(cli::resolve_lcm_url("udpm://239.255.76.67:7699?ttl=0") == "udpm://239.255.76.67:7699?ttl=0");
   unsetenv("LCM_DEFAULT_URL");
 }
+
+TEST_CASE("CF_PATH is re-published at path_refresh_hz, unchanged, with its run and window place") {
+  // A lost CF_PATH (the final one above all) is recovered by the next: the estimator sends
+  // the path again and again while nothing changes, and t_now follows the input.
+  const model::Model m = test::corner_model_with_facets();
+  simulate::SimParams sp;
+  sp.seed = 4;
+  const auto demo = simulate::simulate(m, {"B.v0/A.e0", "B.e0/A.e0"}, sp);
+  lcm::LCM lcm("memq://");
+  test::Collector col(lcm);
+  process::ProcessParams pp = test_params();
+  pp.path_refresh_hz = 10;
+  pp.path_max_steps = 1;  // the window: the newest step only
+  decode::DecoderParams dp;
+  dp.method = decode::Method::kFixedLag;
+  dp.lag_s = 0.1;
+  auto decoder = std::make_unique<decode::FixedLagDecoder>(m, dp);
+  Estimator estimator(m, small_filter(), pp, lcm, std::move(decoder));
+  std::atomic<bool> stop{false};
+  process::RunReport report;
+  std::thread thread([&] { report = estimator.run(stop, false); });
+  const int n = static_cast<int>(demo.samples.size());
+  for (int i = 0; i < n; ++i) {
+    const auto msg = test::make_wrench(1 + i, demo.samples[i].w, 1000000 + 1000 * i);
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  }
+  // Input stopped; the path goes on being sent, identical but for utime.
+  const size_t before = col.paths().size();
+  REQUIRE(col.wait_for([&] { return col.paths().size() >= before + 5; }, 5));
+  stop = true;
+  thread.join();
+  for (int i = 0; i < 20; ++i) lcm.handleTimeout(5);
+  const auto paths = col.paths();
+  REQUIRE(paths.size() >= before + 5);
+  const auto& a = paths[paths.size() - 3];
+  const auto& b = paths[paths.size() - 2];
+  CHECK(b.utime > a.utime);
+  CHECK(a.run_id == b.run_id);
+  CHECK(a.run_id > 1'600'000'000'000'000);  // the run's start, wall clock us
+  CHECK(a.t_now == Approx(1.0 + 0.001 * (n - 1)));
+  CHECK(b.t_now == a.t_now);
+  CHECK(a.n_steps == b.n_steps);
+  CHECK(a.first_step == b.first_step);
+  REQUIRE(a.n_steps == 1);
+  CHECK(a.steps[0].cf == b.steps[0].cf);
+  CHECK(a.steps[0].t_start == b.steps[0].t_start);
+  // Two CFs were demonstrated, the window holds one: the newest, at index >= 1 of the run.
+  CHECK(paths.back().first_step >= 1);
+  int64_t run_id = paths.front().run_id;
+  for (const auto& p : paths) CHECK(p.run_id == run_id);
+}
