@@ -141,7 +141,7 @@ print("%.4f %s" % ((s["t_start"] + s["t_end"]) / 2, s["cf"]))' "$out/demo.truth.
   # The truncated plan holds the old run's steps: they end before the kill.
   local last_end
   last_end=$(plan_times "$truncated" | tail -1 | cut -d' ' -f2)
-  echo "truncated plan $(basename "$truncated"): ends at $last_end s (kill at $split s of the file)"
+  echo "truncated plan $(basename "$truncated"): its last step ends at $last_end s (the wrenches' clock)"
   grep -q ' 2 estimator runs' "$out/exporter.err" || fail "the exporter did not count 2 estimator runs: $(tail -1 "$out/exporter.err")"
   echo "ok: the old run's steps are a plan that says it is truncated; every plan checks"
 }
