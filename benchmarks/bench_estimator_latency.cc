@@ -4,8 +4,12 @@
 //
 //   cfid-bench-estimator-latency --model M.cfm [--config config/estimator.yaml]
 //       [--duration 60] [--rate 1000] [--lcm-url udpm://239.255.76.67:7659?ttl=0]
-//       [--demo D.csv] [--estimator PATH] [--realtime]
+//       [--demo D.csv] [--estimator PATH] [--start-timeout 120] [--realtime]
 // Wrenches come from --demo, or from a random walk simulated through the model, looped.
+// Every exit path (an estimator that exits at start or loads its model for longer than
+// --start-timeout, a failed publish, an exception) stops and joins the LCM thread and ends
+// the estimator it started: tests/tools/test_bench_latency_start.sh.
+#include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -119,7 +123,7 @@ int run(int argc, char** argv) {
   struct Options {
     std::map<std::string, std::string> values = {
         {"config", "config/estimator.yaml"}, {"duration", "60"}, {"rate", "1000"},
-        {"lcm-url", "udpm://239.255.76.67:7659?ttl=0"}};
+        {"lcm-url", "udpm://239.255.76.67:7659?ttl=0"}, {"start-timeout", "120"}};
     bool has(const std::string& k) const { return values.count(k) > 0; }
     std::string get(const std::string& k) const { return has(k) ? values.at(k) : std::string(); }
     double get_double(const std::string& k) const {
@@ -132,7 +136,8 @@ int run(int argc, char** argv) {
   } parser;
   const char* usage =
       "usage: cfid-bench-estimator-latency --model M.cfm [--config FILE] [--duration S] [--rate HZ]\n"
-      "       [--lcm-url URL] [--demo D.csv] [--estimator PATH] [--realtime]\n";
+      "       [--lcm-url URL] [--demo D.csv] [--estimator PATH] [--start-timeout S] [--realtime]\n"
+      "--start-timeout: seconds the estimator may take to load its model and send CF_MODEL (120)\n";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -143,7 +148,8 @@ int run(int argc, char** argv) {
       parser.values["realtime"] = "1";
       continue;
     }
-    static const char* known[] = {"--model", "--config", "--duration", "--rate", "--lcm-url", "--demo", "--estimator"};
+    static const char* known[] = {"--model",    "--config",    "--duration",     "--rate",
+                                  "--lcm-url", "--demo", "--estimator", "--start-timeout"};
     bool ok = false;
     for (const char* k : known) ok = ok || a == k;
     if (!ok || i + 1 >= argc) throw InputError("unknown option or missing value: '" + a + "'\n" + usage);
@@ -154,6 +160,8 @@ int run(int argc, char** argv) {
   const double rate = parser.get_double("rate");
   if (!(duration > 0 && duration <= 86400)) throw InputError("--duration: must be in (0, 86400]");
   if (!(rate > 0 && rate <= 100000)) throw InputError("--rate: must be in (0, 100000]");
+  const double start_timeout = parser.get_double("start-timeout");
+  if (!(start_timeout > 0 && start_timeout <= 3600)) throw InputError("--start-timeout: must be in (0, 3600]");
   const std::string url = parser.get("lcm-url");
   const std::string model_path = parser.get("model");
   const model::Model model = model::load_model(model_path);
@@ -178,10 +186,21 @@ int run(int argc, char** argv) {
   lcm.subscribe("CF_BELIEF", &Listener::on_belief, &listener)->setQueueCapacity(100000);
   lcm.subscribe("CF_MODEL", &Listener::on_model, &listener);
   lcm.subscribe("CF_STATUS", &Listener::on_status, &listener);
-  std::atomic<bool> stop_pump{false};
-  std::thread pump([&] {
-    while (!stop_pump) lcm.handleTimeout(10);
-  });
+  // The LCM thread, stopped and joined on every way out of this function (a thread destroyed
+  // while joinable is std::terminate).
+  struct Pump {
+    lcm::LCM& lcm;
+    std::atomic<bool> stop{false};
+    std::thread thread;
+    explicit Pump(lcm::LCM& l) : lcm(l), thread([this] {
+      while (!stop) lcm.handleTimeout(10);
+    }) {}
+    void join() {
+      stop = true;
+      if (thread.joinable()) thread.join();
+    }
+    ~Pump() { join(); }
+  } pump(lcm);
 
   const std::string estimator = parser.has("estimator") ? parser.get("estimator") : self_dir() + "/cfid-estimator";
   std::vector<std::string> args = {estimator, "--model", model_path, "--config", parser.get("config"),
@@ -198,23 +217,40 @@ int run(int argc, char** argv) {
     execv(estimator.c_str(), av.data());
     _exit(127);
   }
-  auto finish_child = [&](int sig) {
-    kill(pid, sig);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  };
-  const int64_t ready_deadline = mono_ns() + 20000000000LL;
+  // The estimator, ended (SIGKILL) and reaped on any way out that did not end it already.
+  struct Child {
+    pid_t pid;
+    bool reaped = false;
+    int finish(int sig) {
+      if (reaped) return -1;
+      kill(pid, sig);
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      reaped = true;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    ~Child() { finish(SIGKILL); }
+  } child{pid};
+  auto finish_child = [&](int sig) { return child.finish(sig); };
+  const int64_t ready_deadline = mono_ns() + static_cast<int64_t>(start_timeout * 1e9);
   for (;;) {
     {
       std::lock_guard<std::mutex> lock(listener.mutex);
       if (listener.have_model) break;
     }
     int status;
-    if (waitpid(pid, &status, WNOHANG) == pid) throw IoError("cfid-estimator exited at start");
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      child.reaped = true;
+      throw IoError("cfid-estimator exited at start (" +
+                    (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
+                                       : "signal " + std::to_string(WTERMSIG(status))) + ")");
+    }
     if (mono_ns() > ready_deadline) {
       finish_child(SIGKILL);
-      throw IoError("cfid-estimator: no CF_MODEL within 20 s");
+      char text[128];
+      std::snprintf(text, sizeof text, "cfid-estimator: no CF_MODEL within %.1f s (--start-timeout)", start_timeout);
+      throw IoError(text);
     }
     usleep(10000);
   }
@@ -250,7 +286,6 @@ int run(int argc, char** argv) {
   const size_t hwm = proc_status_bytes(pid, "VmHWM");
   rss_max = std::max(rss_max, rss);
   const int code = finish_child(SIGTERM);
-  stop_pump = true;
   pump.join();
 
   std::lock_guard<std::mutex> lock(listener.mutex);

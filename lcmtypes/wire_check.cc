@@ -117,7 +117,7 @@ template <> std::string check_wire<cfid::ft_status_t>(const void* d, size_t n) {
   w.skip(8 + 8 * 7 + 4, "sample_rate_hz .. last_status_word");
   w.skip(6 * 8 + 1 + 1 + 8, "bias .. reconnects");
   w.string("last_error");
-  w.skip(8 * 8, "stale_samples .. restarts");
+  w.skip(9 * 8, "stale_samples .. frames_late");
   return w.finish();
 }
 

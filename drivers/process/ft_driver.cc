@@ -226,7 +226,8 @@ void FtDriver::publish_status() {
   st.sample_rate_hz = sample_rate_hz_;
   st.samples = published_since_reset_;
   st.frames_received = t.frames_received;
-  st.frames_dropped = t.frames_dropped + s.frames_missing;
+  st.frames_dropped = t.frames_dropped + s.frames_lost;
+  st.frames_late = s.frames_late;
   st.frames_malformed = t.malformed + s.malformed();
   st.sequence_gaps = s.sequence_gaps;
   st.saturation_count = saturation_count_;

@@ -262,6 +262,7 @@ int AtiNetCanDecoder::on_frame(const CanFrame& f, RawSample out[2]) {
   }
   const uint8_t op = f.id & 0xF;
   int n = 0;
+  // A frame that comes while a later poll than its own waits too answers an older poll.
   if (op == ati::kReadGauges) {
     if (f.dlc == 0) return 0;  // a gauge request on the bus (ours, or another host's)
     if (f.dlc != 8) {
@@ -269,17 +270,19 @@ int AtiNetCanDecoder::on_frame(const CanFrame& f, RawSample out[2]) {
       return 0;
     }
     counters_.frames_used++;
-    if (have_first_) {  // the previous poll's second frame never came
+    if (have_first_) {  // the previous reply's second frame never came: that reply is lost
       counters_.incomplete++;
-      counters_.frames_missing++;
-      finish(first_utime_, first_device_utime_, flags::kIncomplete, out[n++]);
+      counters_.frames_lost++;
+      reply_done();
+      if (have_last_) finish(f.host_utime, 0, flags::kIncomplete, out[n++]);  // held, not mixed
     }
-    status_ = be_u16(f.data.data());
-    gauges_[0] = be_i16(f.data.data() + 2);
-    gauges_[2] = be_i16(f.data.data() + 4);
-    gauges_[4] = be_i16(f.data.data() + 6);
+    if (outstanding_ > 1) counters_.frames_late++;
+    first_status_ = be_u16(f.data.data());
+    first_gauges_[0] = be_i16(f.data.data() + 2);
+    first_gauges_[1] = be_i16(f.data.data() + 4);
+    first_gauges_[2] = be_i16(f.data.data() + 6);
     have_first_ = true;
-    answered_ = true;
+    polls_since_first_ = 0;
     first_utime_ = f.host_utime;
     first_device_utime_ = f.device_utime;
     return n;
@@ -290,22 +293,24 @@ int AtiNetCanDecoder::on_frame(const CanFrame& f, RawSample out[2]) {
       return 0;
     }
     counters_.frames_used++;
+    if (!have_first_) {  // its first frame was lost (or unusable): the reply cannot be completed
+      counters_.incomplete++;
+      counters_.frames_lost++;
+      reply_done();
+      if (have_last_) finish(f.host_utime, 0, flags::kIncomplete, out[n++]);  // held, not mixed
+      return n;
+    }
+    if (outstanding_ > 1) counters_.frames_late++;
+    status_ = first_status_;
+    gauges_[0] = first_gauges_[0];
+    gauges_[2] = first_gauges_[1];
+    gauges_[4] = first_gauges_[2];
     gauges_[1] = be_i16(f.data.data());
     gauges_[3] = be_i16(f.data.data() + 2);
     gauges_[5] = be_i16(f.data.data() + 4);
-    int32_t flags = 0;
-    if (!have_first_) {  // the first frame was lost: its half (and the status) are held
-      counters_.incomplete++;
-      counters_.frames_missing++;
-      flags = flags::kIncomplete;
-      if (!have_last_) {  // nothing to hold yet: drop the half sample
-        answered_ = true;
-        return 0;
-      }
-    }
     have_first_ = false;
-    answered_ = true;
-    finish(f.host_utime, f.device_utime, flags, out[n++]);
+    reply_done();
+    finish(f.host_utime, f.device_utime, 0, out[n++]);
     return n;
   }
   // Requests of other opcodes seen on the bus (DLC 0, or 1 for row/calibration selects).
@@ -320,17 +325,24 @@ int AtiNetCanDecoder::on_frame(const CanFrame& f, RawSample out[2]) {
 
 int AtiNetCanDecoder::on_poll(int64_t host_utime, RawSample out[1]) {
   int n = 0;
-  if (have_first_) {
-    counters_.incomplete++;
-    counters_.frames_missing++;
-    finish(first_utime_, first_device_utime_, flags::kIncomplete, out[n++]);
-    have_first_ = false;
-  } else if (!answered_ && have_last_) {
-    counters_.stale++;
-    counters_.frames_missing += 2;
-    finish(host_utime, 0, flags::kStale, out[n++]);
+  if (outstanding_ > 0) {  // the previous poll's reply is not complete
+    if (have_first_ && polls_since_first_ == 0) {
+      ++polls_since_first_;  // its second frame may still come: late, not lost
+    } else if (have_first_) {  // waited a whole poll more: lost
+      counters_.incomplete++;
+      counters_.frames_lost++;
+      have_first_ = false;
+      reply_done();
+      if (have_last_) finish(host_utime, 0, flags::kIncomplete, out[n++]);
+    } else {  // nothing came for it (yet)
+      counters_.stale++;
+      if (have_last_) finish(host_utime, 0, flags::kStale, out[n++]);
+    }
   }
-  answered_ = false;
+  if (++outstanding_ > kMaxOutstanding) {  // the oldest reply waited for never came
+    counters_.frames_lost += 2;
+    outstanding_ = kMaxOutstanding;
+  }
   return n;
 }
 

@@ -88,16 +88,23 @@ class AtiNetCanDecoder {
 
   // Feeds one received frame; writes 0..2 finished samples to out[] and returns how many.
   // Frames that do not belong to the sensor, wrong DLCs and opcodes are counted.
+  //
+  // Frames are paired by reply: a second frame (0x1) completes the newest first frame (0x0)
+  // not completed yet, so a reply is never mixed with another. A reply whose second frame
+  // comes after the next poll is late, not lost: it completes then (counted in frames_late)
+  // and its sample is whole. A reply that cannot be completed (its second frame never came
+  // before the next reply began, or two polls passed; a second frame without its first)
+  // gives an INCOMPLETE copy of the last complete sample, never its own half with another's.
   int on_frame(const CanFrame& frame, RawSample out[2]);
-  // Call when a new poll is about to be sent: a previous poll that got only one frame gives
-  // an INCOMPLETE sample (the missing half held), one that got none a STALE copy of the last
-  // sample. Returns 0 or 1 samples in out[0].
+  // Call when a new poll is about to be sent: a previous poll that got no frame at all gives
+  // a STALE copy of the last complete sample (its reply may still come, late); one whose
+  // first frame came is waited for one more poll. Returns 0 or 1 samples in out[0].
   int on_poll(int64_t host_utime, RawSample out[1]);
 
-  // Forgets the poll in flight without counting it (the transport was reconnected).
+  // Forgets the polls in flight without counting them (the transport was reconnected).
   void abandon_poll() {
     have_first_ = false;
-    answered_ = true;
+    outstanding_ = 0;
   }
 
   const SensorCounters& counters() const { return counters_; }
@@ -107,13 +114,22 @@ class AtiNetCanDecoder {
 
  private:
   void finish(int64_t host_utime, int64_t device_utime, int32_t extra_flags, RawSample& out);
+  // A reply is complete or given up: one poll fewer waits.
+  void reply_done() {
+    if (outstanding_ > 0) --outstanding_;
+  }
+  static constexpr int kMaxOutstanding = 2;  // polls waited for; older replies are lost
   int base_id_;
   Matrix6d to_wrench_ = Matrix6d::Identity();
-  std::array<int32_t, 6> gauges_{};
+  std::array<int32_t, 6> gauges_{};  // of the last complete reply
   int32_t status_ = 0;
-  bool have_first_ = false;   // of the poll in flight
-  bool answered_ = false;     // any frame for the poll in flight
-  bool have_last_ = false;    // a sample was ever produced
+  // The newest reply's first frame, waiting for its second.
+  bool have_first_ = false;
+  std::array<int32_t, 3> first_gauges_{};  // SG0, SG2, SG4
+  int32_t first_status_ = 0;
+  int polls_since_first_ = 0;  // polls sent since it came
+  int outstanding_ = 0;        // polls sent whose reply is neither complete nor given up
+  bool have_last_ = false;     // a complete sample was ever produced
   int64_t first_utime_ = 0, first_device_utime_ = 0;
   SensorCounters counters_;
 };

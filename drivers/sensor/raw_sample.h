@@ -27,9 +27,10 @@ struct SensorCounters {
   int64_t wrong_dlc = 0;
   int64_t unknown_opcodes = 0;
   int64_t stray_ids = 0;
-  int64_t incomplete = 0;     // samples with a frame missing
-  int64_t stale = 0;          // polls without an answer
-  int64_t frames_missing = 0; // response frames that never came
+  int64_t incomplete = 0;     // replies with a frame missing (a held copy was published)
+  int64_t stale = 0;          // polls without an answer by the next poll (a held copy)
+  int64_t frames_lost = 0;    // response frames that never came (or came unusable)
+  int64_t frames_late = 0;    // response frames that came after the next poll, and were used
   int64_t saturated = 0;
   int64_t status_errors = 0;
   int64_t sequence_gaps = 0;

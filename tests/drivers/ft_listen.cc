@@ -2,7 +2,8 @@
 // lines until SECONDS pass or COUNT wrenches arrived (the python peers read them).
 //   W seq utime status fx fy fz tx ty tz recv_us
 //   S samples frames_received malformed wrong_dlc unknown_opcodes stray_ids incomplete stale
-//     transport_errors reconnects sequence_gaps connected biased sensor... | last_error
+//     transport_errors reconnects sequence_gaps frames_dropped frames_late connected biased
+//     sensor... | last_error
 #include <cfid/ft_status_t.hpp>
 #include <cfid/wrench_t.hpp>
 #include <lcm/lcm-cpp.hpp>
@@ -27,11 +28,11 @@ struct Printer {
     ++count;
   }
   void status(const lcm::ReceiveBuffer*, const std::string&, const cfid::ft_status_t* m) {
-    std::printf("S %lld %lld %lld %lld %lld %lld %lld %lld %lld %lld %lld %d %d %s | %s\n", (long long)m->samples,
+    std::printf("S %lld %lld %lld %lld %lld %lld %lld %lld %lld %lld %lld %lld %lld %d %d %s | %s\n", (long long)m->samples,
                 (long long)m->frames_received, (long long)m->frames_malformed, (long long)m->wrong_dlc,
                 (long long)m->unknown_opcodes, (long long)m->stray_ids, (long long)m->incomplete_samples,
                 (long long)m->stale_samples, (long long)m->transport_errors, (long long)m->reconnects,
-                (long long)m->sequence_gaps,
+                (long long)m->sequence_gaps, (long long)m->frames_dropped, (long long)m->frames_late,
                 m->connected ? 1 : 0, m->biased ? 1 : 0, m->sensor.c_str(), m->last_error.c_str());
   }
 };

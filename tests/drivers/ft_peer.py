@@ -129,6 +129,7 @@ class AtiSensor:
         self.sent = []  # (poll index, gauges, status, complete) in order
         self.polls = 0
         self.faults = {}
+        self.late = None  # a second frame held back by a "late_second" fault
         self.requests = []
         self.stop = False
         self.thread = threading.Thread(target=self._run, daemon=True)
@@ -142,6 +143,9 @@ class AtiSensor:
     def _gauges(self, k):
         g, status = self.gauge_source(k)
         fault = self.faults.get(k)
+        if self.late is not None:  # the previous reply's second frame, after this poll came
+            self._send(1, self.late)
+            self.late = None
         first = struct.pack(">Hhhh", status, g[0], g[2], g[4])
         second = struct.pack(">hhh", g[1], g[3], g[5])
         if fault == "stray":
@@ -156,6 +160,10 @@ class AtiSensor:
         self._send(0, first)
         if fault == "drop_second":
             self.sent.append((k, g, status, "incomplete"))
+            return
+        if fault == "late_second":  # sent once the next poll has come
+            self.late = second
+            self.sent.append((k, g, status, "complete"))
             return
         self._send(1, second)
         self.sent.append((k, g, status, "complete"))
@@ -235,8 +243,9 @@ class Listener:
                 self.statuses.append({"samples": int(f[1]), "frames_received": int(f[2]), "malformed": int(f[3]),
                                       "wrong_dlc": int(f[4]), "unknown_opcodes": int(f[5]), "stray_ids": int(f[6]),
                                       "incomplete": int(f[7]), "stale": int(f[8]), "transport_errors": int(f[9]),
-                                      "reconnects": int(f[10]), "sequence_gaps": int(f[11]), "connected": f[12] == "1",
-                                      "biased": f[13] == "1", "sensor": " ".join(f[14:]), "last_error": err.strip()})
+                                      "reconnects": int(f[10]), "sequence_gaps": int(f[11]),
+                                      "frames_dropped": int(f[12]), "frames_late": int(f[13]), "connected": f[14] == "1",
+                                      "biased": f[15] == "1", "sensor": " ".join(f[16:]), "last_error": err.strip()})
 
     def close(self):
         self.proc.terminate()

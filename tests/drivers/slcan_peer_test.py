@@ -33,7 +33,8 @@ def main():
     matrix, cpf, cpt = ft_peer.test_calibration()
     bus = ft_peer.VirtualBus()
     sensor = ft_peer.AtiSensor(bus.path_a, BASE_ID, matrix, cpf, cpt, gauges)
-    sensor.faults = {60: "stray", 70: "unknown_opcode", 80: "wrong_dlc", 90: "drop_second"}
+    sensor.faults = {60: "stray", 70: "unknown_opcode", 80: "wrong_dlc", 90: "drop_second", 100: "late_second",
+                     110: "late_second"}
     tmp = tempfile.mkdtemp(prefix="cfid-slcan-peer-")
     config = os.path.join(tmp, "ft.yaml")
     with open(config, "w") as f:
@@ -124,6 +125,20 @@ status_rate_hz: 10
         failures.append("BIASED missing with an initial bias configured")
     if not any(w["status"] & 32 for w in got):
         failures.append("no INCOMPLETE sample after the dropped second frame")
+    # Never a mixed sample: a flagged one (INCOMPLETE, STALE) holds a complete answer's wrench.
+    complete = [e[1] for e in expected]
+    for w in got:
+        if w["status"] & (32 | 2):
+            if not any(all(abs(w["w"][i] - e[i]) <= 1e-6 * (1 + abs(e[i])) for i in range(6)) for e in complete):
+                failures.append(f"flagged wrench seq {w['seq']} (status {w['status']}) mixes answers: {w['w']}")
+                break
+    # The late answers (polls 100, 110: the second frame after the next poll) are whole and
+    # unflagged, and so are the answers after them.
+    for k_late in (100, 101, 110, 111):
+        e = next((x[1] for x in expected if x[0] == k_late), None)
+        hit = [w for w in got if all(abs(w["w"][i] - e[i]) <= 1e-6 * (1 + abs(e[i])) for i in range(6))] if e else []
+        if not any(w["status"] & ~(4 | 16) == 0 for w in hit):
+            failures.append(f"the answer to poll {k_late} (late or after a late one) was not published whole and unflagged")
     seqs = [w["seq"] for w in got]
     if seqs != list(range(seqs[0], seqs[0] + len(seqs))):
         failures.append("FT_WRENCH seq has gaps or repeats")
@@ -136,6 +151,11 @@ status_rate_hz: 10
         for key in ("stray_ids", "unknown_opcodes", "wrong_dlc", "incomplete", "transport_errors"):
             if st[key] < 1:
                 failures.append(f"FT_STATUS {key} = {st[key]}, expected >= 1")
+        # Lost: the dropped second frame and the first of DLC 7; the late ones are not lost.
+        if st["frames_late"] < 2:
+            failures.append(f"FT_STATUS frames_late = {st['frames_late']}, expected >= 2")
+        if st["frames_dropped"] > 2 + st["stale"] * 2:
+            failures.append(f"FT_STATUS frames_dropped = {st['frames_dropped']}: late frames counted as lost?")
         if st["malformed"] < 4:  # stray + opcode + DLC + the garbage line
             failures.append(f"FT_STATUS frames_malformed = {st['malformed']}, expected >= 4")
         if "FT4711" not in st["sensor"]:

@@ -103,12 +103,14 @@ TEST_CASE("a recorded session replays through the protocol layer with every faul
   CHECK(s[1].gauges == std::array<int32_t, 6>{-1, -2, 32767, -3, -32768, -4});
   CHECK(s[1].status == 0x8001);
   CHECK(s[1].flags == (flags::kSaturated | flags::kSensorError));
-  // 3: the first frame had DLC 7 (dropped): the second comes alone, first half and status held
-  CHECK(s[2].gauges == std::array<int32_t, 6>{-1, 200, 32767, 200, -32768, 200});
+  // 3: the first frame had DLC 7 (dropped): the second comes alone and cannot be paired;
+  // never a mix of two answers: sample 2 held, flagged INCOMPLETE
+  CHECK(s[2].gauges == s[1].gauges);
   CHECK((s[2].flags & flags::kIncomplete));
-  // 4: a first frame (10, 11, 12) whose second never came before the next first frame
-  CHECK(s[3].gauges == std::array<int32_t, 6>{10, 200, 11, 200, 12, 200});
-  CHECK(s[3].flags == flags::kIncomplete);
+  // 4: a first frame (10, 11, 12) whose second never came before the next first frame: the
+  // last complete sample held again
+  CHECK(s[3].gauges == s[1].gauges);
+  CHECK((s[3].flags & flags::kIncomplete));
   // 5: complete again
   CHECK(s[4].gauges == std::array<int32_t, 6>{20, 30, 21, 31, 22, 32});
   CHECK(s[4].flags == 0);
@@ -123,8 +125,10 @@ TEST_CASE("a recorded session replays through the protocol layer with every faul
   CHECK(c.stray_ids == 3);        // 123#, extended 12345678#, remote 001#R
   CHECK(c.unknown_opcodes == 1);  // 00A#0011 (002#00 is a row-read request: ignored)
   CHECK(c.incomplete == 2);
-  CHECK(c.saturated == 2);      // samples 2 and 3 (3 holds 2's first half)
-  CHECK(c.status_errors == 2);  // likewise: 3 holds 2's status word
+  CHECK(c.frames_lost == 2);    // the DLC-7 first frame's, and the second frame after (10, 11, 12)
+  CHECK(c.frames_late == 0);
+  CHECK(c.saturated == 3);      // samples 2, 3 and 4 (3 and 4 hold 2)
+  CHECK(c.status_errors == 3);  // likewise: they hold 2's status word
   CHECK(t.counters().malformed == 2);  // the text line and the CAN FD line
   CHECK(t.counters().errors == 1);     // the bus-off error frame
 }
@@ -146,10 +150,13 @@ TEST_CASE("polls without answers give STALE copies, half answers INCOMPLETE ones
   CHECK(s[0].flags == flags::kStale);
   CHECK(s[0].gauges == std::array<int32_t, 6>{100, 200, 300, 400, 500, 600});
   CHECK(d.on_frame(a, s) == 0);
-  REQUIRE(d.on_poll(4, s) == 1);  // the second frame never came
+  CHECK(d.on_poll(4, s) == 0);    // the second frame may still come: waited for
+  REQUIRE(d.on_poll(5, s) == 1);  // it never came
   CHECK(s[0].flags == flags::kIncomplete);
+  CHECK(s[0].gauges == std::array<int32_t, 6>{100, 200, 300, 400, 500, 600});
   CHECK(d.counters().stale == 1);
   CHECK(d.counters().incomplete == 1);
+  CHECK(d.counters().frames_lost == 1);
   // a frame of base 0 on a bus where the sensor is base 3: stray
   CanFrame other = a;
   other.id = 0x00;
@@ -256,4 +263,105 @@ TEST_CASE("start-up reads recover serial, firmware, counts and the calibration m
     CHECK(std::string(e.what()).find("read counts per unit") != std::string::npos);
     CHECK(std::string(e.what()).find("0x05") != std::string::npos);
   }
+}
+
+TEST_CASE("frames are paired by reply: a late second frame completes its own reply, never a mixed sample") {
+  // The independent slcan peer's finding: a reply's second frame after the next poll gave a
+  // sample of one reply's first half and the previous reply's second half (INCOMPLETE), and
+  // the next, complete sample INCOMPLETE too.
+  AtiNetCanDecoder d(0);
+  d.set_calibration(simple_calibration());
+  RawSample s[2];
+  std::vector<RawSample> got;
+  auto frame = [&](const CanFrame& f) {
+    const int n = d.on_frame(f, s);
+    for (int i = 0; i < n; ++i) got.push_back(s[i]);
+  };
+  auto poll = [&](int64_t t) {
+    const int n = d.on_poll(t, s);
+    for (int i = 0; i < n; ++i) got.push_back(s[i]);
+  };
+  auto reply = [](int k, CanFrame& a, CanFrame& b) {
+    AtiNetCanEmulator::gauge_frames(0, {10 * k, 10 * k + 1, 10 * k + 2, 10 * k + 3, 10 * k + 4, 10 * k + 5}, 0, a, b);
+  };
+  auto gauges = [](int k) {
+    return std::array<int32_t, 6>{10 * k, 10 * k + 1, 10 * k + 2, 10 * k + 3, 10 * k + 4, 10 * k + 5};
+  };
+  CanFrame a, b;
+  // Poll 1, answered in time.
+  poll(1000);
+  reply(1, a, b);
+  frame(a);
+  frame(b);
+  // Poll 2: its first frame in time, its second only after poll 3 was sent.
+  poll(2000);
+  reply(2, a, b);
+  frame(a);
+  poll(3000);
+  frame(b);  // late
+  CanFrame a3, b3;
+  reply(3, a3, b3);
+  frame(a3);
+  frame(b3);
+  // Poll 4: no answer by poll 5, then the whole answer, late; then poll 5's.
+  poll(4000);
+  poll(5000);
+  CanFrame a4, b4, a5, b5;
+  reply(4, a4, b4);
+  reply(5, a5, b5);
+  frame(a4);
+  frame(b4);
+  frame(a5);
+  frame(b5);
+  poll(6000);
+
+  std::vector<RawSample> fresh;
+  for (const auto& r : got)
+    if (r.flags == 0) fresh.push_back(r);
+  REQUIRE(fresh.size() == 5);
+  for (int k = 1; k <= 5; ++k) {
+    INFO("reply " << k);
+    CHECK(fresh[k - 1].gauges == gauges(k));
+  }
+  // The one flagged sample: poll 4 unanswered by poll 5, a STALE copy of reply 3, not a mix.
+  REQUIRE(got.size() == 6);
+  CHECK(got[3].flags == flags::kStale);
+  CHECK(got[3].gauges == gauges(3));
+  const SensorCounters& c = d.counters();
+  CHECK(c.incomplete == 0);
+  CHECK(c.frames_lost == 0);
+  CHECK(c.frames_late == 3);  // reply 2's second frame, both of reply 4's
+  CHECK(c.stale == 1);
+}
+
+TEST_CASE("a reply that never completes gives a held copy, counted lost, not late") {
+  AtiNetCanDecoder d(0);
+  d.set_calibration(simple_calibration());
+  RawSample s[2];
+  CanFrame a, b, a2, b2;
+  AtiNetCanEmulator::gauge_frames(0, {1, 2, 3, 4, 5, 6}, 0, a, b);
+  AtiNetCanEmulator::gauge_frames(0, {7, 8, 9, 10, 11, 12}, 0, a2, b2);
+  CHECK(d.on_poll(1, s) == 0);
+  CHECK(d.on_frame(a, s) == 0);
+  REQUIRE(d.on_frame(b, s) == 1);
+  // The next reply's second frame is lost; a third reply begins.
+  CHECK(d.on_poll(2, s) == 0);
+  CHECK(d.on_frame(a2, s) == 0);
+  CHECK(d.on_poll(3, s) == 0);  // waited for one poll
+  REQUIRE(d.on_frame(a, s) == 1);  // the next first frame: reply 2 is lost
+  CHECK(s[0].flags == flags::kIncomplete);
+  CHECK(s[0].gauges == std::array<int32_t, 6>{1, 2, 3, 4, 5, 6});
+  REQUIRE(d.on_frame(b, s) == 1);
+  CHECK(s[0].flags == 0);
+  CHECK(d.counters().frames_lost == 1);
+  CHECK(d.counters().frames_late == 0);  // reply 3 answers poll 3, once reply 2 is given up
+  CHECK(d.counters().incomplete == 1);
+  // A sensor that stops answering: STALE copies, and its frames counted lost once they are
+  // more than two polls overdue.
+  for (int t = 4; t < 10; ++t) {
+    REQUIRE(d.on_poll(t, s) == (t == 4 ? 0 : 1));
+    if (t > 4) CHECK(s[0].flags == flags::kStale);
+  }
+  CHECK(d.counters().stale == 5);
+  CHECK(d.counters().frames_lost == 1 + 2 * 4);
 }
