@@ -204,6 +204,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   status_period_ns_ = static_cast<int64_t>(1e9 / params_.status_rate_hz);
   model_period_ns_ = static_cast<int64_t>(1e9 / params_.model_rate_hz);
   path_period_ns_ = static_cast<int64_t>(1e9 / params_.path_refresh_hz);
+  max_backlog_ns_ = static_cast<int64_t>(params_.max_backlog_ms * 1e6);
   stale_timeout_ns_ = static_cast<int64_t>(params_.stale_timeout_s * 1e9);
   deadline_us_ = 1e6 / params_.nominal_rate_hz;
 
@@ -262,6 +263,7 @@ void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     poses_used_.fetch_add(1, std::memory_order_relaxed);
   }
   received_.fetch_add(1, std::memory_order_relaxed);
+  last_receipt_ns_.store(in.received_ns, std::memory_order_relaxed);
   input_.push(in);  // a full ring counts an overflow and drops the wrench
   input_bell_.ring();
 }
@@ -394,6 +396,7 @@ void Estimator::publish_status() {
   s.stale_input = stale_;
   s.invalid_inputs = static_cast<int64_t>(invalid_);
   s.decode_errors = static_cast<int64_t>(decode_errors_.load(std::memory_order_relaxed));
+  s.backlog_dropped = static_cast<int64_t>(backlog_dropped_);
   if (step_time_count_ > 0) {
     auto* begin = step_times_.data();
     auto* end = begin + step_time_count_;
@@ -470,7 +473,8 @@ void Estimator::handle(const InputWrench& in) {
   int64_t since_last_us = 0;
   const bool gap = have_input_ && (__builtin_sub_overflow(in.utime, last_input_.utime, &since_last_us) ||
                                    since_last_us > stale_timeout_ns_ / 1000);
-  if (decoder_ && have_input_ && (was_stale || gap)) {
+  // Not for wrenches the backlog policy dropped: the input did not stop.
+  if (decoder_ && have_input_ && (was_stale || gap) && !dropped_since_input_) {
     // 1 ms after it, or halfway to this wrench when that is sooner (a backlog judged stale):
     // the decoder's clock never runs backwards.
     const double last_s = last_input_.utime * 1e-6, now_s = in.utime * 1e-6;
@@ -480,6 +484,7 @@ void Estimator::handle(const InputWrench& in) {
   }
   last_input_ = in;
   have_input_ = true;
+  dropped_since_input_ = false;
   const filter::StepStatus st = filter_->step(in.w, in.has_pose ? &in.pose : nullptr);
   const int64_t t1 = mono_ns();
   ++steps_;
@@ -512,6 +517,23 @@ void Estimator::handle(const InputWrench& in) {
   if ((mono_ns() - t0) * 1e-3 > deadline_us_) ++deadline_misses_;
 }
 
+int64_t Estimator::last_receipt() const {
+  return std::max(last_receipt_ns_.load(std::memory_order_relaxed), start_ns_);
+}
+
+bool Estimator::drop_if_backlogged(const InputWrench& in, int64_t now) {
+  if (max_backlog_ns_ <= 0 || now - in.received_ns <= max_backlog_ns_) return false;
+  ++backlog_dropped_;
+  dropped_since_input_ = true;
+  char text[kErrorCapacity + 1];
+  std::snprintf(text, sizeof text,
+                "FT_WRENCH seq %lld: queued %.1f ms, beyond process.max_backlog_ms %.1f: dropped (%llu so far)",
+                static_cast<long long>(in.seq), (now - in.received_ns) * 1e-6, params_.max_backlog_ms,
+                static_cast<unsigned long long>(backlog_dropped_));
+  set_error(text);
+  return true;
+}
+
 void Estimator::housekeeping(int64_t now) {
   const uint64_t decode_errors = decode_errors_.load(std::memory_order_relaxed);
   if (decode_errors != last_decode_errors_seen_) {
@@ -521,8 +543,8 @@ void Estimator::housekeeping(int64_t now) {
     set_error(text);
     last_decode_errors_seen_ = decode_errors;
   }
-  const int64_t since = last_input_ns_ ? last_input_ns_ : start_ns_;
-  if (!stale_ && now - since > stale_timeout_ns_) {
+  const int64_t since = last_receipt();
+  if (!stale_ && now - since > stale_timeout_ns_ && input_.empty()) {  // a backlog is not stale
     stale_ = true;
     if (have_belief_) publish_belief(true);  // the belief is held
     next_stale_belief_ns_ = now + status_period_ns_;
@@ -568,19 +590,32 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
     const uint32_t seen = input_bell_.value();
     InputWrench in;
     if (input_.pop(in)) {
-      handle(in);
+      const int64_t now = mono_ns();
+      if (!drop_if_backlogged(in, now)) handle(in);
       housekeeping(mono_ns());
       continue;
     }
     const int64_t now = mono_ns();
     housekeeping(now);
     int64_t next = std::min({next_status_ns_, next_model_ns_, next_path_ns_});
-    if (!stale_) next = std::min(next, (last_input_ns_ ? last_input_ns_ : start_ns_) + stale_timeout_ns_ + 1000);
+    if (!stale_) next = std::min(next, last_receipt() + stale_timeout_ns_ + 1000);
     else if (have_belief_) next = std::min(next, next_stale_belief_ns_);
     input_bell_.wait(seen, std::clamp<int64_t>(next - now, 50000, 10000000));
   }
 
   RunReport report;
+  // What is queued is stepped (the backlog policy still applies), for at most 2 s.
+  if (!io_failed_.load()) {
+    const int64_t drain_end = mono_ns() + 2000000000LL;
+    InputWrench in;
+    while (mono_ns() < drain_end && input_.pop(in)) {
+      const int64_t now = mono_ns();
+      if (!drop_if_backlogged(in, now)) {
+        handle(in);
+        ++report.drained_at_stop;
+      }
+    }
+  }
   report.dropped_at_stop = input_.size();
   // All steps final, flushed before the threads end.
   if (decoder_) {
@@ -607,6 +642,7 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   report.poses_received = poses_received_.load();
   report.poses_used = poses_used_.load();
   report.queue_overflows = input_.overflows();
+  report.backlog_dropped = backlog_dropped_;
   report.deadline_misses = deadline_misses_;
   report.messages_published = published_.load();
   report.messages_dropped = belief_status_out_.overflows() + path_model_out_.overflows();

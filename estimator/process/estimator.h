@@ -14,16 +14,23 @@
 //   longer: with the next CF_STATUS) and at path_refresh_hz whatever happens (a lost CF_PATH
 //   is recovered by the next; its run_id names this run, first_step its window's place);
 //   CF_MODEL at start and at model_rate_hz; CF_STATUS at status_rate_hz.
-// - Stale input (no wrench for stale_timeout_s): CF_STATUS says so and the last belief is
-//   republished with `stale` set at status_rate_hz; the next wrench resumes.
+// - Stale input (no wrench received for stale_timeout_s, whatever the ring holds: a backlog is
+//   not stale input): CF_STATUS says so and the last belief is republished with `stale` set
+//   at status_rate_hz; the next wrench resumes. Gaps in the input, for the decoder, are
+//   judged by the wrenches' own utimes.
+// - Backlog: a wrench that waited in the ring longer than max_backlog_ms is dropped unstepped
+//   (CF_STATUS.backlog_dropped, last_error, the run's report); the decoder is not told of a
+//   gap for it.
 // - Wrenches whose utime does not increase, or whose seq does not increase without a pause of
 //   stale_timeout_s before it (a restarted driver), wrenches with NaN or infinite values or
 //   beyond max_force / max_torque (and, with skip_flagged, SATURATED / SENSOR_ERROR /
 //   INCOMPLETE ones) are counted as invalid inputs and skipped; messages that fail
 //   lcmtypes/wire_check.h are counted as decode errors. Both are reported in
 //   CF_STATUS.last_error, and the run's report breaks the invalid ones down.
-// - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, the decoder finishes
-//   (all steps final), CF_PATH and CF_STATUS are flushed, the threads end.
+// - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, what is queued is
+//   stepped for up to 2 s (the backlog policy still applies; the rest is counted in
+//   dropped_at_stop), the decoder finishes (all steps final), CF_PATH and CF_STATUS are
+//   flushed, the threads end.
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -97,7 +104,9 @@ struct RunReport {
   uint64_t messages_published = 0;
   uint64_t messages_dropped = 0;  // output rings full (publisher behind)
   uint64_t publish_errors = 0;
-  uint64_t dropped_at_stop = 0;   // wrenches still queued when the stop came
+  uint64_t backlog_dropped = 0;   // dropped unstepped: queued longer than max_backlog_ms
+  uint64_t drained_at_stop = 0;   // queued when the stop came, stepped before the end
+  uint64_t dropped_at_stop = 0;   // queued when the stop came, not stepped (the drain's 2 s ran out)
   bool io_failed = false;         // an LCM or realtime failure ended the run
   std::string error;
 };
@@ -172,6 +181,7 @@ class Estimator {
   std::atomic<uint64_t> published_{0};
   std::atomic<uint64_t> publish_errors_{0};
   std::atomic<bool> threads_stop_{false};
+  std::atomic<int64_t> last_receipt_ns_{0};  // monotonic, of the newest wrench decoded
   std::atomic<bool> io_failed_{false};
   std::string io_error_;  // written once before io_failed_ is set
 
@@ -187,6 +197,14 @@ class Estimator {
   bool have_input_ = false;
   Eigen::VectorXd no_belief_;  // all zero, n_cf: the belief of the no-contact sample at a gap
   uint64_t steps_ = 0, invalid_ = 0, deadline_misses_ = 0, out_of_order_ = 0, implausible_ = 0;
+  uint64_t backlog_dropped_ = 0;
+  bool dropped_since_input_ = false;  // backlog drops since the last wrench stepped
+  int64_t max_backlog_ns_ = 0;
+  // The newest receipt of a wrench (or the start): input is stale when it is older than the
+  // stale timeout, however far behind the filter thread is.
+  int64_t last_receipt() const;
+  // Drops `in` (and returns true) when it waited longer than max_backlog_ms.
+  bool drop_if_backlogged(const InputWrench& in, int64_t now);
   bool have_order_ = false;  // the utime and seq of the last wrench taken in time order
   int64_t order_utime_ = 0, order_seq_ = 0;
   uint64_t received_at_last_status_ = 0;

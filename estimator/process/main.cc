@@ -72,13 +72,15 @@ int run(int argc, char** argv) {
   std::printf("%s: stopped: %llu wrenches received, %llu steps, %llu invalid (%llu out of order, "
               "%llu implausible), %llu undecodable, "
               "%llu ring overflows, %llu deadline misses, %llu messages published (%llu dropped, "
-              "%llu publish errors), %llu queued at stop, %llu poses (%llu with their wrench)\n",
+              "%llu publish errors), %llu backlog dropped, %llu drained at stop, %llu dropped at stop, "
+              "%llu poses (%llu with their wrench)\n",
               kProgram, (unsigned long long)r.wrenches_received, (unsigned long long)r.steps,
               (unsigned long long)r.invalid_inputs, (unsigned long long)r.out_of_order,
               (unsigned long long)r.implausible, (unsigned long long)r.decode_errors,
               (unsigned long long)r.queue_overflows, (unsigned long long)r.deadline_misses,
               (unsigned long long)r.messages_published, (unsigned long long)r.messages_dropped,
-              (unsigned long long)r.publish_errors, (unsigned long long)r.dropped_at_stop,
+              (unsigned long long)r.publish_errors, (unsigned long long)r.backlog_dropped,
+              (unsigned long long)r.drained_at_stop, (unsigned long long)r.dropped_at_stop,
               (unsigned long long)r.poses_received, (unsigned long long)r.poses_used);
   if (r.io_failed) throw IoError(r.error);
   return kExitOk;

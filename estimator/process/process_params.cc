@@ -19,13 +19,14 @@ ProcessParams parse_process_params(const std::string& text, const std::string& f
   const std::string ctx = "process";
   yaml::check_keys(node, file, ctx,
                    {"ring_capacity", "lcm_queue_capacity", "out_queue_slots", "nominal_rate_hz",
-                    "stale_timeout_s", "status_rate_hz", "model_rate_hz", "path_max_steps",
+                    "stale_timeout_s", "max_backlog_ms", "status_rate_hz", "model_rate_hz", "path_max_steps",
                     "path_refresh_hz", "skip_flagged", "priority", "filter_cpu", "io_cpu", "lock_memory", "channels"});
   yaml::read(node, "ring_capacity", p.ring_capacity, file, ctx);
   yaml::read(node, "lcm_queue_capacity", p.lcm_queue_capacity, file, ctx);
   yaml::read(node, "out_queue_slots", p.out_queue_slots, file, ctx);
   yaml::read(node, "nominal_rate_hz", p.nominal_rate_hz, file, ctx);
   yaml::read(node, "stale_timeout_s", p.stale_timeout_s, file, ctx);
+  yaml::read(node, "max_backlog_ms", p.max_backlog_ms, file, ctx);
   yaml::read(node, "status_rate_hz", p.status_rate_hz, file, ctx);
   yaml::read(node, "model_rate_hz", p.model_rate_hz, file, ctx);
   yaml::read(node, "path_max_steps", p.path_max_steps, file, ctx);
@@ -78,6 +79,11 @@ void validate(const ProcessParams& p, const std::string& where) {
   positive("status_rate_hz", p.status_rate_hz, 1000);
   positive("model_rate_hz", p.model_rate_hz, 1000);
   positive("path_refresh_hz", p.path_refresh_hz, 1000);
+  if (!(p.max_backlog_ms >= 0 && p.max_backlog_ms <= 60000)) {
+    std::ostringstream m;
+    m << "max_backlog_ms: must be in [0, 60000], got " << p.max_backlog_ms;
+    bad(m.str());
+  }
   for (const auto* ch : {&p.channels.wrench, &p.channels.belief, &p.channels.path,
                          &p.channels.model, &p.channels.status})
     if (ch->empty() || ch->size() > 63) bad("channels: names must have 1..63 characters");

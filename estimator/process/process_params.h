@@ -26,7 +26,11 @@ struct ProcessParams {
   int lcm_queue_capacity = 1000;   // LCM's own queue for FT_WRENCH (LCM's default is 30)
   int out_queue_slots = 512;       // encoded messages waiting for the publisher thread
   double nominal_rate_hz = 1000;   // input rate: a step longer than 1/rate is a deadline miss
-  double stale_timeout_s = 0.05;   // no wrench for this long: input is stale, belief held
+  double stale_timeout_s = 0.05;   // no wrench received for this long: input is stale, belief held
+  // A wrench that waited in the ring longer than this is dropped unstepped (counted in
+  // CF_STATUS.backlog_dropped), so that the filter's latency stays bounded when it falls
+  // behind; 0: never dropped.
+  double max_backlog_ms = 500;
   double status_rate_hz = 10;      // CF_STATUS (and the held CF_BELIEF while stale)
   double model_rate_hz = 1;        // CF_MODEL
   int path_max_steps = 1024;       // CF_PATH carries at most the newest this many steps

@@ -468,3 +468,80 @@ TEST_CASE("CF_PATH is re-published at path_refresh_hz, unchanged, with its run a
   int64_t run_id = paths.front().run_id;
   for (const auto& p : paths) CHECK(p.run_id == run_id);
 }
+
+namespace {
+// Publishes `n` wrenches (seq from `seq0`) as fast as memq takes them: a backlog for the
+// filter thread.
+void burst(lcm::LCM& lcm, int64_t seq0, int n, const Wrench& w) {
+  for (int i = 0; i < n; ++i) {
+    const auto msg = test::make_wrench(seq0 + i, w, 1000000 + 1000 * (seq0 + i));
+    lcm.publish("FT_WRENCH", &msg);
+  }
+}
+}  // namespace
+
+TEST_CASE("a backlog is not stale input; beyond max_backlog_ms the oldest are dropped, counted, reported") {
+  const model::Model m = test::corner_model_with_facets();
+  filter::FilterParams fp = small_filter();
+  fp.particles = 4000;  // slow steps: a burst is a backlog of a second or so
+  process::ProcessParams pp = test_params();
+  pp.ring_capacity = 20000;
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  constexpr int kBurst = 3000;
+  SECTION("no drops: the backlog is stepped, and input is never judged stale while it lasts") {
+    pp.max_backlog_ms = 0;
+    lcm::LCM lcm("memq://");
+    test::Collector col(lcm);
+    Running run(lcm, m, fp, pp);
+    const auto t0 = std::chrono::steady_clock::now();
+    burst(lcm, 1, kBurst, w);
+    REQUIRE(col.wait_for([&] {
+      for (const auto& b : col.beliefs()) if (!b.stale && b.wrench_seq == kBurst) return true;
+      return false;
+    }, 120));
+    const double backlog_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    INFO("the burst took " << backlog_s << " s to step");
+    CHECK(backlog_s > 0.2);  // a backlog four times the stale timeout at least
+    for (const auto& b : col.beliefs()) CHECK_FALSE(b.stale);
+    for (const auto& s : col.statuses()) CHECK_FALSE(s.stale_input);
+    run.finish();
+    CHECK(run.report.steps == static_cast<uint64_t>(kBurst));
+    CHECK(run.report.backlog_dropped == 0);
+  }
+  SECTION("max_backlog_ms 20: what waited longer is dropped, counted in CF_STATUS and the report") {
+    pp.max_backlog_ms = 20;
+    lcm::LCM lcm("memq://");
+    test::Collector col(lcm);
+    Running run(lcm, m, fp, pp);
+    burst(lcm, 1, kBurst, w);
+    REQUIRE(col.wait_for([&] {
+      for (const auto& s : col.statuses()) if (s.backlog_dropped > 0 && s.queue_depth == 0) return true;
+      return false;
+    }, 60));
+    run.finish();
+    const auto statuses = col.statuses();
+    CHECK(run.report.backlog_dropped > 0);
+    CHECK(run.report.steps + run.report.backlog_dropped == static_cast<uint64_t>(kBurst));
+    CHECK(statuses.back().backlog_dropped == static_cast<int64_t>(run.report.backlog_dropped));
+    bool reported = false;
+    for (const auto& s : statuses) reported = reported || s.last_error.find("max_backlog_ms") != std::string::npos;
+    CHECK(reported);
+    // The decoder was not told of a gap: the dropped wrenches are not "no input".
+    for (const auto& b : col.beliefs()) CHECK_FALSE(b.stale);
+  }
+  SECTION("SIGTERM (the stop flag) during a backlog: what is queued is stepped") {
+    pp.max_backlog_ms = 0;
+    lcm::LCM lcm("memq://");
+    Running run(lcm, m, fp, pp);
+    burst(lcm, 1, kBurst, w);
+    // The LCM thread queues them all within a few ms; the filter is far behind. Stop.
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    run.finish();
+    INFO("steps " << run.report.steps << ", drained " << run.report.drained_at_stop << ", dropped "
+                  << run.report.dropped_at_stop);
+    CHECK(run.report.drained_at_stop > 0);
+    CHECK(run.report.dropped_at_stop == 0);
+    CHECK(run.report.steps == run.report.wrenches_received);
+  }
+}
