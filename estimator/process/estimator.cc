@@ -455,12 +455,15 @@ void Estimator::handle(const InputWrench& in) {
   have_order_ = true;
   order_utime_ = in.utime;
   order_seq_ = in.seq;
+  // STALE and INCOMPLETE are held values (the driver's last complete sample), not fresh
+  // measurements: never stepped as such.
   constexpr int32_t kUntrusted = cfid::wrench_t::SATURATED | cfid::wrench_t::SENSOR_ERROR |
-                                 cfid::wrench_t::INCOMPLETE;
+                                 cfid::wrench_t::INCOMPLETE | cfid::wrench_t::STALE;
   if (params_.skip_flagged && (in.status & kUntrusted)) {
     ++invalid_;
-    std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: flagged %s%s%s, skipped",
+    std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: flagged %s%s%s%s, skipped",
                   static_cast<long long>(in.seq),
+                  (in.status & cfid::wrench_t::STALE) ? "STALE " : "",
                   (in.status & cfid::wrench_t::SATURATED) ? "SATURATED " : "",
                   (in.status & cfid::wrench_t::SENSOR_ERROR) ? "SENSOR_ERROR " : "",
                   (in.status & cfid::wrench_t::INCOMPLETE) ? "INCOMPLETE " : "");

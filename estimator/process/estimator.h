@@ -24,7 +24,7 @@
 // - Wrenches whose utime does not increase, or whose seq does not increase without a pause of
 //   stale_timeout_s before it (a restarted driver), wrenches with NaN or infinite values or
 //   beyond max_force / max_torque (and, with skip_flagged, SATURATED / SENSOR_ERROR /
-//   INCOMPLETE ones) are counted as invalid inputs and skipped; messages that fail
+//   INCOMPLETE / STALE ones: the last two are held values, not measurements) are counted as invalid inputs and skipped; messages that fail
 //   lcmtypes/wire_check.h are counted as decode errors. Both are reported in
 //   CF_STATUS.last_error, and the run's report breaks the invalid ones down.
 // - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, what is queued is

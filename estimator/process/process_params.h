@@ -37,7 +37,7 @@ struct ProcessParams {
   // CF_PATH is re-published this often even when unchanged (its t_now advancing), so that a
   // lost message is recovered and the exporter sees a demonstration end at any end_after_s.
   double path_refresh_hz = 2;
-  bool skip_flagged = true;        // skip wrenches flagged SATURATED, SENSOR_ERROR or INCOMPLETE
+  bool skip_flagged = true;        // skip wrenches flagged SATURATED, SENSOR_ERROR, INCOMPLETE or STALE
   // Applied with --realtime only (common/realtime.h): the filter thread at `priority`
   // pinned to `filter_cpu`, the LCM receive and publish threads at priority - 1 on `io_cpu`.
   int priority = 80;

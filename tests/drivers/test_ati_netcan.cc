@@ -156,7 +156,7 @@ TEST_CASE("polls without answers give STALE copies, half answers INCOMPLETE ones
   CHECK(s[0].gauges == std::array<int32_t, 6>{100, 200, 300, 400, 500, 600});
   CHECK(d.counters().stale == 1);
   CHECK(d.counters().incomplete == 1);
-  CHECK(d.counters().frames_lost == 1);
+  CHECK(d.counters().frames_lost == 3);  // poll 2's two frames (never answered), poll 3's second
   // a frame of base 0 on a bus where the sensor is base 3: stray
   CanFrame other = a;
   other.id = 0x00;

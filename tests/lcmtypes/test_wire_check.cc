@@ -153,7 +153,7 @@ TEST_CASE("a string with a NUL before its end is refused (found by fuzz_lcm)") {
 TEST_CASE("negative and huge counts are refused without allocating for them") {
   const cfid::cf_path_t p = sample_path();
   std::vector<uint8_t> b = bytes_of(p);
-  const size_t n_steps_at = 8 + 8 + 4 + p.model_hash.size() + 1 + 4 + p.decoder.size() + 1 + 8 + 8 + 1;
+  const size_t n_steps_at = 8 + 8 + 4 + p.model_hash.size() + 1 + 4 + p.decoder.size() + 1 + 8 + 8 + 1 + 8 + 8;  // .. in_contact, run_id, first_step
   for (int32_t n : {-1, INT32_MIN, 3, INT32_MAX, 1 << 30}) {
     put_be32(b, n_steps_at, n);
     cfid::cf_path_t out;

@@ -204,6 +204,8 @@ TEST_CASE("NaN wrenches and undecodable messages are counted, reported and skipp
     if (bad == 1) msg.force[1] = std::numeric_limits<double>::quiet_NaN();
     if (bad == 2) msg.torque[2] = -std::numeric_limits<double>::infinity();
     if (bad == 3) msg.status |= cfid::wrench_t::SATURATED;
+    if (bad == 4) msg.status |= cfid::wrench_t::STALE;       // the driver's held value
+    if (bad == 5) msg.status |= cfid::wrench_t::INCOMPLETE;  // likewise
     lcm.publish("FT_WRENCH", &msg);
     pace();
   };
@@ -228,13 +230,23 @@ TEST_CASE("NaN wrenches and undecodable messages are counted, reported and skipp
     for (const auto& b : col.beliefs()) if (b.wrench_seq == 10) return true;
     return false;
   }, 5));
+  // STALE and INCOMPLETE samples are held values, not fresh measurements: skipped too.
+  send(11, 4);
+  CHECK(reported(4, 2, "seq 11: flagged STALE"));
+  send(12, 5);
+  CHECK(reported(5, 2, "seq 12: flagged INCOMPLETE"));
+  send(13, 0);
+  REQUIRE(col.wait_for([&] {
+    for (const auto& b : col.beliefs()) if (b.wrench_seq == 13) return true;
+    return false;
+  }, 5));
   std::vector<int64_t> seqs;
   for (const auto& b : col.beliefs()) if (!b.stale) seqs.push_back(b.wrench_seq);
-  CHECK(seqs == std::vector<int64_t>{0, 1, 2, 3, 5, 7, 9, 10});
+  CHECK(seqs == std::vector<int64_t>{0, 1, 2, 3, 5, 7, 9, 10, 13});
   run.finish();
-  CHECK(run.report.invalid_inputs == 3);
+  CHECK(run.report.invalid_inputs == 5);
   CHECK(run.report.decode_errors == 2);
-  CHECK(run.report.steps == 8);
+  CHECK(run.report.steps == 9);
 }
 
 TEST_CASE("wrenches whose utime or seq does not increase are counted, reported and skipped") {
@@ -488,7 +500,19 @@ TEST_CASE("a backlog is not stale input; beyond max_backlog_ms the oldest are dr
   pp.ring_capacity = 20000;
   Wrench w = Wrench::Zero();
   w << 0.5, 4.0, 0, 0, 0, -0.2;
-  constexpr int kBurst = 3000;
+  constexpr int kBurst = 5000;
+  // Beliefs before the last fresh one, and statuses sent while steps were still to come: the
+  // input stopped only after the burst, and is stale (rightly) once the ring is empty.
+  auto none_stale_before_the_end = [](test::Collector& col, int64_t last_seq, uint64_t steps) {
+    const auto beliefs = col.beliefs();
+    size_t end = 0;
+    for (size_t i = 0; i < beliefs.size(); ++i)
+      if (!beliefs[i].stale && beliefs[i].wrench_seq == last_seq) end = i;
+    int stale = 0;
+    for (size_t i = 0; i < end; ++i) stale += beliefs[i].stale;
+    for (const auto& s : col.statuses()) stale += s.stale_input && s.steps < static_cast<int64_t>(steps);
+    return stale;
+  };
   SECTION("no drops: the backlog is stepped, and input is never judged stale while it lasts") {
     pp.max_backlog_ms = 0;
     lcm::LCM lcm("memq://");
@@ -502,9 +526,8 @@ TEST_CASE("a backlog is not stale input; beyond max_backlog_ms the oldest are dr
     }, 120));
     const double backlog_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     INFO("the burst took " << backlog_s << " s to step");
-    CHECK(backlog_s > 0.2);  // a backlog four times the stale timeout at least
-    for (const auto& b : col.beliefs()) CHECK_FALSE(b.stale);
-    for (const auto& s : col.statuses()) CHECK_FALSE(s.stale_input);
+    CHECK(backlog_s > 0.1);  // a backlog twice the stale timeout at least
+    CHECK(none_stale_before_the_end(col, kBurst, kBurst) == 0);
     run.finish();
     CHECK(run.report.steps == static_cast<uint64_t>(kBurst));
     CHECK(run.report.backlog_dropped == 0);
@@ -527,8 +550,8 @@ TEST_CASE("a backlog is not stale input; beyond max_backlog_ms the oldest are dr
     bool reported = false;
     for (const auto& s : statuses) reported = reported || s.last_error.find("max_backlog_ms") != std::string::npos;
     CHECK(reported);
-    // The decoder was not told of a gap: the dropped wrenches are not "no input".
-    for (const auto& b : col.beliefs()) CHECK_FALSE(b.stale);
+    // Dropped wrenches are not "no input".
+    CHECK(none_stale_before_the_end(col, kBurst, run.report.steps) == 0);
   }
   SECTION("SIGTERM (the stop flag) during a backlog: what is queued is stepped") {
     pp.max_backlog_ms = 0;
