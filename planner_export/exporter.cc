@@ -340,9 +340,8 @@ std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg, int64_t
                                ? (recv_utime - t_now_changed_recv_) * 1e-6 : 0;
   const bool by_stop = !msg.in_contact && stopped_s > 0 &&
                        msg.t_now - msg.t_last_contact + stopped_s >= params_.end_after_s;
-  // Steps not final are taken as they are only when the input stopped for end_after_s: the
-  // decoder gets no samples to decide them (a slow sensor still does).
-  export_ready(by_clock || by_stop, stopped_s >= params_.end_after_s, false, "");
+  // Steps not final are waited for (the estimator makes them final when its input stops).
+  export_ready(by_clock || by_stop, false, false, "");
   if (auto w = write_pending(false)) written = w;
   return written;
 }

@@ -15,8 +15,8 @@
 // process.path_refresh_hz, so t_now advances whatever the decoder's lag), or when the input
 // stopped after the contact ended (t_now stands still while CF_PATH keeps arriving for
 // end_after_s on the receipt clock), or on command (SIGUSR1 to the process, --flush offline,
-// and at shutdown). Steps not yet final are taken as they are at an explicit end or a stopped
-// input, and waited for otherwise.
+// and at shutdown). Steps not yet final are taken as they are at an explicit end, and waited
+// for otherwise (the estimator makes them final once its input stopped for decoder.lag_s).
 //
 // Writing: a plan that cannot be written (disk full, read-only, permission, link(2) refused)
 // stays in memory and is retried with back-off (0.5 s doubling to 30 s), counted and named in

@@ -205,6 +205,9 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   model_period_ns_ = static_cast<int64_t>(1e9 / params_.model_rate_hz);
   path_period_ns_ = static_cast<int64_t>(1e9 / params_.path_refresh_hz);
   max_backlog_ns_ = static_cast<int64_t>(params_.max_backlog_ms * 1e6);
+  if (decoder_)
+    flush_after_ns_ = std::max<int64_t>(stale_timeout_ns_, static_cast<int64_t>(
+                                                               decoder_->lag_samples() / params_.nominal_rate_hz * 1e9));
   stale_timeout_ns_ = static_cast<int64_t>(params_.stale_timeout_s * 1e9);
   deadline_us_ = 1e6 / params_.nominal_rate_hz;
 
@@ -477,7 +480,8 @@ void Estimator::handle(const InputWrench& in) {
   const bool gap = have_input_ && (__builtin_sub_overflow(in.utime, last_input_.utime, &since_last_us) ||
                                    since_last_us > stale_timeout_ns_ / 1000);
   // Not for wrenches the backlog policy dropped: the input did not stop.
-  if (decoder_ && have_input_ && (was_stale || gap) && !dropped_since_input_) {
+  // Not after a flush of the stopped input (housekeeping): its no-contact samples are there.
+  if (decoder_ && have_input_ && (was_stale || gap) && !dropped_since_input_ && !flushed_) {
     // 1 ms after it, or halfway to this wrench when that is sooner (a backlog judged stale):
     // the decoder's clock never runs backwards.
     const double last_s = last_input_.utime * 1e-6, now_s = in.utime * 1e-6;
@@ -485,6 +489,7 @@ void Estimator::handle(const InputWrench& in) {
     if (at > last_s && at < now_s && decoder_->push(at, no_belief_, 1.0, false, Wrench::Zero()))
       path_dirty_ = true;
   }
+  flushed_ = false;
   last_input_ = in;
   have_input_ = true;
   dropped_since_input_ = false;
@@ -505,7 +510,9 @@ void Estimator::handle(const InputWrench& in) {
   publish_belief(false);
   have_belief_ = true;
 
-  if (decoder_ && decoder_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
+  // (A wrench not after the flushed samples cannot go to the decoder: its clock never runs back.)
+  if (decoder_ && in.utime * 1e-6 > decoder_until_s_ &&
+      decoder_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
     // A new step, another CF or a step becoming final goes out now; an open step that only
     // grows is refreshed with the status (the decoder reports every decided sample).
     const std::vector<decode::PlanStep>& steps = decoder_->steps();
@@ -547,6 +554,21 @@ void Estimator::housekeeping(int64_t now) {
     last_decode_errors_seen_ = decode_errors;
   }
   const int64_t since = last_receipt();
+  // The input stopped out of contact for the decoder's lag: no sample will come to decide
+  // what is pending, so the decoder gets the lag's worth of no-contact samples after the last
+  // wrench, as finish() would decide them, and the steps become final now (CF_PATH shows it;
+  // the exporter can end the demonstration). Resumable: the next wrench continues after them.
+  if (stale_ && decoder_ && have_input_ && !flushed_ && !decoder_->in_contact() &&
+      now - since > flush_after_ns_) {
+    const double dt = 1.0 / params_.nominal_rate_hz;
+    const double t0 = last_input_.utime * 1e-6;
+    bool changed = false;
+    for (int k = 1; k <= decoder_->lag_samples() + 1; ++k)
+      changed = decoder_->push(t0 + k * dt, no_belief_, 1.0, false, Wrench::Zero()) || changed;
+    decoder_until_s_ = t0 + (decoder_->lag_samples() + 1) * dt;
+    flushed_ = true;
+    if (changed) publish_path(false);
+  }
   if (!stale_ && now - since > stale_timeout_ns_ && input_.empty()) {  // a backlog is not stale
     stale_ = true;
     if (have_belief_) publish_belief(true);  // the belief is held

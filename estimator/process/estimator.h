@@ -18,6 +18,9 @@
 //   not stale input): CF_STATUS says so and the last belief is republished with `stale` set
 //   at status_rate_hz; the next wrench resumes. Gaps in the input, for the decoder, are
 //   judged by the wrenches' own utimes.
+// - The input stopped out of contact for the decoder's lag (decoder.lag_s): the decoder gets
+//   its lag's worth of no-contact samples after the last wrench, so the steps are final (and
+//   CF_PATH says so) without waiting for SIGTERM; the next wrench continues after them.
 // - Backlog: a wrench that waited in the ring longer than max_backlog_ms is dropped unstepped
 //   (CF_STATUS.backlog_dropped, last_error, the run's report); the decoder is not told of a
 //   gap for it.
@@ -198,6 +201,11 @@ class Estimator {
   Eigen::VectorXd no_belief_;  // all zero, n_cf: the belief of the no-contact sample at a gap
   uint64_t steps_ = 0, invalid_ = 0, deadline_misses_ = 0, out_of_order_ = 0, implausible_ = 0;
   uint64_t backlog_dropped_ = 0;
+  // The stopped input's flush (housekeeping): done since the last wrench; the decoder's clock
+  // after it; how long the input must have stopped, out of contact (the decoder's lag).
+  bool flushed_ = false;
+  double decoder_until_s_ = -1e300;
+  int64_t flush_after_ns_ = INT64_MAX;
   bool dropped_since_input_ = false;  // backlog drops since the last wrench stepped
   int64_t max_backlog_ns_ = 0;
   // The newest receipt of a wrench (or the start): input is stale when it is older than the

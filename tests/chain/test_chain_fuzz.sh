@@ -107,7 +107,9 @@ case "$plan" in "$out/plans/"*) ;; *) fail "the plan $plan is not in the plan fo
 for f in "$out/plans"/*; do
   plan_check "$f"
 done
-[ "$(ls -A "$out/plans" | wc -l)" = 1 ] || fail "more than the plan in the plan folder: $(ls -A "$out/plans")"
+# The plan and the exporter's state (.cfid-exporter-HASH.state), nothing else.
+[ "$(ls -A "$out/plans" | grep -vc '^\.cfid-exporter-[0-9a-f]*\.state$')" = 1 ] ||
+  fail "more than the plan in the plan folder: $(ls -A "$out/plans")"
 echo "live plan: $(plan_cfs "$plan" | paste -sd';' -)"
 
 "$bin/cfid" export "$out/run.lcmlog" --model "$model" --out-dir "$out/offline" --end-after 0.5 > "$out/export.txt" 2>&1 ||

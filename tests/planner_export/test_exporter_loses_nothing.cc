@@ -216,17 +216,19 @@ TEST_CASE("a demonstration ends after end_after_s without contact, longer than t
 
 TEST_CASE("a demonstration ends when the input stopped after the contact, on the receipt clock") {
   // The sensor stopped 0.2 s after the contact ended: t_now stands still while the estimator
-  // keeps re-publishing; end_after_s of receipt time later the plan is written as it is.
+  // keeps re-publishing (and, after its decoder's lag, makes the steps final); end_after_s
+  // of receipt time after the contact the plan is written.
   planner_export::ExporterParams params;
   params.out_dir = temp_dir();
   params.end_after_s = 1.0;
   planner_export::Exporter ex(rect_model(), params);
-  const auto demo = walk(1.0, /*final_steps=*/false);
   const int64_t r0 = 1'700'000'100'000'000;
-  CHECK_FALSE(ex.on_path(path(demo, 3.7, 3.5, false), r0));
-  CHECK_FALSE(ex.on_path(path(demo, 3.7, 3.5, false), r0 + 500'000));
+  CHECK_FALSE(ex.on_path(path(walk(1.0, false), 3.7, 3.5, false), r0));
+  CHECK_FALSE(ex.on_path(path(walk(1.0, false), 3.7, 3.5, false), r0 + 500'000));
+  // Ended, but not final yet: waited for.
+  CHECK_FALSE(ex.on_path(path(walk(1.0, false), 3.7, 3.5, false), r0 + 1'000'000));
   CHECK(count_plans(params.out_dir) == 0);
-  auto written = ex.on_path(path(demo, 3.7, 3.5, false), r0 + 1'000'000);
+  auto written = ex.on_path(path(walk(1.0, true), 3.7, 3.5, false), r0 + 1'500'000);
   REQUIRE(written);
   check_plan_file(*written);
   CHECK(plan::read_plan(*written).truncated.empty());

@@ -449,7 +449,13 @@ TEST_CASE("CF_PATH is re-published at path_refresh_hz, unchanged, with its run a
   std::atomic<bool> stop{false};
   process::RunReport report;
   std::thread thread([&] { report = estimator.run(stop, false); });
-  const int n = static_cast<int>(demo.samples.size());
+  // The demonstration up to 20 ms after its last contact (less than the decoder's lag): only
+  // the estimator's flush of the stopped input can make the last step final before a stop.
+  int n = 0;
+  for (int i = 0; i < static_cast<int>(demo.samples.size()); ++i)
+    if (demo.labels[i].cf != "none") n = i + 1;
+  REQUIRE(n > 0);
+  n = std::min(n + 20, static_cast<int>(demo.samples.size()));
   for (int i = 0; i < n; ++i) {
     const auto msg = test::make_wrench(1 + i, demo.samples[i].w, 1000000 + 1000 * i);
     lcm.publish("FT_WRENCH", &msg);
@@ -475,6 +481,10 @@ TEST_CASE("CF_PATH is re-published at path_refresh_hz, unchanged, with its run a
   REQUIRE(a.n_steps == 1);
   CHECK(a.steps[0].cf == b.steps[0].cf);
   CHECK(a.steps[0].t_start == b.steps[0].t_start);
+  // The input stopped out of contact for longer than the decoder's lag: the steps are final
+  // before any stop (the decoder got the lag's worth of no-contact samples).
+  CHECK_FALSE(a.in_contact);
+  CHECK(a.steps[0].is_final);
   // Two CFs were demonstrated, the window holds one: the newest, at index >= 1 of the run.
   CHECK(paths.back().first_step >= 1);
   int64_t run_id = paths.front().run_id;
