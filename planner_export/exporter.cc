@@ -115,6 +115,7 @@ int64_t mono_ns() {
 }
 
 constexpr double kFirstBackoffS = 0.5, kMaxBackoffS = 30;
+constexpr int64_t kSilenceNs = 5000000000LL;  // no CF_PATH this long: the estimator is gone
 constexpr const char* kStateFormat = "cfid-exporter-state/1";
 
 }  // namespace
@@ -288,6 +289,7 @@ std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg, int64_t
   }
   if (!in_order(msg.utime, recv_utime, &last_path_utime_, "CF_PATH")) return std::nullopt;
   if (!msg.decoder.empty()) decoder_ = msg.decoder;
+  last_path_ns_ = mono_ns();
 
   std::optional<std::string> written;
   // A new estimator run: what the old one left pending is all there will be of it.
@@ -298,11 +300,14 @@ std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg, int64_t
     have_latest_ = false;
   }
   if (!have_run_) {
+    if (!(silenced_ && msg.run_id == run_id_)) {  // the same run back after a silence: as it was
+      ++counters_.estimator_runs;
+      run_id_ = msg.run_id;
+      // The run this exporter (or the one before its restart) exported from last.
+      next_index_ = have_saved_ && saved_run_ == run_id_ ? saved_index_ : 0;
+    }
     have_run_ = true;
-    ++counters_.estimator_runs;
-    run_id_ = msg.run_id;
-    // The run this exporter (or the one before its restart) exported from last.
-    next_index_ = have_saved_ && saved_run_ == run_id_ ? saved_index_ : 0;
+    silenced_ = false;
   }
   // The message's steps replace what it covers (a step may have changed, or been withdrawn
   // at the tail); steps before its window stay.
@@ -351,7 +356,18 @@ std::optional<std::string> Exporter::flush() {
   return write_pending(true);
 }
 
-std::optional<std::string> Exporter::tick() { return write_pending(false); }
+std::optional<std::string> Exporter::tick() {
+  // The estimator re-publishes CF_PATH at process.path_refresh_hz (2 Hz): silence this long
+  // with steps pending means it is gone (killed, hung, its host down).
+  if (!pending_.empty() && last_path_ns_ != 0 && mono_ns() - last_path_ns_ > kSilenceNs) {
+    export_ready(true, true, true, "no CF_PATH for " + std::to_string(kSilenceNs / 1000000000) +
+                                       " s: the estimator stopped before the demonstration ended");
+    have_run_ = false;  // whatever comes next starts afresh (the same run: after what was written)
+    silenced_ = true;
+    have_latest_ = false;
+  }
+  return write_pending(false);
+}
 
 std::string Exporter::next_plan_path() const {
   std::time_t now = std::time(nullptr);
@@ -390,6 +406,8 @@ void Exporter::export_ready(bool last_ended, bool as_is, bool explicit_end,
     }
     plan::Plan plan = make_plan(model_, steps, params_.source, decoder_);
     std::string why = last ? truncated : "";
+    if (why.empty() && !final_steps)
+      why = "ended (command, shutdown, end of the log) before its steps were final";
     if (lost > 0)
       why += std::string(why.empty() ? "" : "; ") + std::to_string(lost) + " step(s) of the path from index " +
              std::to_string(lost_first) + " never reached the exporter";

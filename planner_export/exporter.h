@@ -7,7 +7,8 @@
 // window (process.path_max_steps) is whole, and a re-published path adds nothing twice. Steps
 // that never arrived (a window that moved past them between two messages) are named in the
 // plan's `truncated:` key, as is a demonstration whose estimator run ended (a CF_PATH of a new
-// run_id) before it did.
+// run_id, or no CF_PATH for 5 s: tick()) before it did, and one ended explicitly before its
+// steps were final.
 //
 // Demonstrations: the pending steps split where no contact lasted `end_after_s` between two
 // steps; the last one ends when the estimator has seen no contact for `end_after_s` on the
@@ -104,7 +105,9 @@ class Exporter {
   // Ends the current demonstration now (command, shutdown, end of a log); writes whatever is
   // pending now, back-off or not.
   std::optional<std::string> flush();
-  // Retries the plans not written yet when their back-off has passed (call it often).
+  // Retries the plans not written yet when their back-off has passed, and ends a pending
+  // demonstration as truncated when no CF_PATH came for 5 s (the estimator is gone; it
+  // re-publishes at process.path_refresh_hz). Call it often (live only).
   std::optional<std::string> tick();
 
   const ExporterCounters& counters() const { return counters_; }
@@ -155,6 +158,8 @@ class Exporter {
   double t_now_ = 0, t_last_contact_ = 0;
   bool in_contact_ = false;
   int64_t t_now_changed_recv_ = 0;   // receipt time at which t_now last changed
+  int64_t last_path_ns_ = 0;         // monotonic, the last CF_PATH taken
+  bool silenced_ = false;            // tick() ended the run's demonstration: no CF_PATH for 5 s
   // State read at start (the run and index exported last).
   bool have_saved_ = false;
   int64_t saved_run_ = 0, saved_index_ = 0;

@@ -281,6 +281,9 @@ TEST_CASE("two demonstrations pending at once get a plan each") {
   CHECK(plan::read_plan(ex.written()[0]).steps.back().t_end == Approx(3.5));
   CHECK(plan::read_plan(ex.written()[1]).steps.front().t_start == Approx(6.0));
   for (const auto& w : ex.written()) check_plan_file(w);
+  // The second was ended by the flush before its steps were final: its plan says so.
+  CHECK(plan::read_plan(ex.written()[0]).truncated.empty());
+  CHECK(plan::read_plan(ex.written()[1]).truncated == "ended (command, shutdown, end of the log) before its steps were final");
 }
 
 TEST_CASE("a demonstration longer than the path window is whole; steps that never arrived are named") {
@@ -514,4 +517,26 @@ TEST_CASE("out_dir's writability is probed at start") {
   fault::write_errno = 0;
   CHECK_NOTHROW(planner_export::Exporter(rect_model(), params));
   CHECK(count_plans(dir) == 0);
+}
+
+TEST_CASE("no CF_PATH for 5 s with a demonstration pending: the estimator is gone, a truncated plan") {
+  planner_export::ExporterParams params;
+  params.out_dir = temp_dir();
+  params.end_after_s = 0.5;
+  planner_export::Exporter ex(rect_model(), params);
+  CHECK_FALSE(ex.on_path(path(walk(1.0, false), 3.4, 3.4, true, 9)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  CHECK_FALSE(ex.tick());  // the estimator re-publishes at 2 Hz: 2 s is a hiccup, not its end
+  std::this_thread::sleep_for(std::chrono::milliseconds(3100));
+  auto written = ex.tick();
+  REQUIRE(written);
+  const plan::Plan p = plan::read_plan(*written);
+  CHECK(p.truncated == "no CF_PATH for 5 s: the estimator stopped before the demonstration ended");
+  CHECK(p.steps.size() == 3);
+  check_plan_file(*written);
+  // The same run back after all: its later steps only, not the written ones again.
+  auto next = ex.on_path(path(concat(walk(1.0), walk(6.0)), 9.5, 8.5, false, 9));
+  REQUIRE(next);
+  CHECK(plan::read_plan(*next).steps.front().t_start == Approx(6.0));
+  CHECK(ex.counters().estimator_runs == 1);
 }
