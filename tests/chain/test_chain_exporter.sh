@@ -100,7 +100,7 @@ PYEOF
   start2=$(plan_times "$p2" | head -1 | cut -d' ' -f1)
   awk -v a="$end1" -v b="$start2" 'BEGIN {exit !(b - a >= 2.0)}' ||
     fail "the plans are not the two demonstrations: plan 1 ends at $end1, plan 2 starts at $start2"
-  echo "ok: two demonstrations, two plans, each written $(awk -v e=2 'BEGIN {print e}') s after its contact ended, before SIGTERM"
+  echo "ok: two demonstrations, two plans, both written before SIGTERM"
 }
 
 scenario_estimator_crash() {
@@ -122,9 +122,7 @@ print("%.4f %s" % ((s["t_start"] + s["t_end"]) / 2, s["cf"]))' "$out/demo.truth.
   kill -KILL "$estimator1"
   rc=0; wait "$estimator1" || rc=$?
   [ "$rc" = 137 ] || fail "the estimator was not running at the kill (exit $rc)"
-  plans_of "$out/exporter.out" > "$out/before_crash.txt"
   start_estimator estimator2
-  wait_for "$out/exporter.err" 'estimator run ended|truncated' 1 || true
   local i
   for ((i = 0; i < 200; i++)); do
     grep -l '^truncated:' $(plans_of "$out/exporter.out") > /dev/null 2>&1 && break
@@ -162,9 +160,7 @@ scenario_exporter_restart() {
   ls "$out/plans"/.cfid-exporter-*.state > /dev/null || fail "no state file in the plan folder"
   note "exporter restarted on the same folder; the estimator re-publishes plan 1's path"
   start_exporter "$out/plans" exporter2
-  sleep 3.0
-  local paths
-  paths=$(grep -c . "$out/exporter2.out" || true)
+  sleep 3.0   # six re-publications of the path that plan 1 was made from
   [ -z "$(plans_of "$out/exporter2.out")" ] || fail "the restarted exporter wrote plan 1 again: $(plans_of "$out/exporter2.out")"
   run_driver "$out/b.csv" driver_b
   wait_for "$out/exporter2.out" '^plan: ' 20 || fail "no plan 2: $(tail -3 "$out/exporter2.err")"
