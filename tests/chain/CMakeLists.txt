@@ -23,3 +23,5 @@ cfid_script_test(chain_test_motion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test
 cfid_script_test(chain_exporter_end_after_long COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh end-after-long 7701 TIMEOUT 180 LABELS chain)
 cfid_script_test(chain_exporter_estimator_crash COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh estimator-crash 7702 TIMEOUT 180 LABELS chain)
 cfid_script_test(chain_exporter_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh exporter-restart 7703 TIMEOUT 180 LABELS chain)
+cfid_script_test(chain_exporter_disk_full COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh disk-full 7705 TIMEOUT 180 LABELS chain)
+set_tests_properties(chain_exporter_disk_full PROPERTIES SKIP_RETURN_CODE 77)

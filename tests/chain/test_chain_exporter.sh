@@ -12,6 +12,9 @@
 #   exporter-restart  the exporter SIGKILLed after plan 1 and restarted on the same folder: the
 #                     estimator's re-published path does not make plan 1 again; the next
 #                     demonstration is plan 2 with its own steps only.
+#   disk-full         the plan folder (a tmpfs) full when the demonstration ends: the plan is
+#                     kept, reported and written once there is room (skipped, 77, without
+#                     mount(2)).
 # Every plan must pass `cfid plan check`; the processes exit 0 on SIGTERM.
 source "$(dirname "${BASH_SOURCE[0]}")/chain_lib.sh"
 scenario=${1:?usage: test_chain_exporter.sh SCENARIO PORT}
@@ -181,7 +184,36 @@ scenario_exporter_restart() {
   echo "ok: a restarted exporter wrote nothing twice and the next demonstration alone"
 }
 
+# The plan folder on a small tmpfs of its own (needs mount(2): exit 77, skipped, without it),
+# full when the demonstration ends: the exporter keeps the plan, says so in its log and
+# retries; once there is room the plan is written, and the exporter never stopped.
+scenario_disk_full() {
+  mkdir -p "$out/plans"
+  mount -t tmpfs -o size=512k tmpfs "$out/plans" 2>/dev/null || { echo "SKIP: cannot mount a tmpfs (not root?)"; exit 77; }
+  trap 'umount "$out/plans" 2>/dev/null || true; chain_cleanup' EXIT
+  chain_model
+  chain_demo "$out/a.csv" "B.v0/A.e2;B.e0/A.e2;B.v1/A.e2" 41
+  start_exporter "$out/plans" exporter
+  start_estimator estimator
+  dd if=/dev/zero of="$out/plans/filler" bs=4k 2> /dev/null || true   # until ENOSPC
+  note "the plan folder is full: $(df -h "$out/plans" | tail -1)"
+  run_driver "$out/a.csv" driver_a
+  wait_for "$out/exporter.err" 'kept in memory, retried in' 20 ||
+    fail "the exporter did not report the plan it could not write: $(tail -3 "$out/exporter.err")"
+  grep -m1 'kept in memory' "$out/exporter.err"
+  [ -z "$(plans_of "$out/exporter.out")" ] || fail "a plan was written into a full folder?"
+  kill -0 "$exporter_pid" || fail "the exporter died on the full disk"
+  rm -f "$out/plans/filler"
+  note "room again: the next retry writes it"
+  wait_for "$out/exporter.out" '^plan: ' 60 || fail "the plan was not written once there was room: $(tail -3 "$out/exporter.err")"
+  stop_all
+  check_plans "$out/exporter.out"
+  [ "$(summary_count "$out/exporter.err" "write errors")" -ge 1 ] || fail "no write error counted: $(tail -1 "$out/exporter.err")"
+  echo "ok: a full disk kept the plan in memory; it was written when there was room"
+}
+
 case "$scenario" in
+  disk-full) scenario_disk_full ;;
   end-after-long) scenario_end_after_long ;;
   estimator-crash) scenario_estimator_crash ;;
   exporter-restart) scenario_exporter_restart ;;
