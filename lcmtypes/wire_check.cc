@@ -117,7 +117,7 @@ template <> std::string check_wire<cfid::ft_status_t>(const void* d, size_t n) {
   w.skip(8 + 8 * 7 + 4, "sample_rate_hz .. last_status_word");
   w.skip(6 * 8 + 1 + 1 + 8, "bias .. reconnects");
   w.string("last_error");
-  w.skip(8 * 8, "stale_samples .. restarts");
+  w.skip(9 * 8, "stale_samples .. frames_late");
   return w.finish();
 }
 
@@ -154,7 +154,7 @@ template <> std::string check_wire<cfid::cf_path_t>(const void* d, size_t n) {
   w.skip(8, "utime");
   w.string("model_hash");
   w.string("decoder");
-  w.skip(8 + 8 + 1, "t_now, t_last_contact, in_contact");
+  w.skip(8 + 8 + 1 + 8 + 8, "t_now .. first_step");
   const size_t step_bytes = static_cast<size_t>(cfid::cf_path_step_t{}._getEncodedSizeNoHash());
   int32_t n_steps = 0;
   w.count("n_steps", &n_steps, step_bytes);
@@ -169,6 +169,7 @@ template <> std::string check_wire<cfid::cf_status_t>(const void* d, size_t n) {
   w.string("model_hash");
   w.skip(8 + 8 + 8 + 4 + 4 + 8 + 1 + 8 + 8 + 4 + 8 + 8 + 4 + 4, "input_rate_hz .. step_time_max_us");
   w.string("last_error");
+  w.skip(8, "backlog_dropped");
   return w.finish();
 }
 

@@ -194,6 +194,7 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   model_msg_ = model_message(model_);
   no_belief_ = Eigen::VectorXd::Zero(model_.n_cf());
   path_msg_ = sized_path(model_, params_);
+  path_msg_.run_id = wall_utime();  // this run; a restarted estimator has another
   path_msg_.decoder.assign(decoder_ ? decode::to_string(decode::Method::kFixedLag) : "none");
   if (path_msg_.decoder.size() > kDecoderNameCapacity) path_msg_.decoder.resize(kDecoderNameCapacity);
   path_msg_.steps.clear();  // capacity stays
@@ -202,6 +203,11 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
 
   status_period_ns_ = static_cast<int64_t>(1e9 / params_.status_rate_hz);
   model_period_ns_ = static_cast<int64_t>(1e9 / params_.model_rate_hz);
+  path_period_ns_ = static_cast<int64_t>(1e9 / params_.path_refresh_hz);
+  max_backlog_ns_ = static_cast<int64_t>(params_.max_backlog_ms * 1e6);
+  if (decoder_)
+    flush_after_ns_ = std::max<int64_t>(stale_timeout_ns_, static_cast<int64_t>(
+                                                               decoder_->lag_samples() / params_.nominal_rate_hz * 1e9));
   stale_timeout_ns_ = static_cast<int64_t>(params_.stale_timeout_s * 1e9);
   deadline_us_ = 1e6 / params_.nominal_rate_hz;
 
@@ -260,6 +266,7 @@ void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     poses_used_.fetch_add(1, std::memory_order_relaxed);
   }
   received_.fetch_add(1, std::memory_order_relaxed);
+  last_receipt_ns_.store(in.received_ns, std::memory_order_relaxed);
   input_.push(in);  // a full ring counts an overflow and drops the wrench
   input_bell_.ring();
 }
@@ -364,6 +371,7 @@ void Estimator::publish_path(bool wait_for_room) {
     out.is_final = s.is_final;
   }
   path_msg_.n_steps = n - first;
+  path_msg_.first_step = static_cast<int64_t>(decoder_->dropped_steps()) + first;
   path_sent_steps_ = n;
   path_sent_cf_ = n > 0 ? steps.back().cf : -1;
   path_sent_final_ = n > 0 && steps.back().is_final;
@@ -391,6 +399,7 @@ void Estimator::publish_status() {
   s.stale_input = stale_;
   s.invalid_inputs = static_cast<int64_t>(invalid_);
   s.decode_errors = static_cast<int64_t>(decode_errors_.load(std::memory_order_relaxed));
+  s.backlog_dropped = static_cast<int64_t>(backlog_dropped_);
   if (step_time_count_ > 0) {
     auto* begin = step_times_.data();
     auto* end = begin + step_time_count_;
@@ -449,12 +458,15 @@ void Estimator::handle(const InputWrench& in) {
   have_order_ = true;
   order_utime_ = in.utime;
   order_seq_ = in.seq;
+  // STALE and INCOMPLETE are held values (the driver's last complete sample), not fresh
+  // measurements: never stepped as such.
   constexpr int32_t kUntrusted = cfid::wrench_t::SATURATED | cfid::wrench_t::SENSOR_ERROR |
-                                 cfid::wrench_t::INCOMPLETE;
+                                 cfid::wrench_t::INCOMPLETE | cfid::wrench_t::STALE;
   if (params_.skip_flagged && (in.status & kUntrusted)) {
     ++invalid_;
-    std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: flagged %s%s%s, skipped",
+    std::snprintf(text, sizeof text, "FT_WRENCH seq %lld: flagged %s%s%s%s, skipped",
                   static_cast<long long>(in.seq),
+                  (in.status & cfid::wrench_t::STALE) ? "STALE " : "",
                   (in.status & cfid::wrench_t::SATURATED) ? "SATURATED " : "",
                   (in.status & cfid::wrench_t::SENSOR_ERROR) ? "SENSOR_ERROR " : "",
                   (in.status & cfid::wrench_t::INCOMPLETE) ? "INCOMPLETE " : "");
@@ -467,7 +479,9 @@ void Estimator::handle(const InputWrench& in) {
   int64_t since_last_us = 0;
   const bool gap = have_input_ && (__builtin_sub_overflow(in.utime, last_input_.utime, &since_last_us) ||
                                    since_last_us > stale_timeout_ns_ / 1000);
-  if (decoder_ && have_input_ && (was_stale || gap)) {
+  // Not for wrenches the backlog policy dropped: the input did not stop.
+  // Not after a flush of the stopped input (housekeeping): its no-contact samples are there.
+  if (decoder_ && have_input_ && (was_stale || gap) && !dropped_since_input_ && !flushed_) {
     // 1 ms after it, or halfway to this wrench when that is sooner (a backlog judged stale):
     // the decoder's clock never runs backwards.
     const double last_s = last_input_.utime * 1e-6, now_s = in.utime * 1e-6;
@@ -475,8 +489,10 @@ void Estimator::handle(const InputWrench& in) {
     if (at > last_s && at < now_s && decoder_->push(at, no_belief_, 1.0, false, Wrench::Zero()))
       path_dirty_ = true;
   }
+  flushed_ = false;
   last_input_ = in;
   have_input_ = true;
+  dropped_since_input_ = false;
   const filter::StepStatus st = filter_->step(in.w, in.has_pose ? &in.pose : nullptr);
   const int64_t t1 = mono_ns();
   ++steps_;
@@ -494,7 +510,9 @@ void Estimator::handle(const InputWrench& in) {
   publish_belief(false);
   have_belief_ = true;
 
-  if (decoder_ && decoder_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
+  // (A wrench not after the flushed samples cannot go to the decoder: its clock never runs back.)
+  if (decoder_ && in.utime * 1e-6 > decoder_until_s_ &&
+      decoder_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
     // A new step, another CF or a step becoming final goes out now; an open step that only
     // grows is refreshed with the status (the decoder reports every decided sample).
     const std::vector<decode::PlanStep>& steps = decoder_->steps();
@@ -509,6 +527,23 @@ void Estimator::handle(const InputWrench& in) {
   if ((mono_ns() - t0) * 1e-3 > deadline_us_) ++deadline_misses_;
 }
 
+int64_t Estimator::last_receipt() const {
+  return std::max(last_receipt_ns_.load(std::memory_order_relaxed), start_ns_);
+}
+
+bool Estimator::drop_if_backlogged(const InputWrench& in, int64_t now) {
+  if (max_backlog_ns_ <= 0 || now - in.received_ns <= max_backlog_ns_) return false;
+  ++backlog_dropped_;
+  dropped_since_input_ = true;
+  char text[kErrorCapacity + 1];
+  std::snprintf(text, sizeof text,
+                "FT_WRENCH seq %lld: queued %.1f ms, beyond process.max_backlog_ms %.1f: dropped (%llu so far)",
+                static_cast<long long>(in.seq), (now - in.received_ns) * 1e-6, params_.max_backlog_ms,
+                static_cast<unsigned long long>(backlog_dropped_));
+  set_error(text);
+  return true;
+}
+
 void Estimator::housekeeping(int64_t now) {
   const uint64_t decode_errors = decode_errors_.load(std::memory_order_relaxed);
   if (decode_errors != last_decode_errors_seen_) {
@@ -518,14 +553,33 @@ void Estimator::housekeeping(int64_t now) {
     set_error(text);
     last_decode_errors_seen_ = decode_errors;
   }
-  const int64_t since = last_input_ns_ ? last_input_ns_ : start_ns_;
-  if (!stale_ && now - since > stale_timeout_ns_) {
+  const int64_t since = last_receipt();
+  // The input stopped out of contact for the decoder's lag: no sample will come to decide
+  // what is pending, so the decoder gets the lag's worth of no-contact samples after the last
+  // wrench, as finish() would decide them, and the steps become final now (CF_PATH shows it;
+  // the exporter can end the demonstration). Resumable: the next wrench continues after them.
+  if (stale_ && decoder_ && have_input_ && !flushed_ && !decoder_->in_contact() &&
+      now - since > flush_after_ns_) {
+    const double dt = 1.0 / params_.nominal_rate_hz;
+    const double t0 = last_input_.utime * 1e-6;
+    bool changed = false;
+    for (int k = 1; k <= decoder_->lag_samples() + 1; ++k)
+      changed = decoder_->push(t0 + k * dt, no_belief_, 1.0, false, Wrench::Zero()) || changed;
+    decoder_until_s_ = t0 + (decoder_->lag_samples() + 1) * dt;
+    flushed_ = true;
+    if (changed) publish_path(false);
+  }
+  if (!stale_ && now - since > stale_timeout_ns_ && input_.empty()) {  // a backlog is not stale
     stale_ = true;
     if (have_belief_) publish_belief(true);  // the belief is held
     next_stale_belief_ns_ = now + status_period_ns_;
   } else if (stale_ && have_belief_ && now >= next_stale_belief_ns_) {
     publish_belief(true);
     next_stale_belief_ns_ = now + status_period_ns_;
+  }
+  if (now >= next_path_ns_) {
+    publish_path(false);  // unchanged or not: a lost CF_PATH is recovered, t_now advances
+    next_path_ns_ = std::max(next_path_ns_ + path_period_ns_, now - path_period_ns_ / 2);
   }
   if (now >= next_status_ns_) {
     if (path_dirty_) publish_path(false);
@@ -543,6 +597,7 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   start_ns_ = mono_ns();
   next_status_ns_ = start_ns_ + status_period_ns_;
   next_model_ns_ = start_ns_ + model_period_ns_;
+  next_path_ns_ = start_ns_ + path_period_ns_;
   publish_model();  // at start
 
   // The LCM threads never see SIGINT / SIGTERM (a signal must not fail lcm_handle with EINTR);
@@ -560,19 +615,32 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
     const uint32_t seen = input_bell_.value();
     InputWrench in;
     if (input_.pop(in)) {
-      handle(in);
+      const int64_t now = mono_ns();
+      if (!drop_if_backlogged(in, now)) handle(in);
       housekeeping(mono_ns());
       continue;
     }
     const int64_t now = mono_ns();
     housekeeping(now);
-    int64_t next = std::min(next_status_ns_, next_model_ns_);
-    if (!stale_) next = std::min(next, (last_input_ns_ ? last_input_ns_ : start_ns_) + stale_timeout_ns_ + 1000);
+    int64_t next = std::min({next_status_ns_, next_model_ns_, next_path_ns_});
+    if (!stale_) next = std::min(next, last_receipt() + stale_timeout_ns_ + 1000);
     else if (have_belief_) next = std::min(next, next_stale_belief_ns_);
     input_bell_.wait(seen, std::clamp<int64_t>(next - now, 50000, 10000000));
   }
 
   RunReport report;
+  // What is queued is stepped (the backlog policy still applies), for at most 2 s.
+  if (!io_failed_.load()) {
+    const int64_t drain_end = mono_ns() + 2000000000LL;
+    InputWrench in;
+    while (mono_ns() < drain_end && input_.pop(in)) {
+      const int64_t now = mono_ns();
+      if (!drop_if_backlogged(in, now)) {
+        handle(in);
+        ++report.drained_at_stop;
+      }
+    }
+  }
   report.dropped_at_stop = input_.size();
   // All steps final, flushed before the threads end.
   if (decoder_) {
@@ -599,6 +667,7 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   report.poses_received = poses_received_.load();
   report.poses_used = poses_used_.load();
   report.queue_overflows = input_.overflows();
+  report.backlog_dropped = backlog_dropped_;
   report.deadline_misses = deadline_misses_;
   report.messages_published = published_.load();
   report.messages_dropped = belief_status_out_.overflows() + path_model_out_.overflows();

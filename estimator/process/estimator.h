@@ -11,18 +11,29 @@
 //   When idle it sleeps on a futex doorbell (with a timeout for its timers).
 // - CF_BELIEF per wrench (with the wrench's utime and seq); CF_PATH when the decoder's path
 //   changes (a step added, its CF changed, a step final: at once; an open step that only grew
-//   longer: with the next CF_STATUS); CF_MODEL at start and at model_rate_hz; CF_STATUS at
-//   status_rate_hz.
-// - Stale input (no wrench for stale_timeout_s): CF_STATUS says so and the last belief is
-//   republished with `stale` set at status_rate_hz; the next wrench resumes.
+//   longer: with the next CF_STATUS) and at path_refresh_hz whatever happens (a lost CF_PATH
+//   is recovered by the next; its run_id names this run, first_step its window's place);
+//   CF_MODEL at start and at model_rate_hz; CF_STATUS at status_rate_hz.
+// - Stale input (no wrench received for stale_timeout_s, whatever the ring holds: a backlog is
+//   not stale input): CF_STATUS says so and the last belief is republished with `stale` set
+//   at status_rate_hz; the next wrench resumes. Gaps in the input, for the decoder, are
+//   judged by the wrenches' own utimes.
+// - The input stopped out of contact for the decoder's lag (decoder.lag_s): the decoder gets
+//   its lag's worth of no-contact samples after the last wrench, so the steps are final (and
+//   CF_PATH says so) without waiting for SIGTERM; the next wrench continues after them.
+// - Backlog: a wrench that waited in the ring longer than max_backlog_ms is dropped unstepped
+//   (CF_STATUS.backlog_dropped, last_error, the run's report); the decoder is not told of a
+//   gap for it.
 // - Wrenches whose utime does not increase, or whose seq does not increase without a pause of
 //   stale_timeout_s before it (a restarted driver), wrenches with NaN or infinite values or
 //   beyond max_force / max_torque (and, with skip_flagged, SATURATED / SENSOR_ERROR /
-//   INCOMPLETE ones) are counted as invalid inputs and skipped; messages that fail
+//   INCOMPLETE / STALE ones: the last two are held values, not measurements) are counted as invalid inputs and skipped; messages that fail
 //   lcmtypes/wire_check.h are counted as decode errors. Both are reported in
 //   CF_STATUS.last_error, and the run's report breaks the invalid ones down.
-// - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, the decoder finishes
-//   (all steps final), CF_PATH and CF_STATUS are flushed, the threads end.
+// - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, what is queued is
+//   stepped for up to 2 s (the backlog policy still applies; the rest is counted in
+//   dropped_at_stop), the decoder finishes (all steps final), CF_PATH and CF_STATUS are
+//   flushed, the threads end.
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -96,7 +107,9 @@ struct RunReport {
   uint64_t messages_published = 0;
   uint64_t messages_dropped = 0;  // output rings full (publisher behind)
   uint64_t publish_errors = 0;
-  uint64_t dropped_at_stop = 0;   // wrenches still queued when the stop came
+  uint64_t backlog_dropped = 0;   // dropped unstepped: queued longer than max_backlog_ms
+  uint64_t drained_at_stop = 0;   // queued when the stop came, stepped before the end
+  uint64_t dropped_at_stop = 0;   // queued when the stop came, not stepped (the drain's 2 s ran out)
   bool io_failed = false;         // an LCM or realtime failure ended the run
   std::string error;
 };
@@ -171,6 +184,7 @@ class Estimator {
   std::atomic<uint64_t> published_{0};
   std::atomic<uint64_t> publish_errors_{0};
   std::atomic<bool> threads_stop_{false};
+  std::atomic<int64_t> last_receipt_ns_{0};  // monotonic, of the newest wrench decoded
   std::atomic<bool> io_failed_{false};
   std::string io_error_;  // written once before io_failed_ is set
 
@@ -179,13 +193,26 @@ class Estimator {
   bool stale_ = false;
   int64_t start_ns_ = 0;
   int64_t last_input_ns_ = 0;
-  int64_t next_status_ns_ = 0, next_model_ns_ = 0, next_stale_belief_ns_ = 0;
-  int64_t status_period_ns_ = 0, model_period_ns_ = 0, stale_timeout_ns_ = 0;
+  int64_t next_status_ns_ = 0, next_model_ns_ = 0, next_stale_belief_ns_ = 0, next_path_ns_ = 0;
+  int64_t status_period_ns_ = 0, model_period_ns_ = 0, stale_timeout_ns_ = 0, path_period_ns_ = 0;
   double deadline_us_ = 0;
   InputWrench last_input_;
   bool have_input_ = false;
   Eigen::VectorXd no_belief_;  // all zero, n_cf: the belief of the no-contact sample at a gap
   uint64_t steps_ = 0, invalid_ = 0, deadline_misses_ = 0, out_of_order_ = 0, implausible_ = 0;
+  uint64_t backlog_dropped_ = 0;
+  // The stopped input's flush (housekeeping): done since the last wrench; the decoder's clock
+  // after it; how long the input must have stopped, out of contact (the decoder's lag).
+  bool flushed_ = false;
+  double decoder_until_s_ = -1e300;
+  int64_t flush_after_ns_ = INT64_MAX;
+  bool dropped_since_input_ = false;  // backlog drops since the last wrench stepped
+  int64_t max_backlog_ns_ = 0;
+  // The newest receipt of a wrench (or the start): input is stale when it is older than the
+  // stale timeout, however far behind the filter thread is.
+  int64_t last_receipt() const;
+  // Drops `in` (and returns true) when it waited longer than max_backlog_ms.
+  bool drop_if_backlogged(const InputWrench& in, int64_t now);
   bool have_order_ = false;  // the utime and seq of the last wrench taken in time order
   int64_t order_utime_ = 0, order_seq_ = 0;
   uint64_t received_at_last_status_ = 0;

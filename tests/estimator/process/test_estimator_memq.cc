@@ -204,6 +204,8 @@ TEST_CASE("NaN wrenches and undecodable messages are counted, reported and skipp
     if (bad == 1) msg.force[1] = std::numeric_limits<double>::quiet_NaN();
     if (bad == 2) msg.torque[2] = -std::numeric_limits<double>::infinity();
     if (bad == 3) msg.status |= cfid::wrench_t::SATURATED;
+    if (bad == 4) msg.status |= cfid::wrench_t::STALE;       // the driver's held value
+    if (bad == 5) msg.status |= cfid::wrench_t::INCOMPLETE;  // likewise
     lcm.publish("FT_WRENCH", &msg);
     pace();
   };
@@ -228,13 +230,23 @@ TEST_CASE("NaN wrenches and undecodable messages are counted, reported and skipp
     for (const auto& b : col.beliefs()) if (b.wrench_seq == 10) return true;
     return false;
   }, 5));
+  // STALE and INCOMPLETE samples are held values, not fresh measurements: skipped too.
+  send(11, 4);
+  CHECK(reported(4, 2, "seq 11: flagged STALE"));
+  send(12, 5);
+  CHECK(reported(5, 2, "seq 12: flagged INCOMPLETE"));
+  send(13, 0);
+  REQUIRE(col.wait_for([&] {
+    for (const auto& b : col.beliefs()) if (b.wrench_seq == 13) return true;
+    return false;
+  }, 5));
   std::vector<int64_t> seqs;
   for (const auto& b : col.beliefs()) if (!b.stale) seqs.push_back(b.wrench_seq);
-  CHECK(seqs == std::vector<int64_t>{0, 1, 2, 3, 5, 7, 9, 10});
+  CHECK(seqs == std::vector<int64_t>{0, 1, 2, 3, 5, 7, 9, 10, 13});
   run.finish();
-  CHECK(run.report.invalid_inputs == 3);
+  CHECK(run.report.invalid_inputs == 5);
   CHECK(run.report.decode_errors == 2);
-  CHECK(run.report.steps == 8);
+  CHECK(run.report.steps == 9);
 }
 
 TEST_CASE("wrenches whose utime or seq does not increase are counted, reported and skipped") {
@@ -415,4 +427,154 @@ TEST_CASE("the LCM URL: flag, then LCM_DEFAULT_URL, then the default") {
   CHECK(cli::resolve_lcm_url("") == "memq://");
   CHECK(cli::resolve_lcm_url("udpm://239.255.76.67:7699?ttl=0") == "udpm://239.255.76.67:7699?ttl=0");
   unsetenv("LCM_DEFAULT_URL");
+}
+
+TEST_CASE("CF_PATH is re-published at path_refresh_hz, unchanged, with its run and window place") {
+  // A lost CF_PATH (the final one above all) is recovered by the next: the estimator sends
+  // the path again and again while nothing changes, and t_now follows the input.
+  const model::Model m = test::corner_model_with_facets();
+  simulate::SimParams sp;
+  sp.seed = 4;
+  const auto demo = simulate::simulate(m, {"B.v0/A.e0", "B.e0/A.e0"}, sp);
+  lcm::LCM lcm("memq://");
+  test::Collector col(lcm);
+  process::ProcessParams pp = test_params();
+  pp.path_refresh_hz = 10;
+  pp.path_max_steps = 1;  // the window: the newest step only
+  decode::DecoderParams dp;
+  dp.method = decode::Method::kFixedLag;
+  dp.lag_s = 0.1;
+  auto decoder = std::make_unique<decode::FixedLagDecoder>(m, dp);
+  Estimator estimator(m, small_filter(), pp, lcm, std::move(decoder));
+  std::atomic<bool> stop{false};
+  process::RunReport report;
+  std::thread thread([&] { report = estimator.run(stop, false); });
+  // The demonstration up to 20 ms after its last contact (less than the decoder's lag): only
+  // the estimator's flush of the stopped input can make the last step final before a stop.
+  int n = 0;
+  for (int i = 0; i < static_cast<int>(demo.samples.size()); ++i)
+    if (demo.labels[i].cf != "none") n = i + 1;
+  REQUIRE(n > 0);
+  n = std::min(n + 20, static_cast<int>(demo.samples.size()));
+  for (int i = 0; i < n; ++i) {
+    const auto msg = test::make_wrench(1 + i, demo.samples[i].w, 1000000 + 1000 * i);
+    lcm.publish("FT_WRENCH", &msg);
+    pace();
+  }
+  // Input stopped; the path goes on being sent, identical but for utime.
+  const size_t before = col.paths().size();
+  REQUIRE(col.wait_for([&] { return col.paths().size() >= before + 5; }, 5));
+  stop = true;
+  thread.join();
+  for (int i = 0; i < 20; ++i) lcm.handleTimeout(5);
+  const auto paths = col.paths();
+  REQUIRE(paths.size() >= before + 5);
+  const auto& a = paths[paths.size() - 3];
+  const auto& b = paths[paths.size() - 2];
+  CHECK(b.utime > a.utime);
+  CHECK(a.run_id == b.run_id);
+  CHECK(a.run_id > 1'600'000'000'000'000);  // the run's start, wall clock us
+  CHECK(a.t_now == Approx(1.0 + 0.001 * (n - 1)));
+  CHECK(b.t_now == a.t_now);
+  CHECK(a.n_steps == b.n_steps);
+  CHECK(a.first_step == b.first_step);
+  REQUIRE(a.n_steps == 1);
+  CHECK(a.steps[0].cf == b.steps[0].cf);
+  CHECK(a.steps[0].t_start == b.steps[0].t_start);
+  // The input stopped out of contact for longer than the decoder's lag: the steps are final
+  // before any stop (the decoder got the lag's worth of no-contact samples).
+  CHECK_FALSE(a.in_contact);
+  CHECK(a.steps[0].is_final);
+  // Two CFs were demonstrated, the window holds one: the newest, at index >= 1 of the run.
+  CHECK(paths.back().first_step >= 1);
+  int64_t run_id = paths.front().run_id;
+  for (const auto& p : paths) CHECK(p.run_id == run_id);
+}
+
+namespace {
+// Publishes `n` wrenches (seq from `seq0`) as fast as memq takes them: a backlog for the
+// filter thread.
+void burst(lcm::LCM& lcm, int64_t seq0, int n, const Wrench& w) {
+  for (int i = 0; i < n; ++i) {
+    const auto msg = test::make_wrench(seq0 + i, w, 1000000 + 1000 * (seq0 + i));
+    lcm.publish("FT_WRENCH", &msg);
+  }
+}
+}  // namespace
+
+TEST_CASE("a backlog is not stale input; beyond max_backlog_ms the oldest are dropped, counted, reported") {
+  const model::Model m = test::corner_model_with_facets();
+  filter::FilterParams fp = small_filter();
+  fp.particles = 4000;  // slow steps: a burst is a backlog of a second or so
+  process::ProcessParams pp = test_params();
+  pp.ring_capacity = 20000;
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  constexpr int kBurst = 5000;
+  // Beliefs before the last fresh one, and statuses sent while steps were still to come: the
+  // input stopped only after the burst, and is stale (rightly) once the ring is empty.
+  auto none_stale_before_the_end = [](test::Collector& col, int64_t last_seq, uint64_t steps) {
+    const auto beliefs = col.beliefs();
+    size_t end = 0;
+    for (size_t i = 0; i < beliefs.size(); ++i)
+      if (!beliefs[i].stale && beliefs[i].wrench_seq == last_seq) end = i;
+    int stale = 0;
+    for (size_t i = 0; i < end; ++i) stale += beliefs[i].stale;
+    for (const auto& s : col.statuses()) stale += s.stale_input && s.steps < static_cast<int64_t>(steps);
+    return stale;
+  };
+  SECTION("no drops: the backlog is stepped, and input is never judged stale while it lasts") {
+    pp.max_backlog_ms = 0;
+    lcm::LCM lcm("memq://");
+    test::Collector col(lcm);
+    Running run(lcm, m, fp, pp);
+    const auto t0 = std::chrono::steady_clock::now();
+    burst(lcm, 1, kBurst, w);
+    REQUIRE(col.wait_for([&] {
+      for (const auto& b : col.beliefs()) if (!b.stale && b.wrench_seq == kBurst) return true;
+      return false;
+    }, 120));
+    const double backlog_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    INFO("the burst took " << backlog_s << " s to step");
+    CHECK(backlog_s > 0.1);  // a backlog twice the stale timeout at least
+    CHECK(none_stale_before_the_end(col, kBurst, kBurst) == 0);
+    run.finish();
+    CHECK(run.report.steps == static_cast<uint64_t>(kBurst));
+    CHECK(run.report.backlog_dropped == 0);
+  }
+  SECTION("max_backlog_ms 20: what waited longer is dropped, counted in CF_STATUS and the report") {
+    pp.max_backlog_ms = 20;
+    lcm::LCM lcm("memq://");
+    test::Collector col(lcm);
+    Running run(lcm, m, fp, pp);
+    burst(lcm, 1, kBurst, w);
+    REQUIRE(col.wait_for([&] {
+      for (const auto& s : col.statuses()) if (s.backlog_dropped > 0 && s.queue_depth == 0) return true;
+      return false;
+    }, 60));
+    run.finish();
+    const auto statuses = col.statuses();
+    CHECK(run.report.backlog_dropped > 0);
+    CHECK(run.report.steps + run.report.backlog_dropped == static_cast<uint64_t>(kBurst));
+    CHECK(statuses.back().backlog_dropped == static_cast<int64_t>(run.report.backlog_dropped));
+    bool reported = false;
+    for (const auto& s : statuses) reported = reported || s.last_error.find("max_backlog_ms") != std::string::npos;
+    CHECK(reported);
+    // Dropped wrenches are not "no input".
+    CHECK(none_stale_before_the_end(col, kBurst, run.report.steps) == 0);
+  }
+  SECTION("SIGTERM (the stop flag) during a backlog: what is queued is stepped") {
+    pp.max_backlog_ms = 0;
+    lcm::LCM lcm("memq://");
+    Running run(lcm, m, fp, pp);
+    burst(lcm, 1, kBurst, w);
+    // The LCM thread queues them all within a few ms; the filter is far behind. Stop.
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    run.finish();
+    INFO("steps " << run.report.steps << ", drained " << run.report.drained_at_stop << ", dropped "
+                  << run.report.dropped_at_stop);
+    CHECK(run.report.drained_at_stop > 0);
+    CHECK(run.report.dropped_at_stop == 0);
+    CHECK(run.report.steps == run.report.wrenches_received);
+  }
 }
