@@ -5,9 +5,10 @@
 # development demonstrations (docs/results.md, "Identification"), not on single files.
 filter:
   engine: auto              # exact: the belief over every (CF, pose sample) state that holds
-                            # mass (2D: ~40 us a step); particle: a particle filter over them
-                            # (3D: the exact one takes milliseconds a step); auto: exact in
-                            # 2D, particle in 3D
+                            # mass (2D: ~40 us a step, 3D: milliseconds, so in blocks of 8
+                            # samples, `decimate`); particle: a particle filter over them;
+                            # auto: exact (3D physics-dev-2: 2/24, 0.556 frames against the
+                            # particle filter's 1/24, 0.364)
   sample_rate_hz: auto      # the input's rate: auto = from the demonstration's times (cfid
                             # identify, eval), process.nominal_rate_hz (cfid-estimator). The
                             # per-step values below are per 1 ms; at another rate the filter

@@ -300,8 +300,8 @@ int resolve_decimate(const FilterParams& params, int dim) {
 }
 
 Engine resolve_engine(Engine engine, int dim) {
-  if (engine != Engine::kAuto) return engine;
-  return dim == 2 ? Engine::kExact : Engine::kParticle;
+  (void)dim;  // both dims: the exact engine (in 3D in blocks, resolve_decimate)
+  return engine == Engine::kAuto ? Engine::kExact : engine;
 }
 const char* to_string(Resampling r) {
   return r == Resampling::kSystematic ? "systematic" : "stratified";

@@ -20,8 +20,9 @@ enum class Resampling { kSystematic, kStratified };
 enum class Engine {
   kParticle,  // particle filter (particle_filter.h): cost set by the particle count
   kExact,     // exact filter over the states that hold mass (exact_filter.h)
-  kAuto,      // exact for 2D tasks (3-wrench: ~40 us a step), particle for 3D ones (whose
-              // 6-wrench likelihoods over every live state take milliseconds a step)
+  kAuto,      // exact: in 2D every sample (~40 us a step), in 3D once per block of
+              // kExactBlock3d samples (its 6-wrench likelihoods over every live state take
+              // milliseconds a step); the particle filter is for what the exact one cannot hold
 };
 // The engine `engine` resolves to for a task of this dim (kAuto by dim, the others as named).
 Engine resolve_engine(Engine engine, int dim);

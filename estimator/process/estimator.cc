@@ -205,11 +205,14 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   model_period_ns_ = static_cast<int64_t>(1e9 / params_.model_rate_hz);
   path_period_ns_ = static_cast<int64_t>(1e9 / params_.path_refresh_hz);
   max_backlog_ns_ = static_cast<int64_t>(params_.max_backlog_ms * 1e6);
+  stale_timeout_ns_ = static_cast<int64_t>(params_.stale_timeout_s * 1e9);
   if (decoder_)
     flush_after_ns_ = std::max<int64_t>(stale_timeout_ns_, static_cast<int64_t>(
                                                                decoder_->lag_samples() / params_.nominal_rate_hz * 1e9));
-  stale_timeout_ns_ = static_cast<int64_t>(params_.stale_timeout_s * 1e9);
-  deadline_us_ = 1e6 / params_.nominal_rate_hz;
+  // An engine stepping once per block of samples (filter.decimate) has the block's period for
+  // that step; the samples inside a block cost next to nothing.
+  deadline_us_ = 1e6 * filter::resolve_decimate(filter_params_, model_.task.dim) /
+                 params_.nominal_rate_hz;
 
   if (!lcm_.good()) throw IoError("LCM: not connected (bad URL, or no multicast route for udpm)");
   lcm::Subscription* sub = lcm_.subscribe(params_.channels.wrench, &Estimator::on_wrench, this);

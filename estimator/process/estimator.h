@@ -103,7 +103,7 @@ struct RunReport {
   uint64_t poses_received = 0;    // OBJECT_POSE messages decoded
   uint64_t poses_used = 0;        // wrenches that went to the filter with their pose
   uint64_t queue_overflows = 0;
-  uint64_t deadline_misses = 0;
+  uint64_t deadline_misses = 0;   // steps longer than a sample's period (a block's, decimate)
   uint64_t messages_published = 0;
   uint64_t messages_dropped = 0;  // output rings full (publisher behind)
   uint64_t publish_errors = 0;

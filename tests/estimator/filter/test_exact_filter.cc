@@ -173,13 +173,13 @@ TEST_CASE("make_filter builds the engine the params name, within the memory budg
   auto particle = make_filter(m, p);
   CHECK(dynamic_cast<ParticleFilter*>(particle.get()) != nullptr);
   CHECK(particle->particles() == 500);
-  // auto: exact in 2D; the choice by dim itself, for both dims.
+  // auto: exact, for both dims (in 3D in blocks: test_sample_rate.cc).
   p.engine = Engine::kAuto;
   auto automatic = make_filter(m, p);
   CHECK(dynamic_cast<ExactFilter*>(automatic.get()) != nullptr);
   CHECK(required_bytes(m, p) == exact->memory().total);
   CHECK(resolve_engine(Engine::kAuto, 2) == Engine::kExact);
-  CHECK(resolve_engine(Engine::kAuto, 3) == Engine::kParticle);
+  CHECK(resolve_engine(Engine::kAuto, 3) == Engine::kExact);
   CHECK(resolve_engine(Engine::kParticle, 2) == Engine::kParticle);
   CHECK(resolve_engine(Engine::kExact, 3) == Engine::kExact);
   p.engine = Engine::kExact;
