@@ -19,7 +19,7 @@
 #include "common/errors.h"
 #include "common/rng.h"
 #include "estimator/filter/particle_filter.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/pose.h"
 #include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
 

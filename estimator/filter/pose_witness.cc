@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "estimator/model/geometry.h"
+#include "estimator/model/pose.h"
 
 namespace cfid::filter {
 

@@ -9,6 +9,8 @@
 
 #include "common/demand.h"
 #include "common/errors.h"
+#include "estimator/model/contact_name.h"
+#include "estimator/model/pose.h"
 
 namespace cfid::model {
 

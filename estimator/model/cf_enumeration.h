@@ -8,9 +8,9 @@
 // equations on R alone ((R u) . w = 0, R n_B = -n_A). A set of contacts is thus realised by
 // projecting a sampled rotation onto its rotation constraints (Gauss-Newton on SO(3)) and
 // then solving for the translation nearest to sampled target points on the touched elements.
-// Each sampled pose is classified (geometry.h) and kept when it lies within the limits, does
-// not penetrate, and classifies into exactly the contacts it was built for (so a CF that
-// exists only inside the tolerance band is not kept). The search first realises every single
+// Each sampled pose is classified (contact_classification.h) and kept when it lies within the
+// limits, does not penetrate, and classifies into exactly the contacts it was built for (so a
+// CF that exists only inside the tolerance band is not kept). The search first realises every single
 // principal contact near the pose limits, then (a breadth-first search over CFs) tries to add
 // each contact seen so far to each CF found and to drop each of its contacts, starting from
 // that CF's poses; CFs touched by chance on the way ("leads") are built on purpose from where
@@ -24,9 +24,9 @@
 #include <utility>
 #include <vector>
 
-#include "estimator/model/geometry.h"
 #include "estimator/model/progress.h"
 #include "estimator/model/task.h"
+#include "estimator/model/task_geometry.h"
 
 namespace cfid::model {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "estimator/model/geometry.h"
+#include "estimator/model/pose.h"
 #include "common/demand.h"
 
 namespace cfid::model {

@@ -17,7 +17,8 @@
 
 #include "common/errors.h"
 #include "common/yaml_params.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/contact_name.h"
+#include "estimator/model/task_geometry.h"
 #include "estimator/model/mesh.h"
 
 namespace cfid::model {

@@ -11,6 +11,7 @@
 #include "common/demand.h"
 #include "common/errors.h"
 #include "estimator/model/mesh.h"
+#include "estimator/model/pose.h"
 
 namespace cfid::model {
 

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "estimator/model/geometry.h"
+#include "estimator/model/task_geometry.h"
 #include "estimator/model/model.h"
 #include "estimator/model/task.h"
 

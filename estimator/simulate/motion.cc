@@ -4,7 +4,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/pose.h"
 #include "estimator/simulate/sim_rng.h"
 
 namespace cfid::simulate {

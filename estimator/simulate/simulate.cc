@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "estimator/model/geometry.h"
+#include "estimator/model/pose.h"
 #include "estimator/simulate/sim_rng.h"
 #include "estimator/simulate/walker.h"
 

@@ -11,7 +11,7 @@
 #include "common/rng.h"
 #include "estimator/filter/state_space.h"
 #include "estimator/model/cone_facets.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/pose.h"
 #include "estimator/model/motion_cone.h"
 #include "tests/support/bundled_models.h"
 

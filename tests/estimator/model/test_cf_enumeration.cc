@@ -12,7 +12,8 @@
 #include <sstream>
 
 #include "estimator/model/cf_enumeration.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/contact_name.h"
+#include "estimator/model/task_geometry.h"
 #include "estimator/model/task.h"
 #include "tests/support/test_paths.h"
 

@@ -8,7 +8,7 @@
 
 #include "common/rng.h"
 #include "estimator/model/cone_facets.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/pose.h"
 #include "estimator/model/motion_cone.h"
 #include "estimator/model/wrench_space.h"
 

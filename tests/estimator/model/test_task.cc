@@ -6,7 +6,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/body_geometry.h"
 #include "estimator/model/task.h"
 #include "tests/support/test_paths.h"
 

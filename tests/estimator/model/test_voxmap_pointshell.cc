@@ -11,7 +11,9 @@
 #include <unistd.h>
 
 #include "common/errors.h"
-#include "estimator/model/geometry.h"
+#include "estimator/model/contact_name.h"
+#include "estimator/model/pose.h"
+#include "estimator/model/task_geometry.h"
 #include "estimator/model/task.h"
 #include "estimator/model/voxmap_pointshell.h"
 #include "tests/support/test_paths.h"
