@@ -28,6 +28,13 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_bvh(const std::vector<Eigen::V
   return m;
 }
 
+fcl::Transform3d fcl_transform(const Eigen::Isometry3d& t) {
+  fcl::Transform3d out = fcl::Transform3d::Identity();
+  out.linear() = t.linear();
+  out.translation() = t.translation();
+  return out;
+}
+
 // dim 2: the polygon extruded over z in [-h, h].
 void extrude(const std::vector<Eigen::Vector3d>& polygon, double h, std::vector<Eigen::Vector3d>& pts,
              std::vector<std::array<int, 3>>& tris) {
@@ -103,10 +110,7 @@ bool TaskGeometry::in_limits(const Pose& pose) const {
 bool TaskGeometry::penetrates(const Pose& pose) const {
   const Eigen::Isometry3d t = pose_transform(pose, task_.dim);
   fcl::CollisionObjectd oa(fcl_->a, fcl::Transform3d::Identity());
-  fcl::Transform3d tb = fcl::Transform3d::Identity();
-  tb.linear() = t.linear();
-  tb.translation() = t.translation();
-  fcl::CollisionObjectd ob(fcl_->b_eroded, tb);
+  fcl::CollisionObjectd ob(fcl_->b_eroded, fcl_transform(t));
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
   fcl::collide(&oa, &ob, request, result);
@@ -119,10 +123,7 @@ bool TaskGeometry::penetrates(const Pose& pose) const {
 double TaskGeometry::distance(const Pose& pose) const {
   const Eigen::Isometry3d t = pose_transform(pose, task_.dim);
   fcl::CollisionObjectd oa(fcl_->a, fcl::Transform3d::Identity());
-  fcl::Transform3d tb = fcl::Transform3d::Identity();
-  tb.linear() = t.linear();
-  tb.translation() = t.translation();
-  fcl::CollisionObjectd ob(fcl_->b, tb);
+  fcl::CollisionObjectd ob(fcl_->b, fcl_transform(t));
   fcl::DistanceRequestd request;
   fcl::DistanceResultd result;
   fcl::distance(&oa, &ob, request, result);
