@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <random>
 
 #include "common/demand.h"
@@ -31,6 +32,10 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return s;
 }
 
+// Random poses realising sets of contacts. Its numbers come from std::mt19937_64 through
+// std:: distributions, not common/rng.h: every enumerated pose, and so every bundled model
+// file and its hash, is made of this stream (a std:: distribution may draw differently on
+// another standard library; the model hash then tells).
 class Sampler {
  public:
   Sampler(const TaskGeometry& g, uint64_t seed) : g_(g), a_(g.a()), b_(g.b()), dim_(g.task().dim), rng_(seed) {}
@@ -273,54 +278,129 @@ CfGraph enumerate_contact_formations(const Task& task, const EnumerationParams& 
   return enumerate_contact_formations(geometry, params, status);
 }
 
-CfGraph enumerate_contact_formations(const TaskGeometry& g, const EnumerationParams& params, EnumerationStatus* status) {
-  if (params.poses_per_cf < 1) throw InputError("enumeration: poses_per_cf must be >= 1");
-  if (params.search_samples < 0) throw InputError("enumeration: search_samples must be >= 0");
-  const Task& task = g.task();
-  const int dim = task.dim;
-  const int tries = params.search_samples > 0 ? params.search_samples : (dim == 2 ? 24 : 12);
-  const BodyGeometry& a = g.a();
-  const BodyGeometry& b = g.b();
-  EnumerationStatus st;
-  Sampler sampler(g, params.seed);
+namespace {
 
-  std::vector<Found> found;
-  std::vector<std::pair<std::vector<ContactPair>, Pose>> leads;
-  std::map<std::string, int> index_of;
-  std::set<std::string> seen_contacts;
+// The search for CFs: poses sampled for sets of principal contacts, each kept when it
+// classifies into exactly the contacts it was built for. Starts from single contacts, follows
+// the CFs touched by chance (leads), and grows breadth-first from every CF found.
+class CfSearch {
+ public:
+  CfSearch(const TaskGeometry& g, const EnumerationParams& params, EnumerationStatus& st)
+      : g_(g),
+        dim_(g.task().dim),
+        tries_(params.search_samples > 0 ? params.search_samples : (dim_ == 2 ? 24 : 12)),
+        sampler_(g, params.seed),
+        st_(st) {}
+
+  std::vector<Found>& found() { return found_; }
+  Sampler& sampler() { return sampler_; }
+  Pose& pose() { return pose_; }
+
   // A sampled pose counts only when it classifies exactly into the contacts it was built
   // for: a CF that exists only inside the tolerance band (an edge flush within 0.5 mm while
   // a vertex next to it is not) is not a CF a demonstration can hold.
-  const auto record = [&](const Pose& pose, const std::vector<ContactPair>& built) {
-    ++st.attempts;
-    if (!g.in_limits(pose)) return;
-    const auto pairs = g.classify_pairs(pose);
+  void record(const Pose& pose, const std::vector<ContactPair>& built) {
+    ++st_.attempts;
+    if (!g_.in_limits(pose)) return;
+    const auto pairs = g_.classify_pairs(pose);
     if (pairs.empty()) return;
     bool same = pairs.size() == built.size();
     for (const auto& p : pairs)
       same = same && std::any_of(built.begin(), built.end(), [&](const ContactPair& c) { return c.name == p.name; });
     if (!same) {
       // Another CF touched by chance: a lead, to be built on purpose from this pose.
-      if (leads.size() < kMaxLeads && !index_of.count(cf_name(g.classify(pose))) && !g.penetrates(pose))
-        leads.push_back({pairs, pose});
+      if (leads_.size() < kMaxLeads && !index_of_.count(cf_name(g_.classify(pose))) && !g_.penetrates(pose))
+        leads_.push_back({pairs, pose});
       return;
     }
-    if (g.penetrates(pose)) return;
-    ++st.valid_poses;
+    if (g_.penetrates(pose)) return;
+    ++st_.valid_poses;
     std::vector<std::string> names;
     for (const auto& p : pairs) names.push_back(p.name);
     const std::string name = cf_name(names);
-    auto it = index_of.find(name);
-    if (it == index_of.end()) {
-      it = index_of.emplace(name, static_cast<int>(found.size())).first;
-      found.push_back({names, pairs, {}});
-      for (const auto& n : names) seen_contacts.insert(n);
+    auto it = index_of_.find(name);
+    if (it == index_of_.end()) {
+      it = index_of_.emplace(name, static_cast<int>(found_.size())).first;
+      found_.push_back({names, pairs, {}});
+      for (const auto& n : names) seen_contacts_.insert(n);
     }
-    auto& pool = found[it->second].pool;
+    auto& pool = found_[it->second].pool;
     if (static_cast<int>(pool.size()) < kMaxPoolPerCf) pool.push_back(pose);
-  };
+  }
 
-  // Single principal contacts whose A element can be reached from within the limits.
+  // Each single contact from random rotations.
+  void sample_singles(const std::vector<ContactPair>& singles) {
+    for (const auto& s : singles)
+      for (int k = 0; k < 4 * tries_; ++k)
+        if (sampler_.sample({s}, sampler_.random_rotation(), pose_)) record(pose_, {s});
+  }
+
+  // Leads: build each chance CF on purpose from where it was touched (a CF that exists only
+  // inside the tolerance band fails here).
+  void follow_leads() {
+    for (; next_lead_ < leads_.size(); ++next_lead_) {
+      const auto lead = leads_[next_lead_];
+      std::vector<std::string> names;
+      for (const auto& p : lead.first) names.push_back(p.name);
+      if (index_of_.count(cf_name(names))) continue;
+      const std::vector<Pose> from{lead.second};
+      for (int k = 0; k < tries_; ++k)
+        if (walk(sampler_, from, dim_, k % 2 ? 0.01 : 0.05, lead.first, pose_)) record(pose_, lead.first);
+    }
+  }
+
+  // One breadth-first step from CF i: add each contact seen so far, and drop each of its
+  // contacts in turn (a CF seen only with a neighbour, the peg flat on the hole's bottom only
+  // while touching a wall, is reached from there).
+  void grow(size_t i, const std::map<std::string, ContactPair>& pair_of) {
+    const std::vector<std::string> adds(seen_contacts_.begin(), seen_contacts_.end());
+    const std::vector<ContactPair> base = found_[i].pairs;
+    if (base.size() >= 2)
+      for (size_t drop = 0; drop < base.size(); ++drop) {
+        std::vector<ContactPair> combo = base;
+        combo.erase(combo.begin() + drop);
+        for (int k = 0; k < tries_; ++k)
+          if (walk(sampler_, found_[i].pool, dim_, k % 2 ? 0.02 : 0.1, combo, pose_)) record(pose_, combo);
+      }
+    for (const auto& name : adds) {
+      if (std::find(found_[i].contacts.begin(), found_[i].contacts.end(), name) != found_[i].contacts.end()) continue;
+      auto it = pair_of.find(name);
+      if (it == pair_of.end()) continue;
+      std::vector<ContactPair> combo = base;
+      combo.push_back(it->second);
+      for (int k = 0; k < tries_; ++k) {
+        bool ok;
+        if (k % 3 == 2)
+          ok = sampler_.sample(combo, sampler_.random_rotation(), pose_);
+        else
+          ok = walk(sampler_, found_[i].pool, dim_, k % 3 ? 0.05 : 0.3, combo, pose_);
+        if (ok) record(pose_, combo);
+      }
+    }
+    follow_leads();
+  }
+
+ private:
+  const TaskGeometry& g_;
+  const int dim_;
+  const int tries_;
+  Sampler sampler_;
+  EnumerationStatus& st_;
+  std::vector<Found> found_;
+  std::vector<std::pair<std::vector<ContactPair>, Pose>> leads_;
+  size_t next_lead_ = 0;
+  std::map<std::string, int> index_of_;
+  std::set<std::string> seen_contacts_;
+  Pose pose_;  // the pose each sample writes
+};
+
+// Single principal contacts whose A element can be reached from within the limits, sorted by
+// name.
+std::vector<ContactPair> reachable_single_contacts(const TaskGeometry& g) {
+  const Task& task = g.task();
+  const int dim = task.dim;
+  const BodyGeometry& a = g.a();
+  const BodyGeometry& b = g.b();
   double b_radius = 0;
   for (const auto& v : b.vertices) b_radius = std::max(b_radius, v.norm());
   Eigen::Vector3d lo(task.x.lo, task.y.lo, dim == 2 ? 0.0 : task.z.lo);
@@ -340,60 +420,79 @@ CfGraph enumerate_contact_formations(const TaskGeometry& g, const EnumerationPar
     }
   }
   std::sort(singles.begin(), singles.end(), [](const ContactPair& p, const ContactPair& q) { return p.name < q.name; });
+  return singles;
+}
+
+// The poses of `f`'s pool that still classify into it, then more: mostly walks from the
+// poses found (narrow CFs rarely come from random rotations), until the pool is four times the
+// selection or the attempt budget is spent.
+std::vector<Pose> gather_poses(const TaskGeometry& g, const EnumerationParams& params, const Found& f,
+                               Sampler& sampler, Pose& pose, EnumerationStatus& st) {
+  const int dim = g.task().dim;
+  const int want = 4 * params.poses_per_cf;
+  const int max_gather = std::max(40 * params.poses_per_cf, 400);
+  std::vector<Pose> valid;
+  for (const auto& p : f.pool)
+    if (g.classify(p) == f.contacts) valid.push_back(p);
+  for (int k = 0; k < max_gather && static_cast<int>(valid.size()) < want; ++k) {
+    ++st.attempts;
+    const bool ok = k % 4 == 0 ? sampler.sample(f.pairs, sampler.random_rotation(), pose)
+                               : walk(sampler, valid, dim, k % 4 == 1 ? 0.05 : 0.25, f.pairs, pose);
+    if (!ok || !g.in_limits(pose)) continue;
+    if (g.classify(pose) != f.contacts || g.penetrates(pose)) continue;
+    valid.push_back(pose);
+  }
+  return valid;
+}
+
+// Farthest-point selection of up to `count` poses, starting from the pose nearest the mean
+// position.
+std::vector<Pose> spread_poses(const std::vector<Pose>& valid, int count, int dim, double length) {
+  CFID_DEMAND(!valid.empty());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : valid) mean += p.head<3>();
+  mean /= static_cast<double>(valid.size());
+  size_t first = 0;
+  for (size_t k = 1; k < valid.size(); ++k)
+    if ((valid[k].head<3>() - mean).norm() < (valid[first].head<3>() - mean).norm()) first = k;
+  std::vector<Pose> out;
+  std::vector<double> dist(valid.size(), 1e300);
+  size_t next = first;
+  while (static_cast<int>(out.size()) < count) {
+    out.push_back(valid[next]);
+    double best = 0;
+    size_t arg = valid.size();
+    for (size_t k = 0; k < valid.size(); ++k) {
+      dist[k] = std::min(dist[k], pose_distance(valid[k], valid[next], dim, length));
+      if (dist[k] > best) {
+        best = dist[k];
+        arg = k;
+      }
+    }
+    if (arg == valid.size() || best <= 1e-12) break;  // no distinct pose left
+    next = arg;
+  }
+  return out;
+}
+
+}  // namespace
+
+CfGraph enumerate_contact_formations(const TaskGeometry& g, const EnumerationParams& params, EnumerationStatus* status) {
+  if (params.poses_per_cf < 1) throw InputError("enumeration: poses_per_cf must be >= 1");
+  if (params.search_samples < 0) throw InputError("enumeration: search_samples must be >= 0");
+  const int dim = g.task().dim;
+  EnumerationStatus st;
+  CfSearch search(g, params, st);
+
+  const std::vector<ContactPair> singles = reachable_single_contacts(g);
   st.candidate_contacts = static_cast<int>(singles.size());
   std::map<std::string, ContactPair> pair_of;
   for (const auto& s : singles) pair_of[s.name] = s;
-
-  Pose pose;
-  for (const auto& s : singles)
-    for (int k = 0; k < 4 * tries; ++k)
-      if (sampler.sample({s}, sampler.random_rotation(), pose)) record(pose, {s});
-
-  // Leads: build each chance CF on purpose from where it was touched (a CF that exists only
-  // inside the tolerance band fails here).
-  size_t next_lead = 0;
-  const auto follow_leads = [&] {
-    for (; next_lead < leads.size(); ++next_lead) {
-      const auto lead = leads[next_lead];
-      std::vector<std::string> names;
-      for (const auto& p : lead.first) names.push_back(p.name);
-      if (index_of.count(cf_name(names))) continue;
-      const std::vector<Pose> from{lead.second};
-      for (int k = 0; k < tries; ++k)
-        if (walk(sampler, from, dim, k % 2 ? 0.01 : 0.05, lead.first, pose)) record(pose, lead.first);
-    }
-  };
-  follow_leads();
-
-  // Breadth-first: add each contact seen so far to each CF found, and drop each of its
-  // contacts in turn (a CF seen only with a neighbour, the peg flat on the hole's bottom
-  // only while touching a wall, is reached from there).
+  search.sample_singles(singles);
+  search.follow_leads();
+  std::vector<Found>& found = search.found();
   for (size_t i = 0; i < found.size(); ++i) {
-    const std::vector<std::string> adds(seen_contacts.begin(), seen_contacts.end());
-    const std::vector<ContactPair> base = found[i].pairs;
-    if (base.size() >= 2)
-      for (size_t drop = 0; drop < base.size(); ++drop) {
-        std::vector<ContactPair> combo = base;
-        combo.erase(combo.begin() + drop);
-        for (int k = 0; k < tries; ++k)
-          if (walk(sampler, found[i].pool, dim, k % 2 ? 0.02 : 0.1, combo, pose)) record(pose, combo);
-      }
-    for (const auto& name : adds) {
-      if (std::find(found[i].contacts.begin(), found[i].contacts.end(), name) != found[i].contacts.end()) continue;
-      auto it = pair_of.find(name);
-      if (it == pair_of.end()) continue;
-      std::vector<ContactPair> combo = base;
-      combo.push_back(it->second);
-      for (int k = 0; k < tries; ++k) {
-        bool ok;
-        if (k % 3 == 2)
-          ok = sampler.sample(combo, sampler.random_rotation(), pose);
-        else
-          ok = walk(sampler, found[i].pool, dim, k % 3 ? 0.05 : 0.3, combo, pose);
-        if (ok) record(pose, combo);
-      }
-    }
-    follow_leads();
+    search.grow(i, pair_of);
     // The total grows while the search finds CFs: one more than found keeps the stage open.
     if (params.progress) params.progress("enumerate search", static_cast<long>(i + 1),
                                          static_cast<long>(found.size() + 1));
@@ -402,54 +501,17 @@ CfGraph enumerate_contact_formations(const TaskGeometry& g, const EnumerationPar
     params.progress("enumerate search", static_cast<long>(found.size()), static_cast<long>(found.size()));
 
   // Per CF: many poses realising exactly it, then a spread subset.
-  const double length = 0.5 * b.size;
-  const int want = 4 * params.poses_per_cf;
-  const int max_gather = std::max(40 * params.poses_per_cf, 400);
+  const double length = 0.5 * g.b().size;
   CfGraph graph;
   if (params.progress) params.progress("enumerate poses", 0, static_cast<long>(found.size()));
   for (auto& f : found) {
     if (params.progress)
       params.progress("enumerate poses", static_cast<long>(graph.cfs.size()), static_cast<long>(found.size()));
-    std::vector<Pose> valid;
-    for (const auto& p : f.pool)
-      if (g.classify(p) == f.contacts) valid.push_back(p);
-    // Mostly walks from the poses found (narrow CFs rarely come from random rotations),
-    // until the pool is four times the selection or the attempt budget is spent.
-    for (int k = 0; k < max_gather && static_cast<int>(valid.size()) < want; ++k) {
-      ++st.attempts;
-      const bool ok = k % 4 == 0 ? sampler.sample(f.pairs, sampler.random_rotation(), pose)
-                                 : walk(sampler, valid, dim, k % 4 == 1 ? 0.05 : 0.25, f.pairs, pose);
-      if (!ok || !g.in_limits(pose)) continue;
-      if (g.classify(pose) != f.contacts || g.penetrates(pose)) continue;
-      valid.push_back(pose);
-    }
-    CFID_DEMAND(!valid.empty());
-    // Farthest-point selection, starting from the pose nearest the pool's mean position.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : valid) mean += p.head<3>();
-    mean /= static_cast<double>(valid.size());
-    size_t first = 0;
-    for (size_t k = 1; k < valid.size(); ++k)
-      if ((valid[k].head<3>() - mean).norm() < (valid[first].head<3>() - mean).norm()) first = k;
+    const std::vector<Pose> valid = gather_poses(g, params, f, search.sampler(), search.pose(), st);
     EnumeratedCf cf;
     cf.name = cf_name(f.contacts);
     cf.contacts = f.contacts;
-    std::vector<double> dist(valid.size(), 1e300);
-    size_t next = first;
-    while (static_cast<int>(cf.poses.size()) < params.poses_per_cf) {
-      cf.poses.push_back(valid[next]);
-      double best = 0;
-      size_t arg = valid.size();
-      for (size_t k = 0; k < valid.size(); ++k) {
-        dist[k] = std::min(dist[k], pose_distance(valid[k], valid[next], dim, length));
-        if (dist[k] > best) {
-          best = dist[k];
-          arg = k;
-        }
-      }
-      if (arg == valid.size() || best <= 1e-12) break;  // no distinct pose left
-      next = arg;
-    }
+    cf.poses = spread_poses(valid, params.poses_per_cf, dim, length);
     if (static_cast<int>(cf.poses.size()) < params.poses_per_cf) ++st.cfs_short_of_poses;
     graph.cfs.push_back(std::move(cf));
   }
