@@ -425,6 +425,229 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   return compute_similarity(cfs, task, SimilarityParams{});
 }
 
+namespace {
+
+using CfPairs = std::vector<std::pair<int, int>>;
+
+// Neighbour pairs (i < j), either direction of the lists counts.
+CfPairs neighbour_pairs(const std::vector<ContactFormation>& cfs) {
+  const int n = static_cast<int>(cfs.size());
+  CfPairs pairs;
+  for (int i = 0; i < n; ++i)
+    for (int j : cfs[i].neighbours) {
+      if (j < 0 || j >= n)
+        throw InputError("CF '" + cfs[i].name + "': neighbour index " + std::to_string(j) +
+                         " out of range (" + std::to_string(n) + " CFs)");
+      if (j != i) pairs.emplace_back(std::min(i, j), std::max(i, j));
+    }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+// gamma_f of each pair: the intersection over the union of the two CFs' force directions
+// (dim 2: arcs of the circle; dim 3: the share of a sphere grid).
+void force_similarity(const std::vector<ContactFormation>& cfs, const Task& task, const SimilarityParams& params,
+                      const CfPairs& pairs, Eigen::MatrixXd& gamma_f) {
+  const int n = static_cast<int>(cfs.size());
+  if (task.dim == 2) {
+    std::vector<std::vector<std::pair<double, double>>> arcs(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) arcs[i] = force_arcs(cfs[i], task);
+    for (const auto& [i, j] : pairs) {
+      const double inter = arcs_intersection(arcs[i], arcs[j]);
+      const double uni = arcs_length(arcs[i]) + arcs_length(arcs[j]) - inter;
+      const double g = uni > 0 ? inter / uni : 0.0;
+      gamma_f(i, j) = gamma_f(j, i) = g;
+    }
+    return;
+  }
+  const std::vector<Eigen::Vector3d> dirs = sphere_directions(params.sphere_samples);
+  const size_t words = (dirs.size() + 63) / 64;
+  std::vector<std::vector<uint64_t>> bits(static_cast<size_t>(n), std::vector<uint64_t>(words, 0));
+  for (int i = 0; i < n; ++i) {
+    const auto regions = force_regions_3d(cfs[i], task, params);
+    for (size_t s = 0; s < dirs.size(); ++s)
+      for (const auto& r : regions)
+        if (r.contains(dirs[s])) {
+          bits[i][s / 64] |= uint64_t{1} << (s % 64);
+          break;
+        }
+  }
+  for (const auto& [i, j] : pairs) {
+    long long inter = 0, uni = 0;
+    for (size_t w = 0; w < words; ++w) {
+      inter += __builtin_popcountll(bits[i][w] & bits[j][w]);
+      uni += __builtin_popcountll(bits[i][w] | bits[j][w]);
+    }
+    const double g = uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
+    gamma_f(i, j) = gamma_f(j, i) = g;
+  }
+}
+
+// The hypervolume hull of every CF in a pair (`used`), with its size in the report. One queue
+// over the CFs on every core (common/parallel_for.h), most points first: hull costs differ by
+// 100x. Each i writes only its own slots (qhull is the reentrant libqhull_r, one qhT per call).
+std::vector<ConvexHull> hypervolume_hulls(const std::vector<ContactFormation>& cfs, const Task& task,
+                                          const SimilarityParams& params, const std::vector<char>& used,
+                                          int threads, const StageFn& stage, SimilarityReport& report) {
+  const int n = static_cast<int>(cfs.size());
+  std::vector<ConvexHull> hulls(static_cast<size_t>(n));
+  report.hull_points.assign(static_cast<size_t>(n), 0);
+  report.hull_facets.assign(static_cast<size_t>(n), 0);
+  report.hull_volume.assign(static_cast<size_t>(n), 0.0);
+  std::vector<Eigen::MatrixXd> points(static_cast<size_t>(n));
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i)
+    if (used[i]) {
+      points[i] = hypervolume_points(cfs[i], task, params, report.length_scale);
+      order.push_back(i);
+    }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return points[a].cols() > points[b].cols(); });
+  long units = 0;  // a hull's cost grows with its points
+  for (int i : order) units += static_cast<long>(points[i].cols());
+  StageCounter counter(stage, "similarity hulls", units);
+  parallel_for_queued(order, threads, [&](int i, int) {
+    report.hull_points[i] = static_cast<int>(points[i].cols());
+    try {
+      hulls[i] = convex_hull(points[i]);
+    } catch (const Error& e) {
+      throw Error("similarity: hypervolume of CF '" + cfs[i].name + "': " + e.what());
+    }
+    const long cost = static_cast<long>(points[i].cols());
+    points[i].resize(0, 0);
+    report.hull_facets[i] = hulls[i].facet_count();
+    report.hull_volume[i] = hulls[i].volume;
+    counter.add(cost);
+  });
+  return hulls;
+}
+
+// Share of `pts` inside `h`. A sample outside usually leaves through a facet that an earlier
+// sample left through: each sample is first tested against the few most recent such facets;
+// the rest are tested against all facets by blocked (facets x d) * (d x chunk) products into a
+// buffer that only grows (large temporaries per pair cost more in page faults than in
+// arithmetic). The same test, facet by facet, as one full product.
+double share_inside(const Eigen::MatrixXd& pts, const ConvexHull& h, Scratch& s) {
+  const double slack = 1e-12 * std::max(1.0, h.offsets.cwiseAbs().maxCoeff());
+  const Eigen::Index chunk = 64;
+  const Eigen::Index rows = h.normals.rows();
+  const int d = static_cast<int>(pts.rows());
+  if (s.buffer.size() < static_cast<size_t>(rows * chunk)) s.buffer.resize(static_cast<size_t>(rows * chunk));
+  s.recent.clear();
+  s.survivors.resize(d, chunk);
+  long long inside = 0;
+  for (Eigen::Index start = 0; start < pts.cols(); start += chunk) {
+    const Eigen::Index c = std::min(chunk, pts.cols() - start);
+    Eigen::Index kept = 0;
+    for (Eigen::Index k = 0; k < c; ++k) {
+      const auto x = pts.col(start + k);
+      bool out = false;
+      for (size_t r = 0; r < s.recent.size() && !out; ++r) {
+        const int f = s.recent[r];
+        if (h.normals.row(f).dot(x) - h.offsets(f) > slack) {
+          out = true;
+          std::rotate(s.recent.begin(), s.recent.begin() + static_cast<long>(r),
+                      s.recent.begin() + static_cast<long>(r) + 1);
+        }
+      }
+      if (!out) s.survivors.col(kept++) = x;
+    }
+    if (kept == 0) continue;
+    Eigen::Map<Eigen::MatrixXd> m(s.buffer.data(), rows, kept);
+    m.noalias() = h.normals * s.survivors.leftCols(kept);
+    m.colwise() -= h.offsets;
+    for (Eigen::Index k = 0; k < kept; ++k) {
+      Eigen::Index worst = 0;
+      if (m.col(k).maxCoeff(&worst) <= slack) {
+        ++inside;
+      } else {
+        s.recent.insert(s.recent.begin(), static_cast<int>(worst));
+        if (s.recent.size() > 8) s.recent.pop_back();
+      }
+    }
+  }
+  return static_cast<double>(inside) / static_cast<double>(pts.cols());
+}
+
+bool all_inside(const ConvexHull& outer, const ConvexHull& inner) {
+  for (int k = 0; k < inner.vertices.cols(); ++k)
+    if (!hull_contains(outer, inner.vertices.col(k), 1e-9)) return false;
+  return true;
+}
+
+// The hulls and, for sampled intersections, each hull's samples.
+struct Hypervolumes {
+  std::vector<ConvexHull> hulls;
+  std::vector<Eigen::MatrixXd> samples;  // empty unless sampled
+  bool sampled = false;
+};
+
+// gamma and gamma_iou of pair (i, j) from the two hulls; true when it fell back to gamma_f
+// (a hull without volume). Each pair writes only its own entries (i, j) and (j, i): threads
+// share nothing else.
+bool hull_similarity(const std::vector<ContactFormation>& cfs, const Hypervolumes& hv, int i, int j,
+                     Scratch& buffer, Similarity& sim) {
+  const ConvexHull& hi = hv.hulls[i];
+  const ConvexHull& hj = hv.hulls[j];
+  if (!hi.full_dimensional || !hj.full_dimensional || !(hi.volume > 0) || !(hj.volume > 0)) {
+    sim.gamma(i, j) = sim.gamma(j, i) = sim.gamma_iou(i, j) = sim.gamma_iou(j, i) = sim.gamma_f(i, j);
+    return true;
+  }
+  double share_i = 0, share_j = 0, inter = 0;  // share_i = vol(H_i ∩ H_j) / vol(H_i)
+  try {
+    if (all_inside(hj, hi)) {
+      inter = hi.volume;
+      share_i = 1;
+      share_j = std::min(1.0, hi.volume / hj.volume);
+    } else if (all_inside(hi, hj)) {
+      inter = hj.volume;
+      share_j = 1;
+      share_i = std::min(1.0, hj.volume / hi.volume);
+    } else if (hv.sampled) {
+      share_i = share_inside(hv.samples[i], hj, buffer);
+      share_j = share_inside(hv.samples[j], hi, buffer);
+      inter = 0.5 * (share_i * hi.volume + share_j * hj.volume);
+    } else {
+      inter = std::min(intersection_volume(hi, hj, 1e-9), std::min(hi.volume, hj.volume));
+      share_i = inter / hi.volume;
+      share_j = inter / hj.volume;
+    }
+  } catch (const Error& e) {
+    throw Error("similarity: '" + cfs[i].name + "' and '" + cfs[j].name + "': " + e.what());
+  }
+  const double uni = hi.volume + hj.volume - inter;
+  sim.gamma(i, j) = share_i;  // (j, i) = vol(H_j ∩ H_i) / vol(H_j)
+  sim.gamma(j, i) = share_j;
+  sim.gamma_iou(i, j) = sim.gamma_iou(j, i) = uni > 0 ? std::min(1.0, inter / uni) : 0.0;
+  return false;
+}
+
+// hull_similarity of every pair on every core, costliest pairs first (a pair's tests grow
+// with both hulls' facets); returns how many fell back to gamma_f.
+int pair_similarities(const std::vector<ContactFormation>& cfs, const Hypervolumes& hv, const CfPairs& pairs,
+                      int threads, const StageFn& stage, Similarity& sim) {
+  std::vector<int> fallbacks(static_cast<size_t>(threads), 0);
+  std::vector<Scratch> buffers(static_cast<size_t>(threads));
+  std::vector<int> order(pairs.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto cost = [&](int k) {
+    return static_cast<long long>(hv.hulls[pairs[k].first].facet_count()) + hv.hulls[pairs[k].second].facet_count();
+  };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
+  long units = 0;
+  for (size_t k = 0; k < pairs.size(); ++k) units += cost(static_cast<int>(k)) + 1;
+  StageCounter counter(stage, "similarity pairs", units);
+  parallel_for_queued(order, threads, [&](int k, int t) {
+    fallbacks[t] += hull_similarity(cfs, hv, pairs[k].first, pairs[k].second, buffers[t], sim) ? 1 : 0;
+    counter.add(cost(k) + 1);
+  });
+  int total = 0;
+  for (int f : fallbacks) total += f;
+  return total;
+}
+
+}  // namespace
+
 Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Task& task,
                               const SimilarityParams& params, SimilarityReport* report_out,
                               const StageFn& stage) {
@@ -435,222 +658,38 @@ Similarity compute_similarity(const std::vector<ContactFormation>& cfs, const Ta
   sim.gamma_f = Eigen::MatrixXd::Identity(n, n);
   sim.gamma = Eigen::MatrixXd::Identity(n, n);
   sim.gamma_iou = Eigen::MatrixXd::Identity(n, n);
-
-  // Neighbour pairs (i < j), either direction of the lists counts.
-  std::vector<std::pair<int, int>> pairs;
-  for (int i = 0; i < n; ++i)
-    for (int j : cfs[i].neighbours) {
-      if (j < 0 || j >= n)
-        throw InputError("CF '" + cfs[i].name + "': neighbour index " + std::to_string(j) +
-                         " out of range (" + std::to_string(n) + " CFs)");
-      if (j != i) pairs.emplace_back(std::min(i, j), std::max(i, j));
-    }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  const CfPairs pairs = neighbour_pairs(cfs);
   report.pairs = static_cast<int>(pairs.size());
 
-  // gamma_f.
   auto t0 = std::chrono::steady_clock::now();
-  if (task.dim == 2) {
-    std::vector<std::vector<std::pair<double, double>>> arcs(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) arcs[i] = force_arcs(cfs[i], task);
-    for (const auto& [i, j] : pairs) {
-      const double inter = arcs_intersection(arcs[i], arcs[j]);
-      const double uni = arcs_length(arcs[i]) + arcs_length(arcs[j]) - inter;
-      const double g = uni > 0 ? inter / uni : 0.0;
-      sim.gamma_f(i, j) = sim.gamma_f(j, i) = g;
-    }
-  } else {
-    const std::vector<Eigen::Vector3d> dirs = sphere_directions(params.sphere_samples);
-    const size_t words = (dirs.size() + 63) / 64;
-    std::vector<std::vector<uint64_t>> bits(static_cast<size_t>(n),
-                                            std::vector<uint64_t>(words, 0));
-    for (int i = 0; i < n; ++i) {
-      const auto regions = force_regions_3d(cfs[i], task, params);
-      for (size_t s = 0; s < dirs.size(); ++s)
-        for (const auto& r : regions)
-          if (r.contains(dirs[s])) {
-            bits[i][s / 64] |= uint64_t{1} << (s % 64);
-            break;
-          }
-    }
-    for (const auto& [i, j] : pairs) {
-      long long inter = 0, uni = 0;
-      for (size_t w = 0; w < words; ++w) {
-        inter += __builtin_popcountll(bits[i][w] & bits[j][w]);
-        uni += __builtin_popcountll(bits[i][w] | bits[j][w]);
-      }
-      const double g = uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
-      sim.gamma_f(i, j) = sim.gamma_f(j, i) = g;
-    }
-  }
+  force_similarity(cfs, task, params, pairs, sim.gamma_f);
   report.seconds_force = seconds_since(t0);
 
-  // Hypervolumes.
   t0 = std::chrono::steady_clock::now();
   report.length_scale = wrench_length_scale(cfs);
-  std::vector<ConvexHull> hulls(static_cast<size_t>(n));
   std::vector<char> used(static_cast<size_t>(n), 0);
   for (const auto& [i, j] : pairs) used[i] = used[j] = 1;
-  report.hull_points.assign(static_cast<size_t>(n), 0);
-  report.hull_facets.assign(static_cast<size_t>(n), 0);
-  report.hull_volume.assign(static_cast<size_t>(n), 0.0);
   const int threads = build_threads();
-  // One queue over the CFs on every core (common/parallel_for.h), most points first: hull
-  // costs differ by 100x. Each i writes only its own slots (qhull is the reentrant libqhull_r,
-  // one qhT per call).
-  {
-    std::vector<Eigen::MatrixXd> points(static_cast<size_t>(n));
-    std::vector<int> order;
-    for (int i = 0; i < n; ++i)
-      if (used[i]) {
-        points[i] = hypervolume_points(cfs[i], task, params, report.length_scale);
-        order.push_back(i);
-      }
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return points[a].cols() > points[b].cols(); });
-    long units = 0;  // a hull's cost grows with its points
-    for (int i : order) units += static_cast<long>(points[i].cols());
-    StageCounter counter(stage, "similarity hulls", units);
-    parallel_for_queued(order, threads, [&](int i, int) {
-      report.hull_points[i] = static_cast<int>(points[i].cols());
-      try {
-        hulls[i] = convex_hull(points[i]);
-      } catch (const Error& e) {
-        throw Error("similarity: hypervolume of CF '" + cfs[i].name + "': " + e.what());
-      }
-      const long cost = static_cast<long>(points[i].cols());
-      points[i].resize(0, 0);
-      report.hull_facets[i] = hulls[i].facet_count();
-      report.hull_volume[i] = hulls[i].volume;
-      counter.add(cost);
-    });
-  }
+  Hypervolumes hv;
+  hv.hulls = hypervolume_hulls(cfs, task, params, used, threads, stage, report);
   for (int i = 0; i < n; ++i)
-    if (used[i] && (!hulls[i].full_dimensional || !(hulls[i].volume > 0))) ++report.degenerate_hulls;
+    if (used[i] && (!hv.hulls[i].full_dimensional || !(hv.hulls[i].volume > 0))) ++report.degenerate_hulls;
   report.seconds_hulls = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const bool sampled = wrench_dim(task) == 6 && !params.exact_6d_intersections;
-  // Samples of every hull first (fixed seeds), so the pairs below can run on threads.
-  std::vector<Eigen::MatrixXd> samples(static_cast<size_t>(n));
-  if (sampled) {
+  hv.sampled = wrench_dim(task) == 6 && !params.exact_6d_intersections;
+  // Samples of every hull first (fixed seeds), so the pairs can run on threads.
+  hv.samples.resize(static_cast<size_t>(n));
+  if (hv.sampled) {
     std::vector<int> order(static_cast<size_t>(n));
     std::iota(order.begin(), order.end(), 0);
     parallel_for_queued(order, threads, [&](int i, int) {
-      if (used[i] && hulls[i].full_dimensional && hulls[i].volume > 0)
-        samples[i] = sample_hull(hulls[i], params.intersection_samples,
-                                 0x5eed0000ull + static_cast<unsigned long long>(i));
+      if (used[i] && hv.hulls[i].full_dimensional && hv.hulls[i].volume > 0)
+        hv.samples[i] = sample_hull(hv.hulls[i], params.intersection_samples,
+                                    0x5eed0000ull + static_cast<unsigned long long>(i));
     });
   }
-  // Share of `pts` inside `h`. A sample outside usually leaves through a facet that an
-  // earlier sample left through: each sample is first tested against the few most recent
-  // such facets; the rest are tested against all facets by blocked (facets x d) * (d x chunk)
-  // products into a buffer that only grows (large temporaries per pair cost more in page
-  // faults than in arithmetic). The same test, facet by facet, as one full product.
-  auto share_inside = [](const Eigen::MatrixXd& pts, const ConvexHull& h, Scratch& s) {
-    const double slack = 1e-12 * std::max(1.0, h.offsets.cwiseAbs().maxCoeff());
-    const Eigen::Index chunk = 64;
-    const Eigen::Index rows = h.normals.rows();
-    const int d = static_cast<int>(pts.rows());
-    if (s.buffer.size() < static_cast<size_t>(rows * chunk)) s.buffer.resize(static_cast<size_t>(rows * chunk));
-    s.recent.clear();
-    s.survivors.resize(d, chunk);
-    long long inside = 0;
-    for (Eigen::Index start = 0; start < pts.cols(); start += chunk) {
-      const Eigen::Index c = std::min(chunk, pts.cols() - start);
-      Eigen::Index kept = 0;
-      for (Eigen::Index k = 0; k < c; ++k) {
-        const auto x = pts.col(start + k);
-        bool out = false;
-        for (size_t r = 0; r < s.recent.size() && !out; ++r) {
-          const int f = s.recent[r];
-          if (h.normals.row(f).dot(x) - h.offsets(f) > slack) {
-            out = true;
-            std::rotate(s.recent.begin(), s.recent.begin() + static_cast<long>(r),
-                        s.recent.begin() + static_cast<long>(r) + 1);
-          }
-        }
-        if (!out) s.survivors.col(kept++) = x;
-      }
-      if (kept == 0) continue;
-      Eigen::Map<Eigen::MatrixXd> m(s.buffer.data(), rows, kept);
-      m.noalias() = h.normals * s.survivors.leftCols(kept);
-      m.colwise() -= h.offsets;
-      for (Eigen::Index k = 0; k < kept; ++k) {
-        Eigen::Index worst = 0;
-        if (m.col(k).maxCoeff(&worst) <= slack) {
-          ++inside;
-        } else {
-          s.recent.insert(s.recent.begin(), static_cast<int>(worst));
-          if (s.recent.size() > 8) s.recent.pop_back();
-        }
-      }
-    }
-    return static_cast<double>(inside) / static_cast<double>(pts.cols());
-  };
-  auto all_inside = [](const ConvexHull& outer, const ConvexHull& inner) {
-    for (int k = 0; k < inner.vertices.cols(); ++k)
-      if (!hull_contains(outer, inner.vertices.col(k), 1e-9)) return false;
-    return true;
-  };
-  // Each pair writes only its own entries (i, j) and (j, i): threads share nothing else.
-  auto evaluate_pair = [&](int i, int j, Scratch& buffer) -> bool {
-    const ConvexHull& hi = hulls[i];
-    const ConvexHull& hj = hulls[j];
-    if (!hi.full_dimensional || !hj.full_dimensional || !(hi.volume > 0) || !(hj.volume > 0)) {
-      sim.gamma(i, j) = sim.gamma(j, i) = sim.gamma_iou(i, j) = sim.gamma_iou(j, i) =
-          sim.gamma_f(i, j);
-      return true;  // fell back to gamma_f
-    }
-    double share_i = 0, share_j = 0, inter = 0;  // share_i = vol(H_i ∩ H_j) / vol(H_i)
-    try {
-      if (all_inside(hj, hi)) {
-        inter = hi.volume;
-        share_i = 1;
-        share_j = std::min(1.0, hi.volume / hj.volume);
-      } else if (all_inside(hi, hj)) {
-        inter = hj.volume;
-        share_j = 1;
-        share_i = std::min(1.0, hj.volume / hi.volume);
-      } else if (sampled) {
-        share_i = share_inside(samples[i], hj, buffer);
-        share_j = share_inside(samples[j], hi, buffer);
-        inter = 0.5 * (share_i * hi.volume + share_j * hj.volume);
-      } else {
-        inter = std::min(intersection_volume(hi, hj, 1e-9), std::min(hi.volume, hj.volume));
-        share_i = inter / hi.volume;
-        share_j = inter / hj.volume;
-      }
-    } catch (const Error& e) {
-      throw Error("similarity: '" + cfs[i].name + "' and '" + cfs[j].name + "': " + e.what());
-    }
-    const double uni = hi.volume + hj.volume - inter;
-    sim.gamma(i, j) = share_i;  // (j, i) = vol(H_j ∩ H_i) / vol(H_j)
-    sim.gamma(j, i) = share_j;
-    sim.gamma_iou(i, j) = sim.gamma_iou(j, i) = uni > 0 ? std::min(1.0, inter / uni) : 0.0;
-    return false;
-  };
-  std::vector<int> fallbacks(static_cast<size_t>(threads), 0);
-  std::vector<Scratch> buffers(static_cast<size_t>(threads));
-  {
-    // Costliest pairs first: a pair's tests grow with both hulls' facets.
-    std::vector<int> order(pairs.size());
-    std::iota(order.begin(), order.end(), 0);
-    auto cost = [&](int k) {
-      return static_cast<long long>(hulls[pairs[k].first].facet_count()) +
-             hulls[pairs[k].second].facet_count();
-    };
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost(a) > cost(b); });
-    long units = 0;
-    for (size_t k = 0; k < pairs.size(); ++k) units += cost(static_cast<int>(k)) + 1;
-    StageCounter counter(stage, "similarity pairs", units);
-    parallel_for_queued(order, threads, [&](int k, int t) {
-      fallbacks[t] += evaluate_pair(pairs[k].first, pairs[k].second, buffers[t]) ? 1 : 0;
-      counter.add(cost(k) + 1);
-    });
-  }
-  for (int f : fallbacks) report.fallback_pairs += f;
+  report.fallback_pairs += pair_similarities(cfs, hv, pairs, threads, stage, sim);
   report.seconds_pairs = seconds_since(t0);
   if (report_out) *report_out = std::move(report);
   return sim;
