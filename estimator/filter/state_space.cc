@@ -165,7 +165,20 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
                                                  : model.task.force_threshold;
   if (!(force_threshold_ >= 0) || !std::isfinite(force_threshold_))
     throw InputError("model: task force_threshold must be >= 0");
+  const Eigen::VectorXd scale = set_measurement_scales();
+  lay_out_states(model);
+  set_onset(model);
+  link_graph(model);
+  link_landings(model);
+  build_motion_gate(model, scale);
+  build_cones(model, scale);
+  shrink_tables();
+}
 
+// The measurement's coordinates (forces over sigma_force, torques over sigma_t), the gate, and
+// the grid of angular blurs.
+Eigen::VectorXd StateSpace::set_measurement_scales() {
+  const FilterParams& params = params_;
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(dim_);
   if (params.measurement == MeasurementModel::kNoiseAware) {
     // The grip's position error dp adds dp x f to every torque: at the typical force, a torque
@@ -192,9 +205,15 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     blur_lo_ = e;
     blur_step_ = (hi - e) / (kBlurGrid - 1);
   }
+  return scale;
+}
+
+// The state layout: "no contact", then each CF's pose states (one per CF with
+// use_resulting_cone).
+void StateSpace::lay_out_states(const model::Model& model) {
+  const FilterParams& params = params_;
   rank_.push_back(dim_);         // state 0 ("no contact") has no cone
   for (int j = 0; j < kBlurGrid; ++j) log_extent_.push_back(0.0);
-  // State layout.
   cf_of_.push_back(-1);
   pose_of_.push_back(-1);
   cf_first_.resize(n_cf_ + 1);
@@ -208,27 +227,30 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     }
   }
   cf_first_[n_cf_] = static_cast<int>(cf_of_.size());
-  const int n_states = static_cast<int>(cf_of_.size());
+}
 
-  // Contact onset: onset_multi_contact^(k - 1) per CF of k principal contacts; left empty
-  // (uniform: the particle filter's weights stay 1 / N) when every CF weighs the same.
-  {
-    std::vector<double> weight(n_cf_);
-    bool all_same = true;
-    for (int c = 0; c < n_cf_; ++c) {
-      const int k = std::max<int>(1, static_cast<int>(model.cfs[c].contacts.size()));
-      weight[c] = std::pow(params.onset_multi_contact, k - 1);
-      all_same = all_same && weight[c] == weight[0];
-    }
-    if (!all_same) {
-      double total = 0;
-      for (double w : weight) total += w;
-      onset_p_.resize(n_cf_);
-      for (int c = 0; c < n_cf_; ++c) onset_p_[c] = weight[c] / total;
-    }
+// Contact onset: onset_multi_contact^(k - 1) per CF of k principal contacts; left empty
+// (uniform: the particle filter's weights stay 1 / N) when every CF weighs the same.
+void StateSpace::set_onset(const model::Model& model) {
+  const FilterParams& params = params_;
+  std::vector<double> weight(n_cf_);
+  bool all_same = true;
+  for (int c = 0; c < n_cf_; ++c) {
+    const int k = std::max<int>(1, static_cast<int>(model.cfs[c].contacts.size()));
+    weight[c] = std::pow(params.onset_multi_contact, k - 1);
+    all_same = all_same && weight[c] == weight[0];
   }
+  if (!all_same) {
+    double total = 0;
+    for (double w : weight) total += w;
+    onset_p_.resize(n_cf_);
+    for (int c = 0; c < n_cf_; ++c) onset_p_[c] = weight[c] / total;
+  }
+}
 
-  // Graph and pose walk.
+// The CF graph's neighbour lists and the pose walk's neighbour states.
+void StateSpace::link_graph(const model::Model& model) {
+  const int n_states = static_cast<int>(cf_of_.size());
   cn_offset_.push_back(0);
   for (int c = 0; c < n_cf_; ++c) {
     for (int j : model.cfs[c].neighbours) {
@@ -253,29 +275,37 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     }
     pn_offset_.push_back(static_cast<int>(pose_nb_.size()));
   }
+}
 
-  // Landing poses: the nearest pose sample of the new CF, along graph edges (neighbour_pose)
-  // and through "no contact" (through_none_pose).
-  const double radius = model::body_radius(model.task);
-  auto nearest_state = [&](int s, int to) {
-    int best = first_state(to);
-    if (pose_of_[s] < 0 || pose_of_[best] < 0) return best;
-    const model::Pose& from = model.cfs[cf_of_[s]].poses[pose_of_[s]].pose;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int p = 0; p < n_poses(to); ++p) {
-      const double d = model::pose_distance(model.task, radius, from, model.cfs[to].poses[p].pose);
-      if (d < best_d) {
-        best_d = d;
-        best = first_state(to) + p;
-      }
+// The nearest pose state of CF `to` from state s (its first state when either has no pose).
+int StateSpace::nearest_state(const model::Model& model, double radius, int s, int to) const {
+  int best = first_state(to);
+  if (pose_of_[s] < 0 || pose_of_[best] < 0) return best;
+  const model::Pose& from = model.cfs[cf_of_[s]].poses[pose_of_[s]].pose;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int p = 0; p < n_poses(to); ++p) {
+    const double d = model::pose_distance(model.task, radius, from, model.cfs[to].poses[p].pose);
+    if (d < best_d) {
+      best_d = d;
+      best = first_state(to) + p;
     }
-    return best;
-  };
+  }
+  return best;
+}
+
+// Landing poses: the nearest pose sample of the new CF, along graph edges (neighbour_pose)
+// and through "no contact" (through_none_pose), and the landings' acceptance by their pose
+// distance.
+void StateSpace::link_landings(const model::Model& model) {
+  const FilterParams& params = params_;
+  const int n_states = static_cast<int>(cf_of_.size());
+  const double radius = model::body_radius(model.task);
+  auto nearest = [&](int s, int to) { return nearest_state(model, radius, s, to); };
   if (params.through_none_pose == NeighbourPose::kNearest) {
     through_none_.assign(static_cast<size_t>(n_states) * n_cf_, -1);
     for (int s = 1; s < n_states; ++s)
       for (int to = 0; to < n_cf_; ++to)
-        through_none_[static_cast<size_t>(s) * n_cf_ + to] = nearest_state(s, to);
+        through_none_[static_cast<size_t>(s) * n_cf_ + to] = nearest(s, to);
   }
   // The landings' acceptance by their pose distance.
   if (params.landing_distance > 0) {
@@ -284,7 +314,7 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       if (pose_of_[s] < 0) continue;
       const model::Pose& from = model.cfs[cf_of_[s]].poses[pose_of_[s]].pose;
       for (int to = 0; to < n_cf_; ++to) {
-        const int t = through_none_.empty() ? nearest_state(s, to)
+        const int t = through_none_.empty() ? nearest(s, to)
                                             : through_none_[static_cast<size_t>(s) * n_cf_ + to];
         if (pose_of_[t] < 0) continue;
         const double d = model::pose_distance(model.task, radius, from,
@@ -302,14 +332,18 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       if (s > 0) {
         const int c = cf_of_[s];
         for (int k = cn_offset_[c]; k < cn_offset_[c + 1]; ++k)
-          entry_.push_back(nearest_state(s, cf_nb_[k]));
+          entry_.push_back(nearest(s, cf_nb_[k]));
       }
       entry_offset_.push_back(static_cast<int>(entry_.size()));
     }
   }
+}
 
-  // Motion gate: every move's motion cone (motion_cone.h), from the state's pose to the
-  // move's target, in the measurement's coordinates.
+// Motion gate: every move's motion cone (motion_cone.h), from the state's pose to the
+// move's target, in the measurement's coordinates.
+void StateSpace::build_motion_gate(const model::Model& model, const Eigen::VectorXd& scale) {
+  const FilterParams& params = params_;
+  const int n_states = static_cast<int>(cf_of_.size());
   const bool gate = params.motion_gate == MotionGate::kOn ||
                     (params.motion_gate == MotionGate::kAuto &&
                      resolve_engine(params.engine, model.task.dim) == Engine::kExact);
@@ -353,8 +387,13 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
       move_offset_.push_back(static_cast<int>(move_zero_.size()));
     }
   }
+}
 
-  // Cones in the measurement's coordinates, and force cones.
+// Each state's cone in the measurement's coordinates (facet blocks, complement, rank and
+// the Occam factor's extents), and its force cone.
+void StateSpace::build_cones(const model::Model& model, const Eigen::VectorXd& scale) {
+  const FilterParams& params = params_;
+  const int n_states = static_cast<int>(cf_of_.size());
   f_off_.push_back(0);
   e_off_.push_back(0);
   ff_off_.push_back(0);
@@ -410,7 +449,10 @@ StateSpace::StateSpace(const model::Model& model, const FilterParams& params) : 
     ff_off_.push_back(static_cast<int>(ff_.size()) / (force_dim_ * kFacetBlock));
     fe_off_.push_back(static_cast<int>(fe_.size()) / force_dim_);
   }
-  // Tables are final: release any slack so that bytes() is what stays allocated.
+}
+
+// Tables are final: release any slack so that bytes() is what stays allocated.
+void StateSpace::shrink_tables() {
   for (auto* v : {&cf_of_, &pose_of_, &cf_first_, &pn_offset_, &pose_nb_, &cn_offset_, &cf_nb_,
                   &f_off_, &e_off_, &ff_off_, &fe_off_, &entry_offset_, &entry_, &through_none_,
                   &move_offset_, &mf_off_, &me_off_})

@@ -248,6 +248,18 @@ class StateSpace {
  private:
   double evaluate(int state, const Measurement& m, LikelihoodMemo* memo) const;  // main
 
+  // The constructor's steps, in this order; set_measurement_scales returns the measurement's
+  // coordinate scales.
+  Eigen::VectorXd set_measurement_scales();
+  void lay_out_states(const model::Model& model);
+  void set_onset(const model::Model& model);
+  void link_graph(const model::Model& model);
+  void link_landings(const model::Model& model);
+  void build_motion_gate(const model::Model& model, const Eigen::VectorXd& scale);
+  void build_cones(const model::Model& model, const Eigen::VectorXd& scale);
+  void shrink_tables();
+  int nearest_state(const model::Model& model, double radius, int s, int to) const;
+
   FilterParams params_;
   int n_cf_ = 0;
   int dim_ = 3;        // wrench dimension: 3 (fx, fy, tz) or 6
