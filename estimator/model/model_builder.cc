@@ -74,29 +74,22 @@ void link_pose_neighbours(const Task& task, int k, ContactFormation& cf) {
   }
 }
 
-}  // namespace
+// A stage's wall and CPU clocks, for its line of progress.
+struct StageClock {
+  Clock::time_point t0 = Clock::now();
+  double c0 = process_cpu();
+  double seconds() const { return seconds_since(t0); }
+  double cpu() const { return process_cpu() - c0; }
+};
 
-bool similarity_on(SimilarityMode mode, int dim) {
-  return mode == SimilarityMode::kOn || (mode == SimilarityMode::kAuto && dim == 2);
+void say(const ProgressFn& progress, const std::string& line) {
+  if (progress) progress(line);
 }
 
-Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress,
-                  const StageFn& stage) {
-  auto say = [&](const std::string& line) {
-    if (progress) progress(line);
-  };
-  if (params.poses_per_cf < 0) throw InputError("build: poses_per_cf must be >= 0 (0: by dim)");
-  if (params.pose_neighbours < 0) throw InputError("build: pose_neighbours must be >= 0");
-  if (params.voxel_size < 0) throw InputError("build: voxel_size must be >= 0");
-
-  const auto t_start = Clock::now();
-  const double cpu_start = process_cpu();
-  Model model;
-  model.task = task;
-
-  // 1. Which CFs B can reach, the graph, and pose samples per CF (FCL).
-  auto t0 = Clock::now();
-  double c0 = process_cpu();
+// 1. Which CFs B can reach, the graph, and pose samples per CF (FCL).
+CfGraph enumerate_stage(const Task& task, const BuildParams& params, const ProgressFn& progress,
+                        const StageFn& stage) {
+  const StageClock clock;
   EnumerationParams ep;
   ep.poses_per_cf = params.poses_per_cf > 0 ? params.poses_per_cf : (task.dim == 2 ? 96 : 24);
   ep.search_samples = params.search_samples;
@@ -107,19 +100,22 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
     throw InputError((task.path.empty() ? task.name : task.path) +
                      ": no contact formation is reachable within pose_limits");
   }
-  say(fmt("enumerate: %zu CFs, %zu edges (%.2f s, cpu %.2f s)", graph.cfs.size(),
-          graph.edges.size(), seconds_since(t0), process_cpu() - c0));
+  say(progress, fmt("enumerate: %zu CFs, %zu edges (%.2f s, cpu %.2f s)", graph.cfs.size(),
+                    graph.edges.size(), clock.seconds(), clock.cpu()));
+  return graph;
+}
 
-  // 2. Contacts of every pose sample by voxmap-pointshell (OctoMap).
-  t0 = Clock::now();
-  c0 = process_cpu();
+// 2. Contacts of every pose sample by voxmap-pointshell (OctoMap), and the CFs' neighbour
+// lists from the graph's edges; returns the number of pose samples kept.
+size_t contacts_stage(const Task& task, const BuildParams& params, const CfGraph& graph,
+                      const ProgressFn& progress, const StageFn& stage, Model& model) {
+  const StageClock voxmap_clock;
   const double voxel = params.voxel_size > 0 ? params.voxel_size : task.voxel_size;
   VoxmapPointshell vps(task, voxel);
-  say(fmt("voxmap: voxel %.2f mm, %zu shell points (%.2f s, cpu %.2f s)", 1e3 * vps.voxel_size(),
-          vps.shell_points(), seconds_since(t0), process_cpu() - c0));
+  say(progress, fmt("voxmap: voxel %.2f mm, %zu shell points (%.2f s, cpu %.2f s)", 1e3 * vps.voxel_size(),
+                    vps.shell_points(), voxmap_clock.seconds(), voxmap_clock.cpu()));
 
-  t0 = Clock::now();
-  c0 = process_cpu();
+  const StageClock clock;
   size_t n_poses = 0, n_points = 0, n_dropped = 0;
   model.cfs.resize(graph.cfs.size());
   {
@@ -163,39 +159,42 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
     std::sort(cf.neighbours.begin(), cf.neighbours.end());
     cf.neighbours.erase(std::unique(cf.neighbours.begin(), cf.neighbours.end()), cf.neighbours.end());
   }
-  say(fmt("contacts: %zu poses, %zu contact points, %zu poses dropped (%.2f s, cpu %.2f s)",
-          n_poses, n_points, n_dropped, seconds_since(t0), process_cpu() - c0));
+  say(progress, fmt("contacts: %zu poses, %zu contact points, %zu poses dropped (%.2f s, cpu %.2f s)",
+                    n_poses, n_points, n_dropped, clock.seconds(), clock.cpu()));
+  return n_poses;
+}
 
-  // 3. Wrench cones per pose and per CF, in generator and facet form (qhull).
-  t0 = Clock::now();
-  c0 = process_cpu();
+// 3. Wrench cones per pose and per CF, in generator and facet form (qhull), and the pose
+// samples' neighbour links. Every pose cone and every CF's resulting cone is one independent
+// qhull job (libqhull_r is reentrant): one queue over all of them on every core, costliest
+// first (a job's cost grows with its contact points; a resulting cone has its CF's distinct
+// points).
+void cones_stage(const Task& task, const BuildParams& params, size_t n_poses, const ProgressFn& progress,
+                 const StageFn& stage, Model& model) {
+  const StageClock clock;
   const WrenchSpaceParams cone_params;
   model.facet_cone_sides = cone_params.facet_cone_sides;
-  // Every pose cone and every CF's resulting cone is one independent qhull job (libqhull_r is
-  // reentrant): one queue over all of them on every core, costliest first (a job's cost grows
-  // with its contact points; a resulting cone has its CF's distinct points).
-  {
-    struct Job {
-      int cf, pose;  // pose -1: the CF's resulting cone
-      size_t points;
-    };
-    std::vector<Job> jobs;
-    for (int i = 0; i < model.n_cf(); ++i) {
-      size_t all = 0;
-      for (int p = 0; p < static_cast<int>(model.cfs[i].poses.size()); ++p) {
-        const size_t k = model.cfs[i].poses[p].contacts.size();
-        jobs.push_back({i, p, k});
-        all += k;
-      }
-      jobs.push_back({i, -1, all});
+  struct Job {
+    int cf, pose;  // pose -1: the CF's resulting cone
+    size_t points;
+  };
+  std::vector<Job> jobs;
+  for (int i = 0; i < model.n_cf(); ++i) {
+    size_t all = 0;
+    for (int p = 0; p < static_cast<int>(model.cfs[i].poses.size()); ++p) {
+      const size_t k = model.cfs[i].poses[p].contacts.size();
+      jobs.push_back({i, p, k});
+      all += k;
     }
-    std::vector<int> order(jobs.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return jobs[a].points > jobs[b].points; });
-    // Work units for the time left: a job's qhull input grows with its points.
-    long units = 0;
-    for (const Job& j : jobs) units += static_cast<long>(j.points) + 1;
+    jobs.push_back({i, -1, all});
+  }
+  std::vector<int> order(jobs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return jobs[a].points > jobs[b].points; });
+  // Work units for the time left: a job's qhull input grows with its points.
+  long units = 0;
+  for (const Job& j : jobs) units += static_cast<long>(j.points) + 1;
+  {
     StageCounter counter(stage, "cones", units);
     parallel_for_queued(order, build_threads(), [&](int j, int) {
       ContactFormation& cf = model.cfs[static_cast<size_t>(jobs[j].cf)];
@@ -219,21 +218,16 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
     }
     link_pose_neighbours(task, params.pose_neighbours, cf);
   }
-  say(fmt("cones: %zu pose cones, facets mean %.1f max %zu (%.2f s, cpu %.2f s)", n_poses,
-          n_poses ? double(sum_facets) / n_poses : 0.0, max_facets, seconds_since(t0),
-          process_cpu() - c0));
+  say(progress, fmt("cones: %zu pose cones, facets mean %.1f max %zu (%.2f s, cpu %.2f s)", n_poses,
+                    n_poses ? double(sum_facets) / n_poses : 0.0, max_facets, clock.seconds(), clock.cpu()));
+}
 
-  // 4. Similarity between neighbouring CFs.
-  if (!similarity_on(params.similarity, task.dim)) {
-    say("similarity: not computed (only the paper decoder uses it; build with --similarity on)");
-    say(fmt("model: %d CFs built in %.2f s (cpu %.2f s)", model.n_cf(), seconds_since(t_start),
-            process_cpu() - cpu_start));
-    return model;
-  }
-  t0 = Clock::now();
-  c0 = process_cpu();
-  // 3D graphs reach hundreds of CFs and thousands of edges: the sampled 6-D intersections
-  // (similarity.h) are cut to keep a build within minutes; 2D is exact anyway.
+// 4. Similarity between neighbouring CFs. 3D graphs reach hundreds of CFs and thousands of
+// edges: the sampled 6-D intersections (similarity.h) are cut to keep a build within minutes;
+// 2D is exact anyway.
+void similarity_stage(const Task& task, const BuildParams& params, const ProgressFn& progress,
+                      const StageFn& stage, Model& model) {
+  const StageClock clock;
   SimilarityParams sp;
   if (task.dim == 3) {
     sp.intersection_samples = params.similarity_samples;
@@ -244,12 +238,35 @@ Model build_model(const Task& task, const BuildParams& params, const ProgressFn&
   model.gamma_f = std::move(sim.gamma_f);
   model.gamma = std::move(sim.gamma);
   model.gamma_iou = std::move(sim.gamma_iou);
-  say(fmt("similarity: %d pairs, %d degenerate hulls (force %.2f s, hulls %.2f s, pairs %.2f s, "
-          "cpu %.2f s)",
-          report.pairs, report.degenerate_hulls, report.seconds_force, report.seconds_hulls,
-          report.seconds_pairs, process_cpu() - c0));
-  say(fmt("model: %d CFs built in %.2f s (cpu %.2f s)", model.n_cf(), seconds_since(t_start),
-          process_cpu() - cpu_start));
+  say(progress, fmt("similarity: %d pairs, %d degenerate hulls (force %.2f s, hulls %.2f s, pairs %.2f s, "
+                    "cpu %.2f s)",
+                    report.pairs, report.degenerate_hulls, report.seconds_force, report.seconds_hulls,
+                    report.seconds_pairs, clock.cpu()));
+}
+
+}  // namespace
+
+bool similarity_on(SimilarityMode mode, int dim) {
+  return mode == SimilarityMode::kOn || (mode == SimilarityMode::kAuto && dim == 2);
+}
+
+Model build_model(const Task& task, const BuildParams& params, const ProgressFn& progress,
+                  const StageFn& stage) {
+  if (params.poses_per_cf < 0) throw InputError("build: poses_per_cf must be >= 0 (0: by dim)");
+  if (params.pose_neighbours < 0) throw InputError("build: pose_neighbours must be >= 0");
+  if (params.voxel_size < 0) throw InputError("build: voxel_size must be >= 0");
+
+  const StageClock clock;
+  Model model;
+  model.task = task;
+  const CfGraph graph = enumerate_stage(task, params, progress, stage);
+  const size_t n_poses = contacts_stage(task, params, graph, progress, stage, model);
+  cones_stage(task, params, n_poses, progress, stage, model);
+  if (similarity_on(params.similarity, task.dim))
+    similarity_stage(task, params, progress, stage, model);
+  else
+    say(progress, "similarity: not computed (only the paper decoder uses it; build with --similarity on)");
+  say(progress, fmt("model: %d CFs built in %.2f s (cpu %.2f s)", model.n_cf(), clock.seconds(), clock.cpu()));
   return model;
 }
 
