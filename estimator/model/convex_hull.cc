@@ -16,6 +16,33 @@
 
 namespace cfid::model {
 
+double cross_2d(const Eigen::Vector2d& o, const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return (u.x() - o.x()) * (v.y() - o.y()) - (u.y() - o.y()) * (v.x() - o.x());
+}
+
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> p, double merge_below) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());
+  });
+  if (merge_below > 0)
+    p.erase(std::unique(p.begin(), p.end(),
+                        [&](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return (u - v).norm() < merge_below; }),
+            p.end());
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross_2d(h[k - 2], h[k - 1], p[i]) <= 1e-15) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross_2d(h[k - 2], h[k - 1], p[i - 1]) <= 1e-15) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
 ConvexHull convex_hull(const Eigen::MatrixXd& points) {
   ConvexHull hull;
   const int d = static_cast<int>(points.rows());

@@ -1,12 +1,24 @@
-// Convex hulls of point sets (facets, volume, a triangulation for uniform sampling), with
-// qhull, and the volume of the intersection of two hulls (the Chebyshev centre by a small
+// Convex hulls of point sets: in the plane by Andrew's monotone chain; in 2 to 8 dimensions
+// (facets, volume, a triangulation for uniform sampling) with qhull, and the volume of the intersection of two hulls (the Chebyshev centre by a small
 // simplex LP, chebyshev_centre.h, then the halfspace intersection by duality through qhull).
 // They serve the force-torque similarity (similarity.h).
 #pragma once
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace cfid::model {
+
+// Twice the signed area of the triangle (o, u, v): positive when o -> u -> v turns
+// counter-clockwise.
+double cross_2d(const Eigen::Vector2d& o, const Eigen::Vector2d& u, const Eigen::Vector2d& v);
+
+// The convex hull of points in the plane (Andrew's monotone chain): counter-clockwise,
+// collinear points dropped, the first point not repeated. Sorted by (x, y) first, a point
+// closer than `merge_below` to the last point kept before it is merged into that one (0: none
+// is). Fewer than three points (after merging) come back sorted, as they are.
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> points, double merge_below = 0);
 
 struct ConvexHull {
   int dim = 0;                    // ambient dimension

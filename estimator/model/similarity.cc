@@ -24,31 +24,6 @@
 namespace cfid::model {
 namespace {
 
-// Andrew's monotone chain: the convex hull of 2-D points, counter-clockwise, collinear
-// points dropped (the last point is not repeated).
-double cross_2d(const Eigen::Vector2d& o, const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-  return (u.x() - o.x()) * (v.y() - o.y()) - (u.y() - o.y()) * (v.x() - o.x());
-}
-
-std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());
-  });
-  std::vector<Eigen::Vector2d> h(2 * p.size() + 2);
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross_2d(h[k - 2], h[k - 1], p[i]) <= 1e-15) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross_2d(h[k - 2], h[k - 1], p[i - 1]) <= 1e-15) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k > 1 ? k - 1 : k);
-  return h;
-}
-
-
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2 * kPi;
 

@@ -12,6 +12,7 @@
 #include "common/errors.h"
 #include "estimator/model/chebyshev_centre.h"
 #include "estimator/model/cone_facets.h"
+#include "estimator/model/convex_hull.h"
 
 namespace cfid::model {
 namespace {
@@ -77,35 +78,6 @@ struct Gnomonic {
     return (axis + xy.x() * t1 + xy.y() * t2).normalized();
   }
 };
-
-double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-// Counter-clockwise convex hull (Andrew's monotone chain), collinear points dropped.
-std::vector<Eigen::Vector2d> hull2d(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  p.erase(std::unique(p.begin(), p.end(),
-                      [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-                        return (a - b).norm() < 1e-14;
-                      }),
-          p.end());
-  if (p.size() < 3) return p;
-  std::vector<Eigen::Vector2d> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross2(h[k - 2], h[k - 1], p[i]) <= 1e-15) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross2(h[k - 2], h[k - 1], p[i - 1]) <= 1e-15) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
 
 // Smallest arc of the circle holding all angles: (start, length), start in [-pi, pi).
 void covering_arc(std::vector<double> angles, double& start, double& length) {
@@ -316,7 +288,7 @@ PrincipalConeFigures figures_3d(const std::vector<Eigen::Vector3d>& normals,
       Eigen::Vector2d p;
       if (g.project(d, p)) pts.push_back(p);
     }
-    const std::vector<Eigen::Vector2d> poly = hull2d(pts);
+    const std::vector<Eigen::Vector2d> poly = convex_hull_2d(pts, 1e-14);
     std::vector<Eigen::Vector3d> facet_normals;
     for (size_t i = 0; i < poly.size(); ++i) {
       const Eigen::Vector3d a = g.lift(poly[i]);
@@ -588,7 +560,7 @@ double conic_hull_solid_angle(const std::vector<Eigen::Vector3d>& directions,
       throw Error("solid angle: a direction is not within 90 degrees of the axis");
     pts.push_back(p);
   }
-  const std::vector<Eigen::Vector2d> poly = hull2d(pts);
+  const std::vector<Eigen::Vector2d> poly = convex_hull_2d(pts, 1e-14);
   if (poly.size() < 3) return 0;
   double omega = 0;
   const Eigen::Vector3d a = g.lift(poly[0]);
