@@ -81,7 +81,8 @@ std::vector<Eigen::VectorXd> facets_in_span(const Eigen::MatrixXd& c) {
   if (pointed) pointed = (axis.transpose() * c).minCoeff() > 1e-6;
   if (pointed) {
     // Gnomonic projection onto the plane tangent at `axis`, then a 2D convex hull: each hull
-    // edge is a facet through the origin.
+    // edge is a facet through the origin. The hull is written out here, not taken from
+    // model::convex_hull_2d, because it keeps each hull point's generator index.
     Eigen::Vector3d u = axis.unitOrthogonal();
     Eigen::Vector3d v = axis.cross(u);
     struct P {
@@ -361,50 +362,6 @@ double facet_block_max(const double* blocks, int n_blocks, int n, const double* 
     case 3: return block_max_d3(blocks, n_blocks, w);
     default: return block_max_n<0>(blocks, n_blocks, n, w);
   }
-}
-
-double exact_cone_distance(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
-  const int m = static_cast<int>(a.cols());
-  if (m == 0) return b.norm();
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(m);
-  std::vector<bool> passive(m, false);
-  const double tol = 1e-12 * std::max(1.0, b.norm()) * std::max(1.0, a.norm());
-  for (int outer = 0; outer < 3 * m + 10; ++outer) {
-    Eigen::VectorXd w = a.transpose() * (b - a * x);
-    int best = -1;
-    for (int j = 0; j < m; ++j)
-      if (!passive[j] && w[j] > tol && (best < 0 || w[j] > w[best])) best = j;
-    if (best < 0) break;
-    passive[best] = true;
-    for (int inner = 0; inner < 3 * m + 10; ++inner) {
-      std::vector<int> p;
-      for (int j = 0; j < m; ++j)
-        if (passive[j]) p.push_back(j);
-      Eigen::MatrixXd ap(a.rows(), static_cast<int>(p.size()));
-      for (size_t i = 0; i < p.size(); ++i) ap.col(static_cast<int>(i)) = a.col(p[i]);
-      const Eigen::VectorXd sp = ap.completeOrthogonalDecomposition().solve(b);
-      bool all_positive = true;
-      for (int i = 0; i < sp.size(); ++i) all_positive = all_positive && sp[i] > 0;
-      if (all_positive) {
-        x.setZero();
-        for (size_t i = 0; i < p.size(); ++i) x[p[i]] = sp[static_cast<int>(i)];
-        break;
-      }
-      double alpha = 1;
-      for (size_t i = 0; i < p.size(); ++i) {
-        const double s = sp[static_cast<int>(i)];
-        if (s <= 0) alpha = std::min(alpha, x[p[i]] / (x[p[i]] - s));
-      }
-      for (size_t i = 0; i < p.size(); ++i) {
-        x[p[i]] += alpha * (sp[static_cast<int>(i)] - x[p[i]]);
-        if (x[p[i]] <= 1e-15) {
-          x[p[i]] = 0;
-          passive[p[i]] = false;
-        }
-      }
-    }
-  }
-  return (a * x - b).norm();
 }
 
 }  // namespace cfid::filter

@@ -55,8 +55,4 @@ double facet_block_max(const double* blocks, int n_blocks, int n, const double* 
 double facet_block_maxima(const float* blocks, int n_blocks, int n, const double* w, double* out);
 double facet_block_maxima(const double* blocks, int n_blocks, int n, const double* w, double* out);
 
-// The exact Euclidean distance from w to { G a : a >= 0 } by non-negative least squares
-// (Lawson-Hanson). Slow; used as a reference in tests and tools, not on the filter's hot path.
-double exact_cone_distance(const Eigen::MatrixXd& generators, const Eigen::VectorXd& w);
-
 }  // namespace cfid::filter

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "estimator/model/model.h"
+#include "estimator/model/nnls.h"
 
 namespace cfid::test {
 
@@ -182,45 +183,11 @@ inline model::Model box_model_3d(double mu = 0.5, double h = 0.04, int sides = 8
   return m;
 }
 
-// Lawson-Hanson non-negative least squares: min ||G a - w|| over a >= 0; returns the
-// residual norm (0 when w lies in the cone of G's columns).
+// The distance from w to the cone of G's columns by non-negative least squares (model::nnls):
+// min ||G a - w|| over a >= 0 (0 when w lies in the cone).
 inline double cone_distance(const Eigen::MatrixXd& g, const Eigen::VectorXd& w) {
-  const int m = static_cast<int>(g.cols());
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(m);
-  std::vector<bool> passive(m, false);
-  for (int outer = 0; outer < 3 * m + 10; ++outer) {
-    const Eigen::VectorXd grad = g.transpose() * (w - g * a);
-    int best = -1;
-    double best_val = 1e-12 * (1 + w.norm());
-    for (int j = 0; j < m; ++j)
-      if (!passive[j] && grad[j] > best_val) best_val = grad[j], best = j;
-    if (best < 0) break;
-    passive[best] = true;
-    for (int inner = 0; inner < 3 * m + 10; ++inner) {
-      std::vector<int> idx;
-      for (int j = 0; j < m; ++j)
-        if (passive[j]) idx.push_back(j);
-      Eigen::MatrixXd gp(g.rows(), idx.size());
-      for (size_t k = 0; k < idx.size(); ++k) gp.col(k) = g.col(idx[k]);
-      const Eigen::VectorXd z = gp.completeOrthogonalDecomposition().solve(w);
-      bool feasible = true;
-      for (size_t k = 0; k < idx.size(); ++k)
-        if (z[k] <= 0) feasible = false;
-      if (feasible) {
-        a.setZero();
-        for (size_t k = 0; k < idx.size(); ++k) a[idx[k]] = z[k];
-        break;
-      }
-      double alpha = 1;
-      for (size_t k = 0; k < idx.size(); ++k)
-        if (z[k] <= 0) alpha = std::min(alpha, a[idx[k]] / (a[idx[k]] - z[k]));
-      for (size_t k = 0; k < idx.size(); ++k) {
-        a[idx[k]] += alpha * (z[k] - a[idx[k]]);
-        if (a[idx[k]] <= 1e-15) passive[idx[k]] = false, a[idx[k]] = 0;
-      }
-    }
-  }
-  return (g * a - w).norm();
+  model::NnlsWorkspace ws;
+  return model::nnls(g, w, ws).residual;
 }
 
 }  // namespace cfid::test

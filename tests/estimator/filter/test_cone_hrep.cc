@@ -6,10 +6,10 @@
 
 #include "common/rng.h"
 #include "estimator/filter/cone_hrep.h"
+#include "estimator/model/nnls.h"
 #include "tests/support/small_models.h"
 
 using cfid::filter::ConeHRep;
-using cfid::filter::exact_cone_distance;
 using cfid::filter::facet_distance;
 using cfid::filter::low_dim_cone_facets;
 
@@ -33,10 +33,11 @@ void check_against_nnls(const Eigen::MatrixXd& g, uint64_t seed) {
   }
   // Random points: inside by facets <=> NNLS residual 0; the facet distance never exceeds
   // the exact one.
+  cfid::model::NnlsWorkspace ws;
   for (int t = 0; t < 500; ++t) {
     Eigen::VectorXd w(n);
     for (int i = 0; i < n; ++i) w[i] = 2 * rng.uniform() - 1;
-    const double exact = exact_cone_distance(g, w);
+    const double exact = cfid::model::nnls(g, w, ws).residual;
     const double approx = hdist(h, w);
     CHECK(approx <= exact + 1e-9);
     CHECK((exact < 1e-9) == (approx < 1e-9));
