@@ -79,9 +79,9 @@ void write_new_file_atomically(const std::string& path, std::string_view content
   sync_dir(path);
 }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
+  if (!in) throw InputError(path + ": cannot open " + what);
   std::stringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path + ": read failed");

@@ -13,7 +13,8 @@ void write_file_atomically(const std::string& path, std::string_view contents);
 // As above, but fails with IoError when PATH exists already (no overwrite; uses link(2)).
 void write_new_file_atomically(const std::string& path, std::string_view contents);
 
-// Reads a whole file; throws cfid::InputError("PATH: cannot open file") when it cannot.
-std::string read_file(const std::string& path);
+// Reads a whole file; throws cfid::InputError("PATH: cannot open WHAT") when it cannot open
+// it, InputError("PATH: read failed") when reading fails.
+std::string read_file(const std::string& path, const std::string& what = "file");
 
 }  // namespace cfid

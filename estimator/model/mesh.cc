@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <numeric>
@@ -14,20 +13,12 @@
 #include <sstream>
 #include <tuple>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 
 namespace cfid::model {
 
 namespace {
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read failed");
-  return ss.str();
-}
 
 // Deduplicates vertices by exact coordinates, keeping the order of first appearance.
 class VertexPool {
@@ -398,7 +389,7 @@ TriangleMesh parse_obj(const std::string& text, const std::string& name) {
 }
 
 TriangleMesh load_triangle_mesh(const std::string& path) {
-  const std::string bytes = read_all(path);
+  const std::string bytes = read_file(path);
   std::string lower = path;
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
   const auto ends = [&](const char* ext) {

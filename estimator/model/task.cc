@@ -13,8 +13,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/yaml_params.h"
 #include "estimator/model/contact_name.h"
@@ -270,14 +270,7 @@ Task parse_task(const std::string& yaml_text, const std::string& path) {
   return task;
 }
 
-Task load_task(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open task file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read failed");
-  return parse_task(ss.str(), path);
-}
+Task load_task(const std::string& path) { return parse_task(read_file(path, "task file"), path); }
 
 double body_radius(const Task& task) {
   double r = 0;
