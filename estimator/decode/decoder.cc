@@ -180,7 +180,6 @@ void tidy_steps(std::vector<PlanStep>& steps, const model::Model& model, double 
     const int n = static_cast<int>(steps.size());
     const bool prev_touch = best > 0 && contiguous(steps[best - 1], s);
     const bool next_touch = best + 1 < n && contiguous(s, steps[best + 1]);
-    // Give its time to a contiguous neighbour (the earlier one when both touch).
     // Give its time to a contiguous neighbour (the earlier one when both touch); the
     // neighbour's confidence and wrench stay its own means.
     if (prev_touch) steps[best - 1].t_end = s.t_end;

@@ -155,6 +155,8 @@ Eigen::MatrixXd sample_hull(const ConvexHull& hull, int n, unsigned long long se
     total += hull.simplex_volumes(s);
     cumulative[s] = total;
   }
+  // std::mt19937_64 through a std:: distribution, not common/rng.h: the 3D models' sampled
+  // similarities, and so their files and hashes, are made of this stream.
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   Eigen::MatrixXd out(d, n);
