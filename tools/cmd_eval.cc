@@ -34,6 +34,157 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
+// A decoder to score: a method with decoder overrides (one --decoder-grid combination).
+struct Scored {
+  decode::Method method;
+  std::vector<std::string> overrides;
+  std::string name;  // method, then |KEY=V,... for a variant
+};
+
+std::vector<decode::Method> parse_methods(const std::string& list) {
+  std::vector<decode::Method> methods;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) methods.push_back(decode::parse_method(item, "--decoders"));
+  if (methods.empty()) throw InputError("--decoders: empty list");
+  return methods;
+}
+
+// The decoder variants: every combination of --decoder-grid's values (one empty variant
+// without it), each a list of decoder overrides checked as the config's own keys.
+std::vector<std::vector<std::string>> decoder_variants(const std::string& grid) {
+  std::vector<std::vector<std::string>> variants(1);
+  std::stringstream ss(grid);
+  std::string kv;
+  while (ss >> kv) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
+      throw InputError("--decoder-grid: '" + kv + "': expected KEY=V1,V2,...");
+    std::vector<std::vector<std::string>> next;
+    std::stringstream vs(kv.substr(eq + 1));
+    std::string v;
+    while (std::getline(vs, v, ','))
+      for (const auto& base_variant : variants) {
+        auto x = base_variant;
+        x.push_back(kv.substr(0, eq) + "=" + v);
+        next.push_back(x);
+      }
+    variants.swap(next);
+  }
+  return variants;
+}
+
+std::vector<Scored> scored_decoders(const std::vector<decode::Method>& methods,
+                                    const std::vector<std::vector<std::string>>& variants) {
+  std::vector<Scored> scored;
+  for (const auto m : methods)
+    for (const auto& v : variants) {
+      Scored x{m, v, decode::to_string(m)};
+      for (size_t k = 0; k < v.size(); ++k) x.name += (k ? "," : "|") + v[k];
+      scored.push_back(x);
+    }
+  return scored;
+}
+
+// One demonstration identified once and scored under every decoder.
+struct DemoResult {
+  struct Row {
+    decode::Scores scores;
+    std::vector<std::string> identified;
+  };
+  std::vector<Row> rows;  // one per scored decoder
+  decode::Truth truth;
+  std::string grip_line;  // with --estimate-grip
+};
+
+std::string grip_line(const offline::DemoFiles& d, const offline::GripCorrection& g) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%-10s grip offset %+.4f %+.4f %+.4f m (%s, %d samples, rms %.2f -> %.2f)\n",
+                d.name.c_str(), g.grip.offset.x(), g.grip.offset.y(), g.grip.offset.z(),
+                g.grip.ok ? "estimated" : g.grip.too_far ? "beyond the prior, not corrected"
+                                                          : "too few samples, not corrected",
+                g.grip.samples, g.grip.rms_before, g.grip.rms_after);
+  return line;
+}
+
+// With estimate_grip the filter runs on the grip-corrected samples with the correction's
+// params.
+DemoResult evaluate_demo(const offline::DemoFiles& d, const offline::IdentifySetup& setup,
+                         const std::vector<Scored>& scored, bool use_motion, bool estimate_grip) {
+  DemoResult out;
+  const auto samples = offline::read_demo(d.demo);
+  const auto labels = read_labels_csv(d.labels);
+  std::vector<MotionSample> motion;
+  if (use_motion) motion = read_motion_csv(d.motion);
+  out.truth = d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
+  filter::FilterParams fp = setup.filter;
+  const std::vector<WrenchSample>* input = &samples;
+  offline::GripCorrection g;
+  if (estimate_grip) {
+    g = offline::correct_grip_offset(setup.model, fp, setup.decoder, samples);
+    out.grip_line = grip_line(d, g);
+    input = &g.samples;
+    fp = g.params;
+  }
+  const auto filter = filter::make_filter(setup.model, fp);
+  const decode::BeliefTrace trace = offline::run_filter(*filter, *input, use_motion ? &motion : nullptr);
+  out.rows.resize(scored.size());
+  for (size_t m = 0; m < scored.size(); ++m) {
+    decode::DecoderParams dp = config::decoder_with(setup.decoder, scored[m].overrides);
+    dp.method = scored[m].method;
+    const auto steps = decode::decode(trace, setup.model, dp);
+    DemoResult::Row& r = out.rows[m];
+    r.scores = decode::score_plan(steps, setup.model, labels, out.truth);
+    for (const auto& st : steps) r.identified.push_back(setup.model.cfs[st.cf].name);
+  }
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (size_t k = 0; k < v.size(); ++k) out += (k ? ";" : "") + v[k];
+  return out;
+}
+
+// The results CSV (one row per demonstration and decoder) and the totals per decoder; with
+// `verbose` each row printed as it is added.
+std::string tabulate(const std::vector<offline::DemoFiles>& demos, const std::vector<DemoResult>& results,
+                     const std::vector<Scored>& scored, bool verbose, std::vector<offline::Totals>& totals) {
+  std::string csv = "demo,decoder,frame_accuracy,exact,edit_distance,boundary_ms,identified,demonstrated\n";
+  for (size_t i = 0; i < demos.size(); ++i) {
+    const offline::DemoFiles& d = demos[i];
+    if (verbose) std::printf("%s", results[i].grip_line.c_str());
+    for (size_t m = 0; m < scored.size(); ++m) {
+      const DemoResult::Row& r = results[i].rows[m];
+      const decode::Scores& s = r.scores;
+      totals[m].add(s);
+      char nums[96];
+      std::snprintf(nums, sizeof nums, "%.4f,%d,%d,%.1f", s.frame_accuracy, s.exact_sequence ? 1 : 0,
+                    s.edit_distance, 1e3 * s.boundary_error_s);
+      csv += csv_field(d.name) + "," + csv_field(scored[m].name) + "," + nums + "," +
+             csv_field(joined(r.identified)) + "," + csv_field(joined(results[i].truth.sequence)) + "\n";
+      if (verbose) {
+        std::printf("%-10s %-9s frames %.3f  exact %-3s  edit %d  boundary %4.0f ms :", d.name.c_str(),
+                    scored[m].name.c_str(), s.frame_accuracy, s.exact_sequence ? "yes" : "no", s.edit_distance,
+                    1e3 * s.boundary_error_s);
+        for (const auto& name : r.identified) std::printf(" [%s]", name.c_str());
+        std::printf("\n");
+      }
+    }
+  }
+  return csv;
+}
+
+void print_totals(const std::vector<Scored>& scored, const std::vector<offline::Totals>& totals) {
+  std::printf("%-10s %15s %15s %14s %16s\n", "decoder", "frame accuracy", "exact sequence", "edit distance",
+              "boundary error");
+  for (size_t m = 0; m < scored.size(); ++m) {
+    const offline::Totals& t = totals[m];
+    std::printf("%-10s %15.3f %9d/%-5d %14.2f %13.0f ms\n", scored[m].name.c_str(), t.frame_accuracy / t.n,
+                t.exact, t.n, static_cast<double>(t.edit) / t.n, 1e3 * t.boundary / t.n);
+  }
+}
+
 int run_eval(const Args& args) {
   return cli::run_guarded("cfid eval", [&]() {
     cli::ArgParser p("cfid eval",
@@ -60,47 +211,8 @@ int run_eval(const Args& args) {
     const bool per_demo = p.has("task-per-demo");
     if (per_demo == (p.has("model") || p.has("task")))
       throw InputError("cfid eval: give one of --model, --task or --task-per-demo");
-    std::vector<decode::Method> methods;
-    {
-      std::stringstream ss(p.get("decoders"));
-      std::string item;
-      while (std::getline(ss, item, ',')) methods.push_back(decode::parse_method(item, "--decoders"));
-      if (methods.empty()) throw InputError("--decoders: empty list");
-    }
-    // The decoder variants: every combination of --decoder-grid's values (one empty variant
-    // without it), each a list of decoder overrides checked as the config's own keys.
-    std::vector<std::vector<std::string>> variants(1);
-    {
-      std::stringstream ss(p.get("decoder-grid"));
-      std::string kv;
-      while (ss >> kv) {
-        const size_t eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
-          throw InputError("--decoder-grid: '" + kv + "': expected KEY=V1,V2,...");
-        std::vector<std::vector<std::string>> next;
-        std::stringstream vs(kv.substr(eq + 1));
-        std::string v;
-        while (std::getline(vs, v, ','))
-          for (const auto& base_variant : variants) {
-            auto x = base_variant;
-            x.push_back(kv.substr(0, eq) + "=" + v);
-            next.push_back(x);
-          }
-        variants.swap(next);
-      }
-    }
-    struct Scored {
-      decode::Method method;
-      std::vector<std::string> overrides;
-      std::string name;  // method, then |KEY=V,... for a variant
-    };
-    std::vector<Scored> scored;
-    for (const auto m : methods)
-      for (const auto& v : variants) {
-        Scored x{m, v, decode::to_string(m)};
-        for (size_t k = 0; k < v.size(); ++k) x.name += (k ? "," : "|") + v[k];
-        scored.push_back(x);
-      }
+    const std::vector<decode::Method> methods = parse_methods(p.get("decoders"));
+    const std::vector<Scored> scored = scored_decoders(methods, decoder_variants(p.get("decoder-grid")));
     const auto demos = offline::find_demos(p.get("demos"), per_demo);
     const bool use_motion = p.has("motion");
     if (use_motion)
@@ -120,14 +232,8 @@ int run_eval(const Args& args) {
 
     offline::IdentifySetup shared;
     if (!per_demo) shared = offline::load_identify_setup(base, progress);
-    // One row per demonstration and decoder, filled by the workers, printed in order.
-    struct Row {
-      decode::Scores scores;
-      std::vector<std::string> identified;
-    };
-    std::vector<std::vector<Row>> rows(demos.size(), std::vector<Row>(scored.size()));
-    std::vector<decode::Truth> truths(demos.size());
-    std::vector<std::string> grip_lines(demos.size());
+    // Filled by the workers, printed in order.
+    std::vector<DemoResult> results(demos.size());
     parallel_for(static_cast<int>(demos.size()), jobs, [&](int i, int) {
       const offline::DemoFiles& d = demos[static_cast<size_t>(i)];
       offline::IdentifySetup own;
@@ -136,80 +242,14 @@ int run_eval(const Args& args) {
         c.task_path = d.task;
         own = offline::load_identify_setup(c, progress);
       }
-      const offline::IdentifySetup& setup = per_demo ? own : shared;
-      const auto samples = offline::read_demo(d.demo);
-      const auto labels = read_labels_csv(d.labels);
-      std::vector<MotionSample> motion;
-      if (use_motion) motion = read_motion_csv(d.motion);
-      decode::Truth& truth = truths[static_cast<size_t>(i)];
-      truth = d.truth.empty() ? decode::truth_from_labels(labels) : decode::read_truth_json(d.truth);
-      // --estimate-grip: the filter runs on g's corrected samples with g's params.
-      filter::FilterParams fp = setup.filter;
-      const std::vector<WrenchSample>* input = &samples;
-      offline::GripCorrection g;
-      if (p.has("estimate-grip")) {
-        g = offline::correct_grip_offset(setup.model, fp, setup.decoder, samples);
-        char line[256];
-        std::snprintf(line, sizeof line,
-                      "%-10s grip offset %+.4f %+.4f %+.4f m (%s, %d samples, rms %.2f -> %.2f)\n",
-                      d.name.c_str(), g.grip.offset.x(), g.grip.offset.y(), g.grip.offset.z(),
-                      g.grip.ok ? "estimated" : g.grip.too_far ? "beyond the prior, not corrected"
-                                                                : "too few samples, not corrected",
-                      g.grip.samples, g.grip.rms_before, g.grip.rms_after);
-        grip_lines[static_cast<size_t>(i)] = line;
-        input = &g.samples;
-        fp = g.params;
-      }
-      const auto filter = filter::make_filter(setup.model, fp);
-      const decode::BeliefTrace trace =
-          offline::run_filter(*filter, *input, use_motion ? &motion : nullptr);
-      for (size_t m = 0; m < scored.size(); ++m) {
-        decode::DecoderParams dp = config::decoder_with(setup.decoder, scored[m].overrides);
-        dp.method = scored[m].method;
-        const auto steps = decode::decode(trace, setup.model, dp);
-        Row& r = rows[static_cast<size_t>(i)][m];
-        r.scores = decode::score_plan(steps, setup.model, labels, truth);
-        for (const auto& st : steps) r.identified.push_back(setup.model.cfs[st.cf].name);
-      }
+      results[static_cast<size_t>(i)] =
+          evaluate_demo(d, per_demo ? own : shared, scored, use_motion, p.has("estimate-grip"));
     });
     std::vector<offline::Totals> totals(scored.size());
-    std::string csv = "demo,decoder,frame_accuracy,exact,edit_distance,boundary_ms,identified,demonstrated\n";
-    auto joined = [](const std::vector<std::string>& v) {
-      std::string out;
-      for (size_t k = 0; k < v.size(); ++k) out += (k ? ";" : "") + v[k];
-      return out;
-    };
-    for (size_t i = 0; i < demos.size(); ++i) {
-      const offline::DemoFiles& d = demos[i];
-      if (p.has("verbose")) std::printf("%s", grip_lines[i].c_str());
-      for (size_t m = 0; m < scored.size(); ++m) {
-        const Row& r = rows[i][m];
-        const decode::Scores& s = r.scores;
-        totals[m].add(s);
-        char nums[96];
-        std::snprintf(nums, sizeof nums, "%.4f,%d,%d,%.1f", s.frame_accuracy,
-                      s.exact_sequence ? 1 : 0, s.edit_distance, 1e3 * s.boundary_error_s);
-        csv += csv_field(d.name) + "," + csv_field(scored[m].name) + "," + nums + "," +
-               csv_field(joined(r.identified)) + "," + csv_field(joined(truths[i].sequence)) + "\n";
-        if (p.has("verbose")) {
-          std::printf("%-10s %-9s frames %.3f  exact %-3s  edit %d  boundary %4.0f ms :",
-                      d.name.c_str(), scored[m].name.c_str(), s.frame_accuracy,
-                      s.exact_sequence ? "yes" : "no", s.edit_distance, 1e3 * s.boundary_error_s);
-          for (const auto& name : r.identified) std::printf(" [%s]", name.c_str());
-          std::printf("\n");
-        }
-      }
-    }
+    const std::string csv = tabulate(demos, results, scored, p.has("verbose"), totals);
     if (p.has("results")) write_file_atomically(p.get("results"), csv);
     std::printf("%zu demonstrations in %s\n", demos.size(), p.get("demos").c_str());
-    std::printf("%-10s %15s %15s %14s %16s\n", "decoder", "frame accuracy", "exact sequence",
-                "edit distance", "boundary error");
-    for (size_t m = 0; m < scored.size(); ++m) {
-      const offline::Totals& t = totals[m];
-      std::printf("%-10s %15.3f %9d/%-5d %14.2f %13.0f ms\n", scored[m].name.c_str(),
-                  t.frame_accuracy / t.n, t.exact, t.n, static_cast<double>(t.edit) / t.n,
-                  1e3 * t.boundary / t.n);
-    }
+    print_totals(scored, totals);
     return kExitOk;
   });
 }
