@@ -53,8 +53,8 @@ std::string file_name_of_task(const std::string& task) {
   return out.empty() ? "plan" : out;
 }
 
-std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model) {
-  std::vector<decode::PlanStep> steps;
+std::vector<decode::DecodedStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model) {
+  std::vector<decode::DecodedStep> steps;
   if (msg.n_steps < 0 || msg.n_steps != static_cast<int>(msg.steps.size()))
     throw InputError("CF_PATH: n_steps " + std::to_string(msg.n_steps) + " does not match its steps");
   if (!msg.decoder.empty()) {
@@ -82,7 +82,7 @@ std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::
       throw InputError("CF_PATH step " + std::to_string(i) + ": " + problem);
     if (s.t_start < last_end) throw InputError("CF_PATH step " + std::to_string(i) + ": times do not increase");
     last_end = s.t_end;
-    decode::PlanStep p;
+    decode::DecodedStep p;
     p.cf = s.cf;
     p.t_start = s.t_start;
     p.t_end = s.t_end;
@@ -215,8 +215,8 @@ std::string Exporter::next_plan_path() const {
 
 std::optional<std::string> Exporter::export_pending(bool explicit_end) {
   if (!latest_) return std::nullopt;
-  std::vector<decode::PlanStep> all = steps_of(*latest_, model_);
-  std::vector<decode::PlanStep> steps;
+  std::vector<decode::DecodedStep> all = steps_of(*latest_, model_);
+  std::vector<decode::DecodedStep> steps;
   for (const auto& s : all)
     if (s.t_start > exported_until_) steps.push_back(s);
   if (steps.empty()) return std::nullopt;

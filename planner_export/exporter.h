@@ -102,6 +102,6 @@ class Exporter {
 // plan::step_value_problem, its decoder a known name: throws InputError):
 // the inverse of what cfid-estimator publishes (Estimator::publish_path), the wire's steps
 // back into the decoders' type.
-std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model);
+std::vector<decode::DecodedStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model);
 
 }  // namespace cfid::planner_export

@@ -4,7 +4,7 @@
 
 namespace cfid::planner_export {
 
-plan::Plan make_plan(const model::Model& model, const std::vector<decode::PlanStep>& steps,
+plan::Plan make_plan(const model::Model& model, const std::vector<decode::DecodedStep>& steps,
                      const std::string& source, const std::string& method) {
   plan::Plan out;
   out.task = model.task.name;

@@ -64,7 +64,7 @@ std::string plotting_python() {
 }
 
 void draw_plot(const model::Model& model, const decode::BeliefTrace& trace,
-               const std::vector<decode::PlanStep>& steps, const std::vector<LabelSample>& labels,
+               const std::vector<decode::DecodedStep>& steps, const std::vector<LabelSample>& labels,
                const std::string& png, const std::string& python) {
   const std::string csv = offline::format_plot_csv(model, trace, steps, labels);
   char tmpl[] = "/tmp/cfid-plot-XXXXXX";

@@ -90,7 +90,7 @@ void BeliefTrace::push(double time, const Eigen::VectorXd& cf_belief, double non
   for (int c = 0; c < n_cf; ++c) p.push_back(cf_belief[c]);
 }
 
-void PlanStep::add(double t, double belief, const Wrench& z) {
+void DecodedStep::add(double t, double belief, const Wrench& z) {
   if (samples == 0) t_start = t;
   t_end = t;
   ++samples;
@@ -98,7 +98,7 @@ void PlanStep::add(double t, double belief, const Wrench& z) {
   wrench_sum += z;
 }
 
-void PlanStep::absorb(const PlanStep& o) {
+void DecodedStep::absorb(const DecodedStep& o) {
   t_start = std::min(t_start, o.t_start);
   t_end = std::max(t_end, o.t_end);
   samples += o.samples;
@@ -106,7 +106,7 @@ void PlanStep::absorb(const PlanStep& o) {
   wrench_sum += o.wrench_sum;
 }
 
-void PlanStep::finish() {
+void DecodedStep::finish() {
   confidence = samples ? belief_sum / samples : 0;
   wrench_mean = samples ? Wrench(wrench_sum / samples) : Wrench(Wrench::Zero());
 }
@@ -119,8 +119,8 @@ double median_dt(const BeliefTrace& trace) {
   return d[d.size() / 2] > 0 ? d[d.size() / 2] : 1e-3;
 }
 
-std::vector<PlanStep> steps_from_labels(const BeliefTrace& trace, const std::vector<int>& labels) {
-  std::vector<PlanStep> out;
+std::vector<DecodedStep> steps_from_labels(const BeliefTrace& trace, const std::vector<int>& labels) {
+  std::vector<DecodedStep> out;
   int current = -1;
   for (size_t k = 0; k < trace.size(); ++k) {
     const int c = labels[k];
@@ -139,18 +139,20 @@ std::vector<PlanStep> steps_from_labels(const BeliefTrace& trace, const std::vec
   return out;
 }
 
-bool valid_transition(const model::Model& model, const PlanStep& a, const PlanStep& b, double dt) {
+bool valid_transition(const model::Model& model, const DecodedStep& a, const DecodedStep& b, double dt) {
   if (b.t_start - a.t_end > 1.5 * dt) return true;  // through no contact
   return a.cf != b.cf && model.are_neighbours(a.cf, b.cf);
 }
 
-static double duration(const PlanStep& s, double dt) { return s.t_end - s.t_start + dt; }
+static double duration(const DecodedStep& s, double dt) { return s.t_end - s.t_start + dt; }
 
-void tidy_steps(std::vector<PlanStep>& steps, const model::Model& model, double min_step_s,
+void tidy_steps(std::vector<DecodedStep>& steps, const model::Model& model, double min_step_s,
                 double dt) {
-  auto contiguous = [&](const PlanStep& a, const PlanStep& b) { return b.t_start - a.t_end <= 1.5 * dt; };
+  auto contiguous = [&](const DecodedStep& a, const DecodedStep& b) {
+    return b.t_start - a.t_end <= 1.5 * dt;
+  };
   auto merge_equal = [&]() {
-    std::vector<PlanStep> out;
+    std::vector<DecodedStep> out;
     for (const auto& s : steps) {
       if (!out.empty() && out.back().cf == s.cf && contiguous(out.back(), s)) out.back().absorb(s);
       else out.push_back(s);
@@ -168,15 +170,15 @@ void tidy_steps(std::vector<PlanStep>& steps, const model::Model& model, double 
       if (has_prev && has_next) {
         // Without step i, a -> b must be the same CF, an edge, or keep no-contact time
         // between them (a gap on either side of step i).
-        const PlanStep& a = steps[i - 1];
-        const PlanStep& b = steps[i + 1];
+        const DecodedStep& a = steps[i - 1];
+        const DecodedStep& b = steps[i + 1];
         const bool gap = !contiguous(a, steps[i]) || !contiguous(steps[i], b);
         ok = a.cf == b.cf || model.are_neighbours(a.cf, b.cf) || gap;
       }
       if (ok && (best < 0 || duration(steps[i], dt) < duration(steps[best], dt))) best = i;
     }
     if (best < 0) break;
-    PlanStep s = steps[best];
+    DecodedStep s = steps[best];
     const int n = static_cast<int>(steps.size());
     const bool prev_touch = best > 0 && contiguous(steps[best - 1], s);
     const bool next_touch = best + 1 < n && contiguous(s, steps[best + 1]);
@@ -190,7 +192,7 @@ void tidy_steps(std::vector<PlanStep>& steps, const model::Model& model, double 
   for (auto& s : steps) s.finish();
 }
 
-std::vector<PlanStep> decode_viterbi(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode_viterbi(const BeliefTrace& trace, const model::Model& model,
                                      const DecoderParams& params) {
   const size_t n = trace.size();
   if (n == 0) return {};
@@ -242,7 +244,7 @@ std::vector<PlanStep> decode_viterbi(const BeliefTrace& trace, const model::Mode
   return steps;
 }
 
-std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode_paper(const BeliefTrace& trace, const model::Model& model,
                                    const DecoderParams& params) {
   const size_t n = trace.size();
   const int n_cf = trace.n_cf;
@@ -342,7 +344,7 @@ std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model&
   return steps;
 }
 
-std::vector<PlanStep> decode_fixed_lag(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode_fixed_lag(const BeliefTrace& trace, const model::Model& model,
                                        const DecoderParams& params) {
   DecoderParams p = params;
   const double dt = median_dt(trace);
@@ -355,12 +357,12 @@ std::vector<PlanStep> decode_fixed_lag(const BeliefTrace& trace, const model::Mo
     decoder.push(trace.t[k], belief, trace.p_none[k], trace.in_contact[k], trace.wrench[k]);
   }
   decoder.finish();
-  std::vector<PlanStep> steps(decoder.steps().begin(), decoder.steps().end());
+  std::vector<DecodedStep> steps(decoder.steps().begin(), decoder.steps().end());
   tidy_steps(steps, model, params.min_step_s, dt);
   return steps;
 }
 
-std::vector<PlanStep> decode(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode(const BeliefTrace& trace, const model::Model& model,
                              const DecoderParams& params) {
   switch (params.method) {
     case Method::kPaper: return decode_paper(trace, model, params);

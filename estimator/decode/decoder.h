@@ -78,7 +78,9 @@ struct BeliefTrace {
             const Wrench& z);
 };
 
-struct PlanStep {
+// A decoded step: one CF held from t_start to t_end (plan/plan_file.h's plan::Step is its form
+// in a plan file).
+struct DecodedStep {
   int cf = -1;
   double t_start = 0, t_end = 0;
   double confidence = 0;               // mean posterior of cf over the step
@@ -89,30 +91,30 @@ struct PlanStep {
   double belief_sum = 0;
   Wrench wrench_sum = Wrench::Zero();
   void add(double t, double belief, const Wrench& z);
-  void absorb(const PlanStep& other);  // extend over another step's samples (keeps cf)
+  void absorb(const DecodedStep& other);  // extend over another step's samples (keeps cf)
   void finish();                       // confidence and wrench_mean from the sums
 };
 
 // Steps from per-sample labels (CF index, -1 for no contact).
-std::vector<PlanStep> steps_from_labels(const BeliefTrace& trace, const std::vector<int>& labels);
+std::vector<DecodedStep> steps_from_labels(const BeliefTrace& trace, const std::vector<int>& labels);
 
 // A transition between consecutive steps is valid when the CFs are graph neighbours or
 // no-contact time lies between them (a gap longer than 1.5 sample periods `dt`).
-bool valid_transition(const model::Model& model, const PlanStep& a, const PlanStep& b, double dt);
+bool valid_transition(const model::Model& model, const DecodedStep& a, const DecodedStep& b, double dt);
 
 // Merges consecutive steps of the same CF (across a gap too short to be a gap), then merges or
 // drops steps shorter than min_step_s, keeping every transition valid.
-void tidy_steps(std::vector<PlanStep>& steps, const model::Model& model, double min_step_s,
+void tidy_steps(std::vector<DecodedStep>& steps, const model::Model& model, double min_step_s,
                 double dt);
 
 // The decoders. `dt`: the demonstration's median sample period.
-std::vector<PlanStep> decode_paper(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode_paper(const BeliefTrace& trace, const model::Model& model,
                                    const DecoderParams& params);
-std::vector<PlanStep> decode_viterbi(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode_viterbi(const BeliefTrace& trace, const model::Model& model,
                                      const DecoderParams& params);
-std::vector<PlanStep> decode_fixed_lag(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode_fixed_lag(const BeliefTrace& trace, const model::Model& model,
                                        const DecoderParams& params);
-std::vector<PlanStep> decode(const BeliefTrace& trace, const model::Model& model,
+std::vector<DecodedStep> decode(const BeliefTrace& trace, const model::Model& model,
                              const DecoderParams& params);
 
 // Median sample period of the trace (1e-3 when it has fewer than two samples).

@@ -52,20 +52,20 @@ size_t FixedLagDecoder::bytes_for(const model::Model& model, const DecoderParams
   return sizeof(FixedLagDecoder) + 2 * states * sizeof(double) +
          ring * ((n_cf + 1) * sizeof(int32_t) + std::max<size_t>(1, n_cf) + sizeof(double) +
                  n_cf * sizeof(double) + sizeof(Wrench) + 1) +
-         static_cast<size_t>(p.max_steps) * sizeof(PlanStep) + (1 + n_cf) * 2 * sizeof(int);
+         static_cast<size_t>(p.max_steps) * sizeof(DecodedStep) + (1 + n_cf) * 2 * sizeof(int);
 }
 
 size_t FixedLagDecoder::bytes() const {
   return sizeof(*this) + (delta_a_.capacity() + delta_b_.capacity()) * sizeof(double) +
          ints_.capacity() * sizeof(int32_t) + bytes_.capacity() + t_.capacity() * sizeof(double) +
          belief_.capacity() * sizeof(double) + wrench_.capacity() * sizeof(Wrench) +
-         contact_.capacity() + steps_.capacity() * sizeof(PlanStep) +
+         contact_.capacity() + steps_.capacity() * sizeof(DecodedStep) +
          (1 + model_.n_cf()) * 2 * sizeof(int);
 }
 
 void FixedLagDecoder::close_open_step(bool by_no_contact) {
   if (!open_) return;
-  PlanStep& s = steps_.back();
+  DecodedStep& s = steps_.back();
   s.finish();
   s.is_final = true;
   open_ = false;

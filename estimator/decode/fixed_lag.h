@@ -34,7 +34,7 @@ class FixedLagDecoder {
   bool finish();
 
   // Final steps, then the open one (is_final false) if any.
-  const std::vector<PlanStep>& steps() const { return steps_; }
+  const std::vector<DecodedStep>& steps() const { return steps_; }
   uint64_t dropped_steps() const { return dropped_; }
   int lag_samples() const { return lag_; }
   double t_last_contact() const { return t_last_contact_; }
@@ -61,7 +61,7 @@ class FixedLagDecoder {
   std::vector<Wrench> wrench_;
   std::vector<char> contact_;
   uint64_t pushed_ = 0, decided_ = 0;
-  std::vector<PlanStep> steps_;
+  std::vector<DecodedStep> steps_;
   bool open_ = false;           // steps_.back() is open
   bool gap_since_last_ = true;  // no-contact samples decided since the last step ended
   bool last_started_after_gap_ = true;

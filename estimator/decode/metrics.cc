@@ -59,7 +59,7 @@ int edit_distance(const std::vector<std::string>& a, const std::vector<std::stri
   return prev[b.size()];
 }
 
-Scores score_plan(const std::vector<PlanStep>& steps, const model::Model& model,
+Scores score_plan(const std::vector<DecodedStep>& steps, const model::Model& model,
                   const std::vector<LabelSample>& labels, const Truth& truth) {
   Scores s;
   int right = 0;

@@ -41,7 +41,7 @@ struct Scores {
   int boundaries = 0;
 };
 
-Scores score_plan(const std::vector<PlanStep>& steps, const model::Model& model,
+Scores score_plan(const std::vector<DecodedStep>& steps, const model::Model& model,
                   const std::vector<LabelSample>& labels, const Truth& truth);
 
 int edit_distance(const std::vector<std::string>& a, const std::vector<std::string>& b);

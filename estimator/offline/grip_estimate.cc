@@ -38,7 +38,7 @@ void model_wrench(const Wrench& z, int dim, Eigen::VectorXd& w, Eigen::MatrixXd&
 
 GripEstimate estimate_grip_offset(const model::Model& model, const filter::FilterParams& params,
                                   const std::vector<WrenchSample>& samples,
-                                  const std::vector<decode::PlanStep>& steps, double edge_s) {
+                                  const std::vector<decode::DecodedStep>& steps, double edge_s) {
   GripEstimate out;
   const int dim = model.wrench_dim();
   const int force_dim = dim == 3 ? 2 : 3;

@@ -44,7 +44,7 @@ struct GripEstimate {
 constexpr int kMinGripSamples = 200;
 GripEstimate estimate_grip_offset(const model::Model& model, const filter::FilterParams& params,
                                   const std::vector<WrenchSample>& samples,
-                                  const std::vector<decode::PlanStep>& steps, double edge_s = 0.05);
+                                  const std::vector<decode::DecodedStep>& steps, double edge_s = 0.05);
 
 // The samples as a grip `offset` away reports them corrected: tau <- tau - offset x f.
 std::vector<WrenchSample> correct_grip(const std::vector<WrenchSample>& samples,

@@ -6,7 +6,7 @@
 namespace cfid::offline {
 
 std::string format_plot_csv(const model::Model& model, const decode::BeliefTrace& trace,
-                            const std::vector<decode::PlanStep>& steps,
+                            const std::vector<decode::DecodedStep>& steps,
                             const std::vector<LabelSample>& labels) {
   std::string csv;
   for (int c = 0; c < model.n_cf(); ++c) csv += "# cf " + std::to_string(c) + " " + model.cfs[c].name + "\n";

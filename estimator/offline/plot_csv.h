@@ -15,7 +15,7 @@ namespace cfid::offline {
 // step holding t (-1: none); label is the nearest label within half a label period (-1:
 // "none", -2: no label there or no labels given).
 std::string format_plot_csv(const model::Model& model, const decode::BeliefTrace& trace,
-                            const std::vector<decode::PlanStep>& steps,
+                            const std::vector<decode::DecodedStep>& steps,
                             const std::vector<LabelSample>& labels);
 
 }  // namespace cfid::offline

@@ -348,13 +348,13 @@ void Estimator::publish_model() {
 
 void Estimator::publish_path(bool wait_for_room) {
   if (!decoder_) return;
-  const std::vector<decode::PlanStep>& steps = decoder_->steps();
+  const std::vector<decode::DecodedStep>& steps = decoder_->steps();
   const int n = static_cast<int>(steps.size());
   const int first = std::max(0, n - params_.path_max_steps);
   path_msg_.steps.resize(static_cast<size_t>(n - first));  // within the reserved capacity
   for (int i = first; i < n; ++i) {
     // The decoder's steps onto the wire (planner_export::steps_of reads them back).
-    const decode::PlanStep& s = steps[static_cast<size_t>(i)];
+    const decode::DecodedStep& s = steps[static_cast<size_t>(i)];
     cfid::cf_path_step_t& out = path_msg_.steps[static_cast<size_t>(i - first)];
     out.cf = s.cf;
     out.t_start = s.t_start;
@@ -497,7 +497,7 @@ void Estimator::handle(const InputWrench& in) {
   if (decoder_ && decoder_->push(in.utime * 1e-6, belief, filter_->p_none(), st.in_contact, in.w)) {
     // A new step, another CF or a step becoming final goes out now; an open step that only
     // grows is refreshed with the status (the decoder reports every decided sample).
-    const std::vector<decode::PlanStep>& steps = decoder_->steps();
+    const std::vector<decode::DecodedStep>& steps = decoder_->steps();
     const int n = static_cast<int>(steps.size());
     const int last_cf = n > 0 ? steps.back().cf : -1;
     const bool last_final = n > 0 && steps.back().is_final;

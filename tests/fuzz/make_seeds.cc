@@ -56,9 +56,9 @@ int main(int argc, char** argv) {
   put("fuzz_demo_csv", "motion.csv", format_motion_csv(motion));
 
   // A plan over the model's first CFs, as the exporter and `cfid identify` write them.
-  std::vector<decode::PlanStep> steps;
+  std::vector<decode::DecodedStep> steps;
   for (int i = 0; i < std::min(3, m.n_cf()); ++i) {
-    decode::PlanStep s;
+    decode::DecodedStep s;
     s.cf = i;
     s.t_start = 0.1 + i;
     s.t_end = 0.9 + i;

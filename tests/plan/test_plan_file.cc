@@ -13,13 +13,13 @@
 #include "tests/support/small_models.h"
 
 using namespace cfid::plan;
-using cfid::decode::PlanStep;
+using cfid::decode::DecodedStep;
 using cfid::planner_export::make_plan;
 namespace fs = std::filesystem;
 
 TEST_CASE("plan files round-trip, with guards from the model") {
   const auto m = cfid::test::corner_model_2d();
-  std::vector<PlanStep> steps(2);
+  std::vector<DecodedStep> steps(2);
   steps[0].cf = 0;
   steps[0].t_start = 0.812;
   steps[0].t_end = 2.31;
@@ -76,7 +76,7 @@ TEST_CASE("plan: one step for a CF held on both sides of a gap, the gap in `gaps
   // The spec: two consecutive steps never name the same CF. A CF held before and after a
   // stretch without contact (or without input) is one step that lists the stretch.
   const auto m = cfid::test::corner_model_2d();
-  std::vector<PlanStep> steps(3);
+  std::vector<DecodedStep> steps(3);
   steps[0].cf = 0, steps[0].t_start = 1.0, steps[0].t_end = 2.0, steps[0].samples = 1000;
   steps[0].confidence = 0.9, steps[0].wrench_mean[1] = 4;
   steps[1].cf = 0, steps[1].t_start = 2.5, steps[1].t_end = 3.0, steps[1].samples = 500;

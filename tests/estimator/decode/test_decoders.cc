@@ -37,13 +37,13 @@ BeliefTrace trace_of(int n_cf, const std::vector<std::pair<int, int>>& segments,
   return tr;
 }
 
-std::vector<int> cfs_of(const std::vector<PlanStep>& steps) {
+std::vector<int> cfs_of(const std::vector<DecodedStep>& steps) {
   std::vector<int> out;
   for (const auto& s : steps) out.push_back(s.cf);
   return out;
 }
 
-void check_properties(const std::vector<PlanStep>& steps, const cfid::model::Model& m,
+void check_properties(const std::vector<DecodedStep>& steps, const cfid::model::Model& m,
                       const DecoderParams& p) {
   for (size_t i = 0; i < steps.size(); ++i) {
     CHECK(steps[i].cf >= 0);
@@ -272,7 +272,7 @@ TEST_CASE("metrics: edit distance, frame accuracy and boundaries by hand") {
   for (int k = 0; k < 100; ++k) labels.push_back({0.01 * k, k < 10 ? "none" : (k < 60 ? m.cfs[0].name : m.cfs[1].name)});
   const Truth truth = truth_from_labels(labels);
   REQUIRE(truth.sequence == std::vector<std::string>{m.cfs[0].name, m.cfs[1].name});
-  std::vector<PlanStep> steps(2);
+  std::vector<DecodedStep> steps(2);
   steps[0].cf = 0;
   steps[0].t_start = 0.10;
   steps[0].t_end = 0.65;  // 5 samples of CF1 claimed as CF0

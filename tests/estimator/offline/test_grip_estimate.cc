@@ -26,10 +26,10 @@ model::Model rect_model() {
                                      test::build_dir() + "/cache", nullptr);
 }
 
-std::vector<decode::PlanStep> true_steps(const model::Model& m, const simulate::SimulatedDemo& d) {
-  std::vector<decode::PlanStep> steps;
+std::vector<decode::DecodedStep> true_steps(const model::Model& m, const simulate::SimulatedDemo& d) {
+  std::vector<decode::DecodedStep> steps;
   for (const auto& seg : d.segments) {
-    decode::PlanStep st;
+    decode::DecodedStep st;
     st.cf = m.find_cf(seg.cf);
     REQUIRE(st.cf >= 0);
     st.t_start = seg.t_start;
