@@ -6,4 +6,4 @@ target_link_libraries(cfid_filter PUBLIC cfid_model cfid_common Eigen3::Eigen PR
 target_link_libraries(cfid_all INTERFACE cfid_filter)
 # The blocked facet kernel is bit-equal to the row-by-row one (tests/estimator/filter/
 # test_facet_blocks.cc) only if neither is contracted into fused multiply-adds.
-set_source_files_properties(cone_hrep.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(facet_kernels.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -11,7 +11,7 @@
 #include "common/demand.h"
 #include "common/errors.h"
 #include "common/rng.h"
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 #include "estimator/model/cone_facets.h"
 #include "estimator/model/motion_cone.h"
 

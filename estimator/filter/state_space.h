@@ -36,8 +36,8 @@
 //                 |z_s| inside its span (solid-angle
 //                 fraction Omega_s by Monte Carlo at start); Z_0 is the uniform density over
 //                 the whole sphere of radius |z_s|. Without `occam`, Z = 1.
-// Distances use the cones' facet form (cone_hrep.h facet_distance), stored in SIMD blocks
-// (cone_hrep.h kFacetBlock; facets in float, force cones in double). noise_aware reads a
+// Distances use the cones' facet form (facet_kernels.h facet_distance), stored in SIMD blocks
+// (facet_kernels.h kFacetBlock; facets in float, force cones in double). noise_aware reads a
 // state's first blocks (facets spread over the sphere) and stops when their bound puts the
 // state 60 nats under the outlier floor, where its value is the floor to the last bit: the
 // same values as reading every facet, less memory.
@@ -54,7 +54,7 @@
 #include <vector>
 
 #include "common/wrench.h"
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 #include "estimator/filter/filter_params.h"
 #include "estimator/model/model.h"
 
@@ -284,7 +284,7 @@ class StateSpace {
   std::vector<int> move_offset_, mf_off_, me_off_;
   std::vector<float> mf_, me_;
   std::vector<uint8_t> move_zero_;
-  // Per state: facets and force-cone facets in blocks of kFacetBlock (cone_hrep.h; f_off_ and
+  // Per state: facets and force-cone facets in blocks of kFacetBlock (facet_kernels.h; f_off_ and
   // ff_off_ count blocks), complement rows of both (dim_ / force_dim_ numbers each; e_off_ and
   // fe_off_ count rows).
   std::vector<int> f_off_, e_off_, ff_off_, fe_off_;

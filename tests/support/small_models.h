@@ -20,7 +20,7 @@
 
 #include "common/rng.h"
 #include "common/wrench.h"
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 #include "estimator/model/model.h"
 
 namespace cfid::test {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/rng.h"
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 
 using namespace cfid::filter;
 using cfid::Rng;

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "common/rng.h"
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 #include "estimator/filter/state_space.h"
 #include "tests/support/random_cones.h"
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/rng.h"
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 #include "estimator/filter/particle_filter.h"
 #include "estimator/filter/state_space.h"
 #include "tests/support/random_cones.h"

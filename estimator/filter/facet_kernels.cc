@@ -1,4 +1,4 @@
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 
 #include <Eigen/Dense>
 

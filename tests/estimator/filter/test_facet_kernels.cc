@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/rng.h"
-#include "estimator/filter/cone_hrep.h"
+#include "estimator/filter/facet_kernels.h"
 #include "estimator/model/nnls.h"
 #include "tests/support/small_models.h"
 

@@ -1,5 +1,7 @@
-// Facet form (H-representation) of small polyhedral cones, and the distance from a point to a
-// cone in facet form. The filter needs force cones (dim 2 or 3) in facet form to apply the
+// The filter's facet kernels: the facet form (H-representation) of small polyhedral cones,
+// the distance from a point to a cone in facet form, and the blocked facet tables of the
+// likelihood's hot loop. (The wrench cones' facets are computed offline by
+// model/cone_facets.h.) The filter needs force cones (dim 2 or 3) in facet form to apply the
 // friction-cone gate of the measurement model, and tests use the same routine to write down
 // the 3-dimensional wrench cones of planar tasks.
 //
