@@ -204,6 +204,63 @@ bool origin_hull_facets(const Eigen::MatrixXd& reduced, const char* options, Red
   return true;
 }
 
+// The cone's facet form from one qhull run on its reduced generators: each hull facet lifted
+// to the span, stored as the hyperplane through r - 1 generators where every facet has one
+// (facets_from_support), else with qhull's normals.
+ConeHRep facets_from_hull(const ReducedFacets& hull, const Eigen::MatrixXd& generators, const Eigen::MatrixXd& unit,
+                          const std::vector<int>& index, const Span& span, int r) {
+  const int d = static_cast<int>(generators.rows());
+  ConeHRep attempt;
+  attempt.complement = span.complement;
+  attempt.support.resize(r - 1, 0);
+  std::vector<Eigen::VectorXd> rows;
+  std::vector<std::vector<int>> supports;
+  bool representable = true;
+  for (size_t f = 0; f < hull.normals.size(); ++f) {
+    Eigen::VectorXd row = span.basis * hull.normals[f];
+    const double len = row.norm();
+    if (!(len > 0)) continue;
+    std::vector<int> on_plane;
+    for (int id : hull.vertices[f])
+      if (std::fabs(row.dot(unit.col(id))) <= 1e-9 * len) on_plane.push_back(index[id]);
+    // The facet as the hyperplane through r - 1 of its generators (and the origin): its
+    // normal is then a function of the generators alone (facets_from_support), so a model
+    // file can store the indices. A merged qhull facet whose vertices do not lie on its
+    // plane has no such support: the cone keeps qhull's normals. A hull facet whose
+    // vertices all together span fewer than r - 1 dimensions is a flat sliver on a
+    // lower-dimensional face (degenerate input), no facet of the cone: it is left out.
+    std::vector<int> support = spanning_subset(generators, on_plane, r - 1);
+    if (static_cast<int>(support.size()) != r - 1) {
+      std::vector<int> all;
+      for (int id : hull.vertices[f]) all.push_back(index[id]);
+      if (static_cast<int>(spanning_subset(generators, all, r - 1).size()) != r - 1) continue;
+      representable = false;
+    }
+    rows.push_back(row / len);
+    supports.push_back(std::move(support));
+  }
+  for (int id : hull.extreme) attempt.extreme.push_back(index[id]);
+  std::sort(attempt.extreme.begin(), attempt.extreme.end());
+  attempt.facets.resize(static_cast<Eigen::Index>(rows.size()), d);
+  for (size_t i = 0; i < rows.size(); ++i) attempt.facets.row(i) = rows[i].transpose();
+  if (representable) {
+    // Each facet once (a merged facet's pieces can give the same support).
+    std::sort(supports.begin(), supports.end());
+    supports.erase(std::unique(supports.begin(), supports.end()), supports.end());
+    Eigen::MatrixXi support(r - 1, static_cast<Eigen::Index>(supports.size()));
+    for (size_t f = 0; f < supports.size(); ++f)
+      for (int i = 0; i < r - 1; ++i) support(i, static_cast<Eigen::Index>(f)) = supports[f][i];
+    Eigen::MatrixXd facets = facets_from_support(generators, span.complement, support);
+    // Through r - 1 generators exactly, a thin facet's plane may tilt against qhull's: keep
+    // it only when it still holds every generator.
+    if (facets.rows() == 0 || (facets * unit).maxCoeff() <= 1e-9) {
+      attempt.facets = std::move(facets);
+      attempt.support = std::move(support);
+    }
+  }
+  return attempt;
+}
+
 ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
   const int d = static_cast<int>(generators.rows());
   for (int j = 0; j < generators.cols(); ++j)
@@ -260,54 +317,7 @@ ConeHRep cone_hrep(const Eigen::MatrixXd& generators) {
     const bool ok = axis.size() > 0 ? projected_facets(reduced, axis, options, hull, failure)
                                     : origin_hull_facets(reduced, options, hull, failure);
     if (!ok) continue;
-    ConeHRep attempt;
-    attempt.complement = rep.complement;
-    attempt.support.resize(r - 1, 0);
-    std::vector<Eigen::VectorXd> rows;
-    std::vector<std::vector<int>> supports;
-    bool representable = true;
-    for (size_t f = 0; f < hull.normals.size(); ++f) {
-      Eigen::VectorXd row = span.basis * hull.normals[f];
-      const double len = row.norm();
-      if (!(len > 0)) continue;
-      std::vector<int> on_plane;
-      for (int id : hull.vertices[f])
-        if (std::fabs(row.dot(unit.col(id))) <= 1e-9 * len) on_plane.push_back(index[id]);
-      // The facet as the hyperplane through r - 1 of its generators (and the origin): its
-      // normal is then a function of the generators alone (facets_from_support), so a model
-      // file can store the indices. A merged qhull facet whose vertices do not lie on its
-      // plane has no such support: the cone keeps qhull's normals. A hull facet whose
-      // vertices all together span fewer than r - 1 dimensions is a flat sliver on a
-      // lower-dimensional face (degenerate input), no facet of the cone: it is left out.
-      std::vector<int> support = spanning_subset(generators, on_plane, r - 1);
-      if (static_cast<int>(support.size()) != r - 1) {
-        std::vector<int> all;
-        for (int id : hull.vertices[f]) all.push_back(index[id]);
-        if (static_cast<int>(spanning_subset(generators, all, r - 1).size()) != r - 1) continue;
-        representable = false;
-      }
-      rows.push_back(row / len);
-      supports.push_back(std::move(support));
-    }
-    for (int id : hull.extreme) attempt.extreme.push_back(index[id]);
-    std::sort(attempt.extreme.begin(), attempt.extreme.end());
-    attempt.facets.resize(static_cast<Eigen::Index>(rows.size()), d);
-    for (size_t i = 0; i < rows.size(); ++i) attempt.facets.row(i) = rows[i].transpose();
-    if (representable) {
-      // Each facet once (a merged facet's pieces can give the same support).
-      std::sort(supports.begin(), supports.end());
-      supports.erase(std::unique(supports.begin(), supports.end()), supports.end());
-      Eigen::MatrixXi support(r - 1, static_cast<Eigen::Index>(supports.size()));
-      for (size_t f = 0; f < supports.size(); ++f)
-        for (int i = 0; i < r - 1; ++i) support(i, static_cast<Eigen::Index>(f)) = supports[f][i];
-      Eigen::MatrixXd facets = facets_from_support(generators, rep.complement, support);
-      // Through r - 1 generators exactly, a thin facet's plane may tilt against qhull's: keep
-      // it only when it still holds every generator.
-      if (facets.rows() == 0 || (facets * unit).maxCoeff() <= 1e-9) {
-        attempt.facets = std::move(facets);
-        attempt.support = std::move(support);
-      }
-    }
+    ConeHRep attempt = facets_from_hull(hull, generators, unit, index, span, r);
     const double worst = attempt.facets.rows() > 0 ? (attempt.facets * unit).maxCoeff() : 0.0;
     if (worst < best_worst) {
       best_worst = worst;
