@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Model build times and sizes per task (issue: a 3D task of ~200 CFs in 20 s on 2 cores, 2D in
-# 10 s, model files within 15 MB): builds each task RUNS times (default 1; 3 for a median) and
+# Model build times and sizes per task (targets: a 3D task of ~200 CFs in 20 s on 2 cores, 2D
+# in 10 s, model files within 15 MB): builds each task RUNS times (default 1; 3 for a median) and
 # prints per task the median wall time and its ratio to the target, the median CPU time (all
 # threads: on a shared machine the wall time follows the load, the CPU time much less), the
 # per-stage wall times of the median run (enumeration; voxmap-pointshell contacts: the voxel

@@ -2,7 +2,7 @@
 # Identification accuracy with the shipped config/estimator.yaml, in small sets (the full,
 # cross-validated figures: benchmarks/eval_dev.sh, docs/results.md):
 #   1. physics-dev rect_corner_2d (the untouched set, 10 demos): exact sequences at least
-#      CFID_MIN_DEV (default 9, the level before the model changes of issue 11);
+#      CFID_MIN_DEV (default 9);
 #   2. every 8th demo of physics-dev-2 rect_corner_2d (10 demos): at least CFID_MIN_DEV2
 #      (default 7; the cross-validated rate is 0.85);
 #   3. the step task (config/tasks/step_2d.yaml), 10 simulated demos over the step: mean
