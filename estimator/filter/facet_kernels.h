@@ -22,7 +22,10 @@ struct ConeHRep {
 };
 
 // For generators with at most 3 rows (any rank: rays, wedges, half-planes, pointed or not).
-// Columns shorter than 1e-12 are ignored; no columns gives the cone {0}.
+// Columns shorter than 1e-12 are ignored; no columns gives the cone {0}. A second facet
+// routine beside model::compute_facets (qhull, any dimension) because the filter computes its
+// force cones with it at start-up, without qhull: the two agree only up to rounding, and the
+// filter's likelihoods, so identify's output, follow these bits.
 ConeHRep low_dim_cone_facets(const Eigen::MatrixXd& generators);
 
 // The distance from w to the cone, approximated by its facets: sqrt(|E w|^2 + max(0, max_k
