@@ -112,13 +112,19 @@ PlacedB place_b(const BodyGeometry& b, int task_dim, double tol, const Pose& pos
 
 bool near_b(const PlacedB& pb, const Element& ae) { return (ae.center - pb.center).norm() <= ae.radius + pb.radius; }
 
-// dim 2: B's vertices on A's edges, then A's vertices on B's edges.
-void vertex_edge_touches(const BodyGeometry& a, const BodyGeometry& b, const PlacedB& pb, double tol,
-                         std::vector<Touch>& touches) {
-  for (int ae : a.edge_ids) {
+using PointOn = PointTouch (*)(const BodyGeometry& g, int id, const Eigen::Vector3d& p, double tol);
+
+// B's vertices on A's top elements, then A's vertices on B's: edges by point_on_edge in dim 2,
+// faces by point_on_face in dim 3.
+void vertex_touches(const BodyGeometry& a, const BodyGeometry& b, const PlacedB& pb, double tol, int task_dim,
+                    std::vector<Touch>& touches) {
+  const PointOn point_on = task_dim == 2 ? point_on_edge : point_on_face;
+  const std::vector<int>& a_ids = task_dim == 2 ? a.edge_ids : a.face_ids;
+  const std::vector<int>& b_ids = task_dim == 2 ? b.edge_ids : b.face_ids;
+  for (int ae : a_ids) {
     if (!near_b(pb, a.elements[ae])) continue;
     for (size_t i = 0; i < pb.vertices.size(); ++i) {
-      const PointTouch pt = point_on_edge(a, ae, pb.vertices[i], tol);
+      const PointTouch pt = point_on(a, ae, pb.vertices[i], tol);
       if (pt.touches) touches.push_back({b.vertex_ids[i], pt.element, pb.vertices[i]});
     }
   }
@@ -126,29 +132,8 @@ void vertex_edge_touches(const BodyGeometry& a, const BodyGeometry& b, const Pla
     const Eigen::Vector3d& p = a.vertices[j];
     if ((p - pb.center).norm() > pb.radius) continue;
     const Eigen::Vector3d local = pb.inv * p;
-    for (int be : b.edge_ids) {
-      const PointTouch pt = point_on_edge(b, be, local, tol);
-      if (pt.touches) touches.push_back({pt.element, a.vertex_ids[j], p});
-    }
-  }
-}
-
-// dim 3: B's vertices on A's faces, then A's vertices on B's faces.
-void vertex_face_touches(const BodyGeometry& a, const BodyGeometry& b, const PlacedB& pb, double tol,
-                         std::vector<Touch>& touches) {
-  for (int af : a.face_ids) {
-    if (!near_b(pb, a.elements[af])) continue;
-    for (size_t i = 0; i < pb.vertices.size(); ++i) {
-      const PointTouch pt = point_on_face(a, af, pb.vertices[i], tol);
-      if (pt.touches) touches.push_back({b.vertex_ids[i], pt.element, pb.vertices[i]});
-    }
-  }
-  for (size_t j = 0; j < a.vertices.size(); ++j) {
-    const Eigen::Vector3d& p = a.vertices[j];
-    if ((p - pb.center).norm() > pb.radius) continue;
-    const Eigen::Vector3d local = pb.inv * p;
-    for (int bf : b.face_ids) {
-      const PointTouch pt = point_on_face(b, bf, local, tol);
+    for (int be : b_ids) {
+      const PointTouch pt = point_on(b, be, local, tol);
       if (pt.touches) touches.push_back({pt.element, a.vertex_ids[j], p});
     }
   }
@@ -246,12 +231,8 @@ std::vector<ContactPair> classify_contact_pairs(const BodyGeometry& a, const Bod
                                                 double tolerance, const Pose& pose) {
   const PlacedB pb = place_b(b, task_dim, tolerance, pose);
   std::vector<Touch> touches;
-  if (task_dim == 2) {
-    vertex_edge_touches(a, b, pb, tolerance, touches);
-  } else {
-    vertex_face_touches(a, b, pb, tolerance, touches);
-    edge_edge_touches(a, b, pb, tolerance, touches);
-  }
+  vertex_touches(a, b, pb, tolerance, task_dim, touches);
+  if (task_dim != 2) edge_edge_touches(a, b, pb, tolerance, touches);
   std::set<ElementPair> direct;
   const auto points = touching_points(a, b, task_dim, touches, direct);
   const std::vector<ElementPair> holding = holding_pairs(a, b, points, direct, tolerance);
