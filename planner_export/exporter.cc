@@ -59,8 +59,8 @@ std::string file_name_of_task(const std::string& task) {
   return out.empty() ? "plan" : out;
 }
 
-std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model) {
-  std::vector<decode::PlanStep> steps;
+std::vector<decode::DecodedStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model) {
+  std::vector<decode::DecodedStep> steps;
   if (msg.n_steps < 0 || msg.n_steps != static_cast<int>(msg.steps.size()))
     throw InputError("CF_PATH: n_steps " + std::to_string(msg.n_steps) + " does not match its steps");
   if (!msg.decoder.empty()) {
@@ -90,7 +90,7 @@ std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::
       throw InputError("CF_PATH step " + std::to_string(i) + ": " + problem);
     if (s.t_start < last_end) throw InputError("CF_PATH step " + std::to_string(i) + ": times do not increase");
     last_end = s.t_end;
-    decode::PlanStep p;
+    decode::DecodedStep p;
     p.cf = s.cf;
     p.t_start = s.t_start;
     p.t_end = s.t_end;
@@ -279,7 +279,7 @@ std::optional<std::string> Exporter::on_path(const cfid::cf_path_t& msg, int64_t
                            model_.hash.substr(0, 12) + ")";
     return std::nullopt;
   }
-  std::vector<decode::PlanStep> steps;
+  std::vector<decode::DecodedStep> steps;
   try {
     steps = steps_of(msg, model_);
   } catch (const InputError& e) {
@@ -395,7 +395,7 @@ void Exporter::export_ready(bool last_ended, bool as_is, bool explicit_end,
     bool final_steps = true;
     for (size_t i = begin; i < end; ++i) final_steps = final_steps && pending_[i].step.is_final;
     if (!final_steps && !as_is && !explicit_end) break;  // the decoder may still change them
-    std::vector<decode::PlanStep> steps;
+    std::vector<decode::DecodedStep> steps;
     int64_t lost = 0, lost_first = -1;
     for (size_t i = begin; i < end; ++i) {
       steps.push_back(pending_[i].step);

@@ -119,7 +119,7 @@ class Exporter {
   struct Entry {
     int64_t index = 0;       // in the run's path
     int64_t lost_before = 0; // step indices before this one that never arrived
-    decode::PlanStep step;
+    decode::DecodedStep step;
   };
   struct PendingWrite {
     std::string text;
@@ -176,6 +176,6 @@ class Exporter {
 // plan::step_value_problem, its decoder a known name: throws InputError):
 // the inverse of what cfid-estimator publishes (Estimator::publish_path), the wire's steps
 // back into the decoders' type.
-std::vector<decode::PlanStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model);
+std::vector<decode::DecodedStep> steps_of(const cfid::cf_path_t& msg, const model::Model& model);
 
 }  // namespace cfid::planner_export

@@ -1,5 +1,7 @@
-// Facet form (H-representation) of small polyhedral cones, and the distance from a point to a
-// cone in facet form. The filter needs force cones (dim 2 or 3) in facet form to apply the
+// The filter's facet kernels: the facet form (H-representation) of small polyhedral cones,
+// the distance from a point to a cone in facet form, and the blocked facet tables of the
+// likelihood's hot loop. (The wrench cones' facets are computed offline by
+// model/cone_facets.h.) The filter needs force cones (dim 2 or 3) in facet form to apply the
 // friction-cone gate of the measurement model, and tests use the same routine to write down
 // the 3-dimensional wrench cones of planar tasks.
 //
@@ -20,7 +22,10 @@ struct ConeHRep {
 };
 
 // For generators with at most 3 rows (any rank: rays, wedges, half-planes, pointed or not).
-// Columns shorter than 1e-12 are ignored; no columns gives the cone {0}.
+// Columns shorter than 1e-12 are ignored; no columns gives the cone {0}. A second facet
+// routine beside model::compute_facets (qhull, any dimension) because the filter computes its
+// force cones with it at start-up, without qhull: the two agree only up to rounding, and the
+// filter's likelihoods, so identify's output, follow these bits.
 ConeHRep low_dim_cone_facets(const Eigen::MatrixXd& generators);
 
 // The distance from w to the cone, approximated by its facets: sqrt(|E w|^2 + max(0, max_k
@@ -54,9 +59,5 @@ double facet_block_max(const double* blocks, int n_blocks, int n, const double* 
 // returns their maximum, facet_block_max to the last bit.
 double facet_block_maxima(const float* blocks, int n_blocks, int n, const double* w, double* out);
 double facet_block_maxima(const double* blocks, int n_blocks, int n, const double* w, double* out);
-
-// The exact Euclidean distance from w to { G a : a >= 0 } by non-negative least squares
-// (Lawson-Hanson). Slow; used as a reference in tests and tools, not on the filter's hot path.
-double exact_cone_distance(const Eigen::MatrixXd& generators, const Eigen::VectorXd& w);
 
 }  // namespace cfid::filter
