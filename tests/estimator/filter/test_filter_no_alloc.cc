@@ -6,6 +6,7 @@
 #include <new>
 #include <vector>
 
+#include "estimator/filter/block_filter.h"
 #include "estimator/filter/exact_filter.h"
 #include "estimator/filter/particle_filter.h"
 #include "tests/support/small_models.h"
@@ -23,7 +24,7 @@ TEST_CASE("the interposer sees allocations") {
   g_allocations = 0;
 }
 
-TEST_CASE("zero allocations over 10,000 particle filter and exact filter steps") {
+TEST_CASE("zero allocations over 10,000 particle filter, exact filter and block filter steps") {
   using namespace cfid::filter;
   const auto m = cfid::test::corner_model_2d();
   const auto demo = cfid::test::simulate_demo(m, {-1, 0, 1, 3, -1, 2, 3}, 1500, 11);
@@ -43,6 +44,9 @@ TEST_CASE("zero allocations over 10,000 particle filter and exact filter steps")
     p.roughening = 0.1;
     ParticleFilter pf(m, p);
     ExactFilter ex(m, p);
+    FilterParams q = p;  // the block filter's engine: 250 Hz, stepped every 4th sample
+    q.sample_rate_hz = 250;
+    BlockFilter block(std::make_unique<ExactFilter>(m, q), 4);
     cfid::Wrench nan_sample = cfid::Wrench::Constant(std::nan(""));
     g_allocations = 0;
     g_counting = true;
@@ -53,10 +57,13 @@ TEST_CASE("zero allocations over 10,000 particle filter and exact filter steps")
       const StepStatus s = pf.step(k % 997 == 0 ? nan_sample : demo[k].w, pose);
       resamples += s.resampled ? 1 : 0;
       ex.step(demo[k].w, pose);
+      block.step(k % 991 == 0 ? nan_sample : demo[k].w, pose);
     }
     g_counting = false;
     CHECK(g_allocations == 0);
     CHECK(resamples > 0);
     CHECK(pf.counters().invalid > 0);
+    CHECK(block.counters().steps == 10000);
+    CHECK(block.counters().invalid > 0);
   }
 }
