@@ -112,11 +112,8 @@ void DecodedStep::finish() {
 }
 
 double median_dt(const BeliefTrace& trace) {
-  if (trace.size() < 2) return 1e-3;
-  std::vector<double> d(trace.size() - 1);
-  for (size_t k = 1; k < trace.size(); ++k) d[k - 1] = trace.t[k] - trace.t[k - 1];
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2] > 0 ? d[d.size() / 2] : 1e-3;
+  const double dt = median_interval(trace.size(), [&](size_t k) { return trace.t[k]; });
+  return dt > 0 ? dt : 1e-3;
 }
 
 std::vector<DecodedStep> steps_from_labels(const BeliefTrace& trace, const std::vector<int>& labels) {

@@ -64,7 +64,7 @@ FilterParams block_params(const FilterParams& params, int n) {
 }  // namespace
 
 std::unique_ptr<Filter> make_filter(const model::Model& model, const FilterParams& params) {
-  validate(params);
+  validate(params);  // decimate too: the engine's StateSpace sees only the block's params
   const int n = resolve_decimate(params, model.task.dim);
   if (n <= 1) return make_engine(model, params);
   return std::make_unique<BlockFilter>(make_engine(model, block_params(params, n)), n);

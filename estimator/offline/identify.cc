@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "common/errors.h"
+#include "common/sample_rate.h"
 #include "estimator/config/estimator_config.h"
 #include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
@@ -43,11 +44,7 @@ IdentifySetup load_identify_setup(const IdentifyConfig& c,
 }
 
 double sample_rate_of(const std::vector<WrenchSample>& samples) {
-  if (samples.size() < 2) return 0;
-  std::vector<double> d(samples.size() - 1);
-  for (size_t k = 1; k < samples.size(); ++k) d[k - 1] = samples[k].t - samples[k - 1].t;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  const double dt = d[d.size() / 2];
+  const double dt = median_interval(samples.size(), [&](size_t k) { return samples[k].t; });
   return dt > 0 && std::isfinite(dt) ? 1.0 / dt : 0;
 }
 
