@@ -19,6 +19,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/yaml_params.h"
+#include "estimator/decode/path_wire.h"
 #include "lcmtypes/wire_check.h"
 #include "plan/check.h"
 #include "plan/plan_file.h"
@@ -90,14 +91,7 @@ std::vector<decode::DecodedStep> steps_of(const cfid::cf_path_t& msg, const mode
       throw InputError("CF_PATH step " + std::to_string(i) + ": " + problem);
     if (s.t_start < last_end) throw InputError("CF_PATH step " + std::to_string(i) + ": times do not increase");
     last_end = s.t_end;
-    decode::DecodedStep p;
-    p.cf = s.cf;
-    p.t_start = s.t_start;
-    p.t_end = s.t_end;
-    p.confidence = s.confidence;
-    for (int k = 0; k < 6; ++k) p.wrench_mean[k] = s.wrench_mean[k];
-    p.is_final = s.is_final;
-    steps.push_back(p);
+    steps.push_back(decode::from_wire(s));
   }
   return steps;
 }

@@ -17,6 +17,7 @@
 #include "common/demand.h"
 #include "common/errors.h"
 #include "common/realtime.h"
+#include "estimator/decode/path_wire.h"
 #include "lcmtypes/wire_check.h"
 
 namespace cfid::process {
@@ -364,14 +365,7 @@ void Estimator::publish_path(bool wait_for_room) {
   path_msg_.steps.resize(static_cast<size_t>(n - first));  // within the reserved capacity
   for (int i = first; i < n; ++i) {
     // The decoder's steps onto the wire (planner_export::steps_of reads them back).
-    const decode::DecodedStep& s = steps[static_cast<size_t>(i)];
-    cfid::cf_path_step_t& out = path_msg_.steps[static_cast<size_t>(i - first)];
-    out.cf = s.cf;
-    out.t_start = s.t_start;
-    out.t_end = s.t_end;
-    out.confidence = s.confidence;
-    for (int k = 0; k < 6; ++k) out.wrench_mean[k] = s.wrench_mean[k];
-    out.is_final = s.is_final;
+    decode::to_wire(steps[static_cast<size_t>(i)], path_msg_.steps[static_cast<size_t>(i - first)]);
   }
   path_msg_.n_steps = n - first;
   path_msg_.first_step = static_cast<int64_t>(decoder_->dropped_steps()) + first;
