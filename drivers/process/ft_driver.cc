@@ -402,6 +402,13 @@ std::string FtDriver::limit_reached(const RunLimits& limits, int64_t now) const 
   return "";
 }
 
+void FtDriver::publish_status_if_due(int64_t now, int64_t period_us, int64_t& next_us) {
+  if (now < next_us) return;
+  publish_status();
+  next_us += period_us;
+  if (next_us < now) next_us = now + period_us;  // fell behind: one status, not a burst
+}
+
 void FtDriver::handle_lcm_input(int lcm_fd) {
   if (wait_readable(lcm_fd, -1, 0) & 1) {
     for (int guard = 0; guard < 64 && lcm_.handleTimeout(0) > 0; ++guard) {
@@ -418,10 +425,7 @@ std::string FtDriver::run_streamed(const std::atomic<bool>& stop, const RunLimit
   while (!stop.load(std::memory_order_relaxed)) {
     const int64_t now = monotonic_us();
     if (std::string reason = limit_reached(limits, now); !reason.empty()) return reason;
-    if (now >= next_status) {
-      publish_status();
-      next_status = std::max(next_status + status_period_us, now);
-    }
+    publish_status_if_due(now, status_period_us, next_status);
     if (now - last_sample > 1000000) {  // the sensor stopped (or never started): ask again
       rdt_->restart_stream();
       last_sample = now;
@@ -461,11 +465,7 @@ std::string FtDriver::run_polled(const std::atomic<bool>& stop, const RunLimits&
       next_poll += period_us;
       if (next_poll < now) next_poll = now + period_us;  // fell behind: do not burst
     }
-    if (now >= next_status) {
-      publish_status();
-      next_status += status_period_us;
-      if (next_status < now) next_status = now + status_period_us;
-    }
+    publish_status_if_due(now, status_period_us, next_status);
     now = monotonic_us();
     int64_t timeout = std::min(next_status - now, static_cast<int64_t>(100000));
     if (params_.poll) timeout = std::min(timeout, next_poll - now);

@@ -62,6 +62,9 @@ class FtDriver {
     double max_seconds = 0;
     int64_t max_samples = 0;
   };
+  // Publishes FT_STATUS when `now` has reached next_us, and schedules the next one period later
+  // (from now when the loop fell behind), for both loops.
+  void publish_status_if_due(int64_t now, int64_t period_us, int64_t& next_us);
   std::string run_streamed(const std::atomic<bool>& stop, const RunLimits& limits);
   std::string run_polled(const std::atomic<bool>& stop, const RunLimits& limits);
   // Why the run ends now ("duration reached", ...), "" to go on.
