@@ -162,6 +162,18 @@ template <> std::string check_wire<cfid::cf_path_t>(const void* d, size_t n) {
   return w.finish();
 }
 
+template <> std::string check_wire<cfid::cf_progress_t>(const void* d, size_t n) {
+  Walker w(d, n);
+  w.fingerprint(cfid::cf_progress_t::getHash());
+  w.skip(8 + 8, "utime, wrench_seq");
+  w.string("model_hash");
+  w.string("plan_source");
+  w.skip(4 + 4, "n_steps, step");
+  w.string("step_cf");
+  w.skip(1 + 1 + 1 + 4 + 1 + 4 + 1 + 4 + 4, "state .. left_step");
+  return w.finish();
+}
+
 template <> std::string check_wire<cfid::cf_status_t>(const void* d, size_t n) {
   Walker w(d, n);
   w.fingerprint(cfid::cf_status_t::getHash());

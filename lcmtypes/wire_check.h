@@ -17,6 +17,7 @@
 #include <cfid/cf_belief_t.hpp>
 #include <cfid/cf_model_t.hpp>
 #include <cfid/cf_path_t.hpp>
+#include <cfid/cf_progress_t.hpp>
 #include <cfid/cf_status_t.hpp>
 #include <cfid/ft_command_t.hpp>
 #include <cfid/ft_raw_t.hpp>
@@ -42,6 +43,7 @@ template <> std::string check_wire<cfid::cf_belief_t>(const void* data, size_t s
 template <> std::string check_wire<cfid::cf_model_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::cf_path_t>(const void* data, size_t size);
 template <> std::string check_wire<cfid::cf_status_t>(const void* data, size_t size);
+template <> std::string check_wire<cfid::cf_progress_t>(const void* data, size_t size);
 
 // A message's utime may lie at most this far ahead of its receipt (LCM's recv_utime, or a
 // log event's timestamp): further is a sender's clock, or a hostile time, not a sample's.

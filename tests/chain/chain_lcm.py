@@ -53,6 +53,7 @@ CHANNEL_TYPES = {
     "CF_BELIEF": "cf_belief_t",
     "CF_PATH": "cf_path_t",
     "CF_STATUS": "cf_status_t",
+    "CF_PROGRESS": "cf_progress_t",
 }
 
 LOG_SYNC = 0xEDA1DA01

@@ -65,6 +65,17 @@ cfid::cf_status_t sample_status() {
   return s;
 }
 
+cfid::cf_progress_t sample_progress() {
+  cfid::cf_progress_t p{};
+  p.model_hash = "h";
+  p.plan_source = "demo.csv";
+  p.n_steps = 3;
+  p.step = 1;
+  p.step_cf = "B.v0/A.e2";
+  p.left_step = -1;
+  return p;
+}
+
 cfid::ft_status_t sample_ft_status() {
   cfid::ft_status_t s{};
   s.transport = "sim:x";
@@ -120,6 +131,7 @@ TEST_CASE("every type: whole messages pass, truncated, extended and corrupted on
   check_type(sample_model());
   check_type(sample_path());
   check_type(sample_status());
+  check_type(sample_progress());
 }
 
 TEST_CASE("a string length of 0 or below is refused before the decoder throws on it") {
