@@ -25,3 +25,8 @@ cfid_script_test(chain_exporter_estimator_crash COMMAND bash ${CMAKE_CURRENT_SOU
 cfid_script_test(chain_exporter_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh exporter-restart 7703 TIMEOUT 180 LABELS chain)
 cfid_script_test(chain_exporter_disk_full COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_exporter.sh disk-full 7705 TIMEOUT 180 LABELS chain)
 set_tests_properties(chain_exporter_disk_full PROPERTIES SKIP_RETURN_CODE 77)
+# cfid-monitor following a replayed execution (tests/chain/test_chain_monitor.sh SCENARIO PORT):
+# the plan's own demonstration (every step in order, never "left", malformed messages and
+# bad flags refused) and a deviating one ("left" at step 1).
+cfid_script_test(chain_monitor_follow COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_monitor.sh follow 7731 TIMEOUT 120 LABELS chain)
+cfid_script_test(chain_monitor_deviate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_monitor.sh deviate 7732 TIMEOUT 120 LABELS chain)
