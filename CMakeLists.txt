@@ -70,4 +70,6 @@ add_subdirectory(planner_export)
 add_subdirectory(monitor)
 add_subdirectory(tools)
 add_subdirectory(tests)
+# The examples build in-tree too (and their test runs them: tests/examples).
+add_subdirectory(examples/follow_plan)
 add_subdirectory(benchmarks)
