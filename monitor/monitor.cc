@@ -1,5 +1,6 @@
 #include "monitor/monitor.h"
 
+#include <cmath>
 #include <exception>
 
 #include "common/errors.h"
@@ -8,8 +9,18 @@
 
 namespace cfid::monitor {
 
-Monitor::Monitor(const plan::Plan& plan, const model::Model& model, const TrackerParams& params, bool use_beliefs)
-    : plan_(plan), model_(model), guards_(plan, &model, params.units), tracker_(guards_, params), use_beliefs_(use_beliefs) {}
+Monitor::Monitor(const plan::Plan& plan, const model::Model& model, const TrackerParams& params, bool use_beliefs,
+                 double max_force, double max_torque)
+    : plan_(plan),
+      model_(model),
+      guards_(plan, &model, params.units),
+      tracker_(guards_, params),
+      use_beliefs_(use_beliefs),
+      max_force_(max_force),
+      max_torque_(max_torque) {
+  if (!(max_force > 0 && max_torque > 0 && std::isfinite(max_force) && std::isfinite(max_torque)))
+    throw InputError("max_force and max_torque must be finite and > 0");
+}
 
 bool Monitor::on_wrench_message(const void* data, size_t size, int64_t recv_utime, cfid::cf_progress_t& out) {
   cfid::wrench_t msg;
@@ -24,16 +35,21 @@ bool Monitor::on_wrench_message(const void* data, size_t size, int64_t recv_utim
     counters_.last_problem = std::string("FT_WRENCH: ") + p;
     return false;
   }
-  if (msg.utime < last_wrench_utime_) {
-    ++counters_.invalid_wrenches;
-    counters_.last_problem = "FT_WRENCH: utime before the previous wrench's";
-    return false;
-  }
   Wrench w;
   w << msg.force[0], msg.force[1], msg.force[2], msg.torque[0], msg.torque[1], msg.torque[2];
   if (!w.allFinite()) {
     ++counters_.invalid_wrenches;
     counters_.last_problem = "FT_WRENCH: NaN or infinite components";
+    return false;
+  }
+  if (w.head<3>().norm() > max_force_ || w.tail<3>().norm() > max_torque_) {
+    ++counters_.invalid_wrenches;
+    counters_.last_problem = "FT_WRENCH: implausible (beyond max_force or max_torque)";
+    return false;
+  }
+  if (msg.utime < last_wrench_utime_) {
+    ++counters_.invalid_wrenches;
+    counters_.last_problem = "FT_WRENCH: utime before the previous wrench's";
     return false;
   }
   constexpr int32_t kUntrusted = cfid::wrench_t::SATURATED | cfid::wrench_t::STALE | cfid::wrench_t::SENSOR_ERROR;

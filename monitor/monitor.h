@@ -19,7 +19,7 @@ struct MonitorCounters {
   int64_t wrenches = 0;          // checked against the plan
   int64_t beliefs = 0;           // of the plan's model, used
   int64_t undecodable = 0;       // failed the wire check or the decoder
-  int64_t invalid_wrenches = 0;  // NaN or infinite, a bad utime, or out of order
+  int64_t invalid_wrenches = 0;  // NaN or infinite, implausible, a bad utime, or out of order
   int64_t untrusted_wrenches = 0;  // SATURATED, STALE or SENSOR_ERROR: not checked
   int64_t foreign_beliefs = 0;   // of another model, or a most_likely out of range
   std::string last_problem;
@@ -28,10 +28,13 @@ struct MonitorCounters {
 class Monitor {
  public:
   // `plan` and `model` must outlive the monitor. `use_beliefs` false: guards alone even when
-  // an estimator runs.
+  // an estimator runs. Wrenches with |f| > max_force (N) or |tau| > max_torque (N m) are
+  // implausible (the estimator's filter.max_force and max_torque): refused before they set
+  // the time order, so that one cannot hold off the real ones.
   // @throw cfid::InputError as PlanGuards and ProgressTracker (plan and model that do not
   //        belong together, invalid params, a plan without steps).
-  Monitor(const plan::Plan& plan, const model::Model& model, const TrackerParams& params, bool use_beliefs);
+  Monitor(const plan::Plan& plan, const model::Model& model, const TrackerParams& params, bool use_beliefs,
+          double max_force = 1e4, double max_torque = 1e3);
 
   // True when `out` holds a progress message to publish (a usable wrench). Never throws.
   bool on_wrench_message(const void* data, size_t size, int64_t recv_utime, cfid::cf_progress_t& out);
@@ -47,6 +50,7 @@ class Monitor {
   plan::PlanGuards guards_;
   ProgressTracker tracker_;
   bool use_beliefs_;
+  double max_force_, max_torque_;
   MonitorCounters counters_;
   int64_t last_wrench_utime_ = -1;
 };

@@ -5,7 +5,7 @@
 # cfid-estimator running, watched by two monitors: one that uses the estimator's beliefs and
 # one with --ignore-beliefs (guards alone). lcm-logger records CF_PROGRESS.
 #   test_chain_monitor.sh follow PORT   the execution is the plan's own demonstration, with
-#                                       malformed FT_WRENCH and CF_BELIEF messages on the bus:
+#                                       hostile FT_WRENCH and CF_BELIEF messages on the bus:
 #                                       both monitors report every step in order, never "left",
 #                                       and count what they refused; bad flags are refused
 #   test_chain_monitor.sh deviate PORT  the execution is another demonstration, which goes
@@ -70,17 +70,17 @@ start_monitor beliefs
 beliefs_pid=$monitor_pid
 start_monitor guards --ignore-beliefs
 guards_pid=$monitor_pid
-garbage_pids=()
+fuzz_pid=""
 if [ "$scenario" = follow ]; then
-  for ch in FT_WRENCH CF_BELIEF; do
-    "$py" "$here/chain_lcm.py" garbage --url "$url" --channel "$ch" --rate 300 --duration 3 --nan \
-      > "$out/garbage_$ch.json" 2>&1 & garbage_pids+=($!)
-    children+=("${garbage_pids[-1]}")
-  done
+  # Messages every receiver must refuse (chain_lcm.py fuzz: other types, malformed encodings,
+  # NaN and implausible wrenches, utimes out of order or far ahead).
+  "$py" "$here/chain_lcm.py" fuzz --url "$url" --hash "$model_hash" --rate 400 --duration 3 --seed 7 \
+    --channel FT_WRENCH --channel CF_BELIEF > "$out/fuzz.jsonl" 2>&1 & fuzz_pid=$!
+  children+=("$fuzz_pid")
 fi
 t0=$(now)
 run_driver "$demo" driver
-for p in "${garbage_pids[@]:-}"; do [ -n "$p" ] && wait "$p"; done
+[ -z "$fuzz_pid" ] || wait "$fuzz_pid" || fail "the fuzzer failed: $(cat "$out/fuzz.jsonl")"
 sleep 0.5   # the last beliefs
 stop_child "$beliefs_pid" INT || fail "the beliefs monitor exit $?: $(tail -3 "$out/beliefs.err")"
 stop_child "$guards_pid" INT || fail "the guards monitor exit $?: $(tail -3 "$out/guards.err")"
@@ -102,10 +102,10 @@ for tag in beliefs guards; do
       for ((i = 0; i < n; ++i)); do
         [ "${reached[$i]}" = "$i ${steps[$i]}" ] || fail "$tag: step line $i is '${reached[$i]}', expected '$i ${steps[$i]}'"
       done
-      undecodable=$(summary_count "$out/$tag.out" undecodable)
-      [ "${undecodable:-0}" -gt 100 ] || fail "$tag: ${undecodable:-0} undecodable messages counted"
-      invalid=$(summary_count "$out/$tag.out" invalid)
-      [ "${invalid:-0}" -gt 10 ] || fail "$tag: ${invalid:-0} invalid wrenches counted (the NaN ones)"
+      for kind in undecodable invalid; do
+        count=$(summary_count "$out/$tag.out" "$kind")
+        [ "${count:-0}" -gt 10 ] || fail "$tag: ${count:-0} $kind messages counted under the fuzz"
+      done
       ;;
     deviate)
       [ "${#reached[@]}" -ge 2 ] && [ "${reached[1]}" = "1 ${steps[1]}" ] ||

@@ -189,7 +189,14 @@ TEST_CASE("monitor messages: what the bus carries is counted, never thrown") {
   w.utime = now + 120'000'000;
   auto ahead = bytes(w);
   CHECK_FALSE(mon.on_wrench_message(ahead.data(), ahead.size(), now, out));
-  CHECK(mon.counters().invalid_wrenches == 3);
+  // Implausible (beyond max_force), a second ahead: refused before it sets the time order, so
+  // the next real wrench is taken.
+  w.utime = now + 1'000'000;
+  w.force[0] = 1e5;
+  auto huge = bytes(w);
+  CHECK_FALSE(mon.on_wrench_message(huge.data(), huge.size(), now, out));
+  w.force[0] = 0;
+  CHECK(mon.counters().invalid_wrenches == 4);
   // Flagged saturated: not checked.
   w.utime = now + 2000;
   w.status = cfid::wrench_t::SATURATED;
