@@ -21,6 +21,12 @@ namespace {
 
 constexpr const char* kProgram = "cfid-monitor";
 
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 double positive_option(const cfid::cli::ArgParser& p, const std::string& name, double fallback) {
   if (!p.has(name)) return fallback;
   const double v = p.get_double(name);
@@ -46,14 +52,14 @@ int main(int argc, char** argv) {
     p.option("plan", "the plan being executed (cfid-plan/1)");
     p.option("model", "the model file the plan names (its hash)");
     p.option("leave-after-s", "a CF that is neither the current nor the next step, held this long, leaves the plan",
-             std::to_string(defaults.leave_after_s));
-    p.option("advance-after-s", "the next step's CF held this long advances to it", std::to_string(defaults.advance_after_s));
-    p.option("sigma-force", "N: the guards' force unit, the sensor's noise", std::to_string(defaults.units.force));
-    p.option("sigma-torque", "N m: the guards' torque unit, the sensor's noise", std::to_string(defaults.units.torque));
-    p.option("tolerance", "guard tolerance, in those units", std::to_string(defaults.tolerance));
+             num(defaults.leave_after_s));
+    p.option("advance-after-s", "the next step's CF held this long advances to it", num(defaults.advance_after_s));
+    p.option("sigma-force", "N: the guards' force unit, the sensor's noise", num(defaults.units.force));
+    p.option("sigma-torque", "N m: the guards' torque unit, the sensor's noise", num(defaults.units.torque));
+    p.option("tolerance", "guard tolerance, in those units", num(defaults.tolerance));
     p.option("tolerance-rel", "... plus this fraction of the wrench's magnitude in those units",
-             std::to_string(defaults.tolerance_rel));
-    p.option("contact-force", "N: below, no contact (guards alone)", std::to_string(defaults.contact_force));
+             num(defaults.tolerance_rel));
+    p.option("contact-force", "N: below, no contact (guards alone)", num(defaults.contact_force));
     p.flag("ignore-beliefs", "guards alone, even when CF_BELIEF arrives");
     p.option("lcm-url", "LCM URL (default: $LCM_DEFAULT_URL, else " + std::string(cli::kDefaultLcmUrl) + ")");
     p.flag("quiet", "print only the steps reached and leaving the plan");
