@@ -13,6 +13,7 @@
 #include "plan/plan_file.h"
 #include "planner_export/make_plan.h"
 #include "tests/support/alloc_interposer.h"
+#include "tests/support/bundled_models.h"
 #include "tests/support/small_models.h"
 
 using namespace cfid::plan;
@@ -155,6 +156,40 @@ TEST_CASE("guard: a plan's inline guards and the same plan's guards from the mod
   referenced.steps[0].guard.facets_in_model = true;
   CHECK_THROWS_WITH(PlanGuards(referenced), Catch::Contains("step 0") && Catch::Contains("model"));
   CHECK(PlanGuards(referenced, &m).step(0).from_model);
+}
+
+TEST_CASE("guard: inline and model guards agree on the bundled 2D model (qhull's facets)") {
+  const auto& m = cfid::test::bundled_model("rect_corner_2d.yaml");
+  std::vector<DecodedStep> steps(static_cast<size_t>(m.n_cf()));
+  for (int i = 0; i < m.n_cf(); ++i) {
+    steps[i].cf = i;  // every CF once: the plan need not be a path for its guards
+    steps[i].t_start = i;
+    steps[i].t_end = i + 0.9;
+  }
+  const Plan with_guards = parse_plan(format_plan(cfid::planner_export::make_plan(m, steps, "d.csv", "viterbi")), "p");
+  Plan without = with_guards;
+  for (auto& s : without.steps) s.guard = Guard{};
+  const GuardUnits sigma{0.05, 0.002};
+  const PlanGuards from_plan(with_guards, nullptr, sigma), from_model(without, &m, sigma);
+  cfid::Rng rng(11);
+  int inside = 0;
+  for (int i = 0; i < m.n_cf(); ++i) {
+    const auto& cone = m.cfs[i].resulting_cone;
+    CHECK(from_plan.step(i).cone.rank() == from_model.step(i).cone.rank());
+    for (int k = 0; k < 100; ++k) {
+      // Around the cone: a combination of its generators (10 N) plus noise of a few sigmas.
+      Eigen::VectorXd a = Eigen::VectorXd::NullaryExpr(cone.generators.cols(), [&] { return rng.uniform(); });
+      Eigen::VectorXd g = cone.generators * a;
+      g *= 10 / std::max(1e-9, g.head<2>().norm());
+      cfid::Wrench w;
+      w << g[0] + 0.1 * rng.normal(), g[1] + 0.1 * rng.normal(), 0, 0, 0, g[2] + 0.004 * rng.normal();
+      const GuardCheck a1 = from_plan.check(i, w, 3), b1 = from_model.check(i, w, 3);
+      // The file's 6 digits: relative 1e-5 of the wrench (200 sigmas) is 2e-3 sigma.
+      CHECK(a1.margin == Approx(b1.margin).margin(0.01));
+      inside += b1.inside;
+    }
+  }
+  CHECK(inside > 100);
 }
 
 TEST_CASE("guard: bad input gives clear errors") {
