@@ -33,6 +33,7 @@ cfid_fuzz(fuzz_candump LIBS cfid_drivers)
 cfid_fuzz(fuzz_netcan LIBS cfid_drivers)
 cfid_fuzz(fuzz_rdt LIBS cfid_drivers)
 cfid_fuzz(fuzz_lcm LIBS cfid_planner_export cfid_wire_check cfid_model)
+cfid_fuzz(fuzz_monitor LIBS cfid_monitor cfid_planner_export cfid_model)
 
 # The generator of the corpora's generated seeds (make_seeds.cc); not a harness.
 add_executable(make_seeds make_seeds.cc)
