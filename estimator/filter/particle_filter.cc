@@ -403,6 +403,150 @@ void ParticleFilter::restart_from_likelihood(const Measurement& m, StepStatus& s
   std::fill(ws_.w.begin(), ws_.w.end(), 1.0 / n_);
 }
 
+void ParticleFilter::predict_and_gather() {
+  // A new step stamp (state_ll_main and state_w of older stamps are stale); on wrap-around
+  // clear the stamps.
+  if (++ws_.stamp == 0) {
+    std::fill(ws_.state_step_stamp.begin(), ws_.state_step_stamp.end(), 0);
+    ws_.stamp = 1;
+  }
+  predict();
+  // One pass over the particles: the distinct occupied states, and per state the sum of its
+  // particles' weights. A particle's new weight is w_i lik(s_i) / sum, so the sum and the CF
+  // marginals follow from these per-state sums and the likelihoods; the particles are visited
+  // once more to write their weights (and the ESS).
+  const int32_t* state = ws_.state.data();
+  const double* w = ws_.w.data();
+  double* state_w = ws_.state_w.data();
+  uint32_t* state_step_stamp = ws_.state_step_stamp.data();
+  int32_t* touched = ws_.touched.data();
+  const uint32_t stamp = ws_.stamp;
+  int n_touched = 0;
+  for (int i = 0; i < n_; ++i) {
+    const int s = state[i];
+    if (state_step_stamp[s] != stamp) {
+      state_step_stamp[s] = stamp;
+      touched[n_touched++] = s;
+      state_w[s] = 0;
+    }
+    state_w[s] += w[i];
+  }
+  counters_.states_evaluated += static_cast<uint64_t>(n_touched);
+  n_touched_ = n_touched;
+  // In ascending state order (through the bit set), so that the facet tables stream through
+  // memory in order (the tables of the 3D models are tens of MiB: this loop is bound by
+  // memory, not arithmetic), with the next states' tables prefetched.
+  uint64_t* bits = ws_.touched_bits.data();
+  for (int t = 0; t < n_touched; ++t) bits[touched[t] >> 6] |= uint64_t(1) << (touched[t] & 63);
+  for (int word = 0, t = 0; t < n_touched; ++word) {
+    for (uint64_t b = bits[word]; b != 0; b &= b - 1) touched[t++] = word * 64 + __builtin_ctzll(b);
+    bits[word] = 0;
+  }
+}
+
+double ParticleFilter::state_likelihoods(const Measurement& m) {
+  // The likelihood once per distinct state, as its term above the outlier floor: log p =
+  // log(e^main + e^floor) (state_space.h log_likelihood_main).
+  constexpr int kPrefetchAhead = 2;
+  const int32_t* touched = ws_.touched.data();
+  const int n_touched = n_touched_;
+  double* main = ws_.state_ll_main.data();
+  const double* state_w = ws_.state_w.data();
+  LikelihoodMemo& memo = ws_.memo;
+  for (int t = 0; t < kPrefetchAhead && t < n_touched; ++t) space_.prefetch(touched[t], memo);
+  const double floor = m.log_floor;
+  double top = kNegInf;  // the largest max(main, floor) over live states: the weights' scale
+  for (int t = 0; t < n_touched; ++t) {
+    if (t + kPrefetchAhead < n_touched) space_.prefetch(touched[t + kPrefetchAhead], memo);
+    const int s = touched[t];
+    main[s] = s == 0 ? kNegInf : space_.log_likelihood_main(s, m, memo);
+    const double hi = s == 0 ? kNegInf : (main[s] > floor ? main[s] : floor);
+    if (state_w[s] > 0 && hi > top) top = hi;  // a state of live particles only
+  }
+  return top;
+}
+
+bool ParticleFilter::pose_likelihoods(const MotionSample* motion, double& pose_top) {
+  // The pose's likelihood, a factor of its own (its floor is not the wrench's), over its
+  // largest value among the live states.
+  if (!(motion_seen_ && motion != nullptr && --pose_countdown_ <= 0)) return false;
+  const PoseMeasurement previous = pose_;
+  witness_.prepare(*motion, have_pose_ ? &previous : nullptr, pose_);
+  have_pose_ = true;
+  pose_countdown_ = space_.params().motion_every;
+  pose_top = kNegInf;
+  const int32_t* touched = ws_.touched.data();
+  const double* state_w = ws_.state_w.data();
+  for (int t = 0; t < n_touched_; ++t) {
+    const int s = touched[t];
+    if (s == 0 || !(state_w[s] > 0)) continue;
+    pose_ll_[s] = witness_.update(s, pose_, anchor_[s], anchor_[s]);
+    pose_top = std::max(pose_top, pose_ll_[s]);
+  }
+  return true;
+}
+
+double ParticleFilter::scaled_likelihoods(const Measurement& m, double top, bool measure_pose,
+                                          double pose_top) {
+  // Weights times exp(main - top) + exp(floor - top) (the likelihood over e^top: one exp per
+  // state; top is within log 2 of the best log-likelihood, so nothing under- or overflows).
+  const int32_t* touched = ws_.touched.data();
+  const double* main = ws_.state_ll_main.data();
+  const double* state_w = ws_.state_w.data();
+  double* lik = ws_.state_scaled_lik.data();
+  double sum = 0;
+  double* cf_sum = ws_.cf_partial.data();  // n_cf + 1 slots: "no contact", then the CFs
+  const int slots = space_.n_cf() + 1;
+  std::fill(cf_sum, cf_sum + slots, 0.0);
+  if (top > kNegInf) {
+    const double floor_lik = std::exp(m.log_floor - top);  // 0 for the paper model
+    const double weight = space_.evidence_weight();
+    for (int t = 0; t < n_touched_; ++t) {
+      const int s = touched[t];
+      double l = s == 0 ? 0.0 : std::exp(main[s] - top) + floor_lik;
+      if (weight != 1.0 && s != 0) l = std::pow(l, weight);  // evidence_weight (state_space.h)
+      if (measure_pose && s != 0) l = state_w[s] > 0 ? l * std::exp(pose_ll_[s] - pose_top) : 0.0;
+      lik[s] = l;
+      const double mass = state_w[s] * l;
+      sum += mass;
+      cf_sum[space_.cf_of(s) + 1] += mass;
+    }
+  }
+  return sum;
+}
+
+void ParticleFilter::reweight(double sum, StepStatus& status) {
+  const int32_t* state = ws_.state.data();
+  const int32_t* touched = ws_.touched.data();
+  double* w = ws_.w.data();
+  double* lik = ws_.state_scaled_lik.data();
+  const double* cf_sum = ws_.cf_partial.data();
+  const int n = n_;
+  const double scale = 1.0 / sum;
+  for (int t = 0; t < n_touched_; ++t) lik[touched[t]] *= scale;
+  constexpr int kP = FilterWorkspace::kPartialSums;
+  double sq_part[kP] = {};
+  int i = 0;
+  for (; i + kP <= n; i += kP) {
+    for (int l = 0; l < kP; ++l) {
+      const double wi = w[i + l] * lik[state[i + l]];
+      w[i + l] = wi;
+      sq_part[l] += wi * wi;
+    }
+  }
+  for (; i < n; ++i) {
+    const double wi = w[i] * lik[state[i]];
+    w[i] = wi;
+    sq_part[0] += wi * wi;
+  }
+  double sum_sq = 0;
+  for (int l = 0; l < kP; ++l) sum_sq += sq_part[l];
+  ws_.p_none = cf_sum[0] * scale;
+  for (int c = 0; c < space_.n_cf(); ++c) ws_.cf_belief[c] = cf_sum[c + 1] * scale;
+  status.set_most_likely(ws_.cf_belief, ws_.p_none);
+  status.ess = sum_sq > 0 ? 1.0 / sum_sq : 0;
+}
+
 StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* motion) {
   StepStatus status;
   status.step = ++counters_.steps;
@@ -435,101 +579,11 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* motion) {
   Measurement m;
   space_.prepare(z, m);
 
-  // A new step stamp (state_ll_main and state_w of older stamps are stale); on wrap-around
-  // clear the stamps.
-  if (++ws_.stamp == 0) {
-    std::fill(ws_.state_step_stamp.begin(), ws_.state_step_stamp.end(), 0);
-    ws_.stamp = 1;
-  }
-  predict();
-  // One pass over the particles: the distinct occupied states, and per state the sum of its
-  // particles' weights. A particle's new weight is w_i lik(s_i) / sum, so the sum and the CF
-  // marginals follow from these per-state sums and the likelihoods; the particles are visited
-  // once more to write their weights (and the ESS).
-  const int32_t* state = ws_.state.data();
-  double* w = ws_.w.data();
-  double* main = ws_.state_ll_main.data();
-  double* state_w = ws_.state_w.data();
-  uint32_t* state_step_stamp = ws_.state_step_stamp.data();
-  int32_t* touched = ws_.touched.data();
-  const uint32_t stamp = ws_.stamp;
-  const int n = n_;
-  int n_touched = 0;
-  {
-    for (int i = 0; i < n; ++i) {
-      const int s = state[i];
-      if (state_step_stamp[s] != stamp) {
-        state_step_stamp[s] = stamp;
-        touched[n_touched++] = s;
-        state_w[s] = 0;
-      }
-      state_w[s] += w[i];
-    }
-  }
-  counters_.states_evaluated += static_cast<uint64_t>(n_touched);
-  n_touched_ = n_touched;
-  // In ascending state order (through the bit set), so that the facet tables stream through
-  // memory in order (the tables of the 3D models are tens of MiB: this loop is bound by
-  // memory, not arithmetic), with the next states' tables prefetched.
-  uint64_t* bits = ws_.touched_bits.data();
-  for (int t = 0; t < n_touched; ++t) bits[touched[t] >> 6] |= uint64_t(1) << (touched[t] & 63);
-  for (int word = 0, t = 0; t < n_touched; ++word) {
-    for (uint64_t b = bits[word]; b != 0; b &= b - 1) touched[t++] = word * 64 + __builtin_ctzll(b);
-    bits[word] = 0;
-  }
-  // The likelihood once per distinct state, as its term above the outlier floor: log p =
-  // log(e^main + e^floor) (state_space.h log_likelihood_main).
-  constexpr int kPrefetchAhead = 2;
-  LikelihoodMemo& memo = ws_.memo;
-  for (int t = 0; t < kPrefetchAhead && t < n_touched; ++t) space_.prefetch(touched[t], memo);
-  const double floor = m.log_floor;
-  double top = kNegInf;  // the largest max(main, floor) over live states: the weights' scale
-  for (int t = 0; t < n_touched; ++t) {
-    if (t + kPrefetchAhead < n_touched) space_.prefetch(touched[t + kPrefetchAhead], memo);
-    const int s = touched[t];
-    main[s] = s == 0 ? kNegInf : space_.log_likelihood_main(s, m, memo);
-    const double hi = s == 0 ? kNegInf : (main[s] > floor ? main[s] : floor);
-    if (state_w[s] > 0 && hi > top) top = hi;  // a state of live particles only
-  }
-  // The pose's likelihood, a factor of its own (its floor is not the wrench's), over its
-  // largest value among the live states.
-  bool measure_pose = false;
+  predict_and_gather();
+  const double top = state_likelihoods(m);
   double pose_top = 0;
-  if (motion_seen_ && motion != nullptr && --pose_countdown_ <= 0) {
-    const PoseMeasurement previous = pose_;
-    witness_.prepare(*motion, have_pose_ ? &previous : nullptr, pose_);
-    have_pose_ = true;
-    pose_countdown_ = space_.params().motion_every;
-    measure_pose = true;
-    pose_top = kNegInf;
-    for (int t = 0; t < n_touched; ++t) {
-      const int s = touched[t];
-      if (s == 0 || !(state_w[s] > 0)) continue;
-      pose_ll_[s] = witness_.update(s, pose_, anchor_[s], anchor_[s]);
-      pose_top = std::max(pose_top, pose_ll_[s]);
-    }
-  }
-  // Weights times exp(main - top) + exp(floor - top) (the likelihood over e^top: one exp per
-  // state; top is within log 2 of the best log-likelihood, so nothing under- or overflows).
-  double* lik = ws_.state_scaled_lik.data();
-  double sum = 0, sum_sq = 0;
-  double* cf_sum = ws_.cf_partial.data();  // n_cf + 1 slots: "no contact", then the CFs
-  const int slots = space_.n_cf() + 1;
-  std::fill(cf_sum, cf_sum + slots, 0.0);
-  if (top > kNegInf) {
-    const double floor_lik = std::exp(floor - top);  // 0 for the paper model
-    const double weight = space_.evidence_weight();
-    for (int t = 0; t < n_touched; ++t) {
-      const int s = touched[t];
-      double l = s == 0 ? 0.0 : std::exp(main[s] - top) + floor_lik;
-      if (weight != 1.0 && s != 0) l = std::pow(l, weight);  // evidence_weight (state_space.h)
-      if (measure_pose && s != 0) l = state_w[s] > 0 ? l * std::exp(pose_ll_[s] - pose_top) : 0.0;
-      lik[s] = l;
-      const double mass = state_w[s] * l;
-      sum += mass;
-      cf_sum[space_.cf_of(s) + 1] += mass;
-    }
-  }
+  const bool measure_pose = pose_likelihoods(motion, pose_top);
+  const double sum = scaled_likelihoods(m, top, measure_pose, pose_top);
   state_sums_valid_ = sum > 0 && std::isfinite(sum);
   if (!state_sums_valid_) {
     restart_from_likelihood(m, status);
@@ -537,28 +591,7 @@ StepStatus ParticleFilter::step(const Wrench& z, const MotionSample* motion) {
       for (int i = 0; i < n_; ++i) inherit_anchor(0, ws_.state[i], ws_.stamp - 1);
     marginals(status);
   } else {
-    const double scale = 1.0 / sum;
-    for (int t = 0; t < n_touched; ++t) lik[touched[t]] *= scale;
-    constexpr int kP = FilterWorkspace::kPartialSums;
-    double sq_part[kP] = {};
-    int i = 0;
-    for (; i + kP <= n; i += kP) {
-      for (int l = 0; l < kP; ++l) {
-        const double wi = w[i + l] * lik[state[i + l]];
-        w[i + l] = wi;
-        sq_part[l] += wi * wi;
-      }
-    }
-    for (; i < n; ++i) {
-      const double wi = w[i] * lik[state[i]];
-      w[i] = wi;
-      sq_part[0] += wi * wi;
-    }
-    for (int l = 0; l < kP; ++l) sum_sq += sq_part[l];
-    ws_.p_none = cf_sum[0] * scale;
-    for (int c = 0; c < space_.n_cf(); ++c) ws_.cf_belief[c] = cf_sum[c + 1] * scale;
-    status.set_most_likely(ws_.cf_belief, ws_.p_none);
-    status.ess = sum_sq > 0 ? 1.0 / sum_sq : 0;
+    reweight(sum, status);
   }
   last_ess_ = status.ess;
   if (status.ess < space_.params().resample_threshold * n_) {

@@ -107,6 +107,20 @@ class ParticleFilter final : public Filter {
   void pose_step(int32_t& s);
   void resample();
   void restart_from_likelihood(const Measurement& m, StepStatus& status);
+  // The in-contact step's stages, in this order. The system model, then the distinct states
+  // the particles occupy (ws_.touched, ascending; n_touched_) with their weights' sums.
+  void predict_and_gather();
+  // Each occupied state's log-likelihood above the floor (ws_.state_ll_main); returns the
+  // largest max(main, floor) over live states, the weights' scale.
+  double state_likelihoods(const Measurement& m);
+  // With a motion sample due: each live state's pose log-likelihood (pose_ll_), their maximum
+  // in pose_top; false when no pose is measured this step.
+  bool pose_likelihoods(const MotionSample* motion, double& pose_top);
+  // Each state's likelihood over e^top (ws_.state_scaled_lik) and the per-CF masses
+  // (ws_.cf_partial); returns their sum (0 or not finite: no state explains the sample).
+  double scaled_likelihoods(const Measurement& m, double top, bool measure_pose, double pose_top);
+  // The particles' new weights, the CF marginals and the ESS from a valid sum.
+  void reweight(double sum, StepStatus& status);
   // Motion: state `to`, newly reached this step from `from`, takes from's belief over A's pose
   // (a state occupied at step stamp `occupied` keeps its own: its stayers outweigh a mover).
   void inherit_anchor(int from, int to, uint32_t occupied);
