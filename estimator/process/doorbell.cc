@@ -14,21 +14,24 @@ long futex(std::atomic<uint32_t>* addr, int op, uint32_t value, const timespec* 
 }
 }  // namespace
 
+// ring and wait are a store-buffering pair (ring: count, then waiters; wait: waiters, then
+// count): sequentially consistent, so that at least one side sees the other's store (with
+// acquire/release both may read the old values, and the wake-up is lost until the timeout).
 void Doorbell::ring() {
-  count_.fetch_add(1, std::memory_order_acq_rel);
-  if (waiters_.load(std::memory_order_acquire) > 0) futex(&count_, FUTEX_WAKE_PRIVATE, 1, nullptr);
+  count_.fetch_add(1, std::memory_order_seq_cst);
+  if (waiters_.load(std::memory_order_seq_cst) > 0) futex(&count_, FUTEX_WAKE_PRIVATE, 1, nullptr);
 }
 
 void Doorbell::wait(uint32_t seen, int64_t timeout_ns) {
   if (timeout_ns <= 0) return;
-  waiters_.fetch_add(1, std::memory_order_acq_rel);
-  if (count_.load(std::memory_order_acquire) == seen) {
+  waiters_.fetch_add(1, std::memory_order_seq_cst);
+  if (count_.load(std::memory_order_seq_cst) == seen) {
     timespec ts;
     ts.tv_sec = static_cast<time_t>(timeout_ns / 1000000000);
     ts.tv_nsec = static_cast<long>(timeout_ns % 1000000000);
     futex(&count_, FUTEX_WAIT_PRIVATE, seen, &ts);
   }
-  waiters_.fetch_sub(1, std::memory_order_acq_rel);
+  waiters_.fetch_sub(1, std::memory_order_seq_cst);
 }
 
 }  // namespace cfid::process
