@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "common/cli/args.h"
+#include "common/cli/lcm_url.h"
 #include "common/cli/process_main.h"
 #include "common/cli/run_guarded.h"
 #include "common/errors.h"
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
     p.option("contact-force", "N: below, no contact (guards alone)", num(defaults.contact_force));
     p.flag("ignore-beliefs", "guards alone, even when CF_BELIEF arrives");
     p.option("lcm-url", "LCM URL (default: $LCM_DEFAULT_URL, else " + std::string(cli::kDefaultLcmUrl) + ")");
+    p.flag("allow-network", cli::kAllowNetworkHelp);
     p.flag("quiet", "print only the steps reached and leaving the plan");
     if (!p.parse(std::vector<std::string>(argv + 1, argv + argc))) return kExitOk;
     cli::install_stop_signals();
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
     const bool quiet = p.has("quiet");
 
     const std::string url = cli::resolve_lcm_url(p.get("lcm-url"));
+    cli::require_local_lcm_url(url, p.has("allow-network"));
     lcm::LCM lcm(url);
     if (!lcm.good()) throw IoError("cannot open LCM at " + url);
 

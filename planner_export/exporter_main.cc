@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "common/cli/args.h"
+#include "common/cli/lcm_url.h"
 #include "common/cli/process_main.h"
 #include "common/cli/run_guarded.h"
 #include "common/errors.h"
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
     p.option("out-dir", "where plans are written (overrides the config)");
     p.option("end-after", "seconds without contact that end a demonstration (overrides the config)");
     p.option("lcm-url", "LCM URL (default: $LCM_DEFAULT_URL or udpm://239.255.76.67:7667?ttl=0)");
+    p.flag("allow-network", cli::kAllowNetworkHelp);
     p.flag("quiet", "print only the plans written");
     if (!p.parse(std::vector<std::string>(argv + 1, argv + argc))) return kExitOk;
     if (!p.has("model")) throw InputError("--model M.cfm is required");
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
     params.state_file = planner_export::state_file_for(params.out_dir, model.hash);
 
     const std::string url = cli::resolve_lcm_url(p.get("lcm-url"));
+    cli::require_local_lcm_url(url, p.has("allow-network"));
     lcm::LCM lcm(url);
     if (!lcm.good()) throw IoError("cannot open LCM at " + url);
     planner_export::Exporter exporter(model, params);

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "common/cli/args.h"
+#include "common/cli/lcm_url.h"
 #include "common/cli/process_main.h"
 #include "common/cli/run_guarded.h"
 #include "common/demo_csv.h"
@@ -30,6 +31,7 @@ int run_robot_state(const Args& args) {
     p.option("motion", "B's pose in the base frame per sample (t,px,py,pz,qw,qx,qy,qz)");
     p.option("driver-config", "the driver's config: its frames and gravity.flange_to_sensor");
     p.option("lcm-url", "LCM URL (default: $LCM_DEFAULT_URL, else udpm with ttl 0)", "");
+    p.flag("allow-network", cli::kAllowNetworkHelp);
     p.option("channel", "channel (default: the driver config's gravity.robot_state_channel)");
     if (!p.parse(args)) return kExitOk;
     if (!p.has("motion")) throw InputError("cfid robot-state: --motion is required");
@@ -39,7 +41,9 @@ int run_robot_state(const Args& args) {
     const std::string channel = p.has("channel") ? p.get("channel") : d.robot_state_channel;
     const drivers::RigidTransform object_T_flange = d.flange_T_object().inverse();
     cli::install_stop_signals();
-    lcm::LCM lcm(cli::resolve_lcm_url(p.get("lcm-url")));
+    const std::string url = cli::resolve_lcm_url(p.get("lcm-url"));
+    cli::require_local_lcm_url(url, p.has("allow-network"));
+    lcm::LCM lcm(url);
     if (!lcm.good()) throw IoError("LCM: cannot initialise (check --lcm-url)");
     cfid::robot_state_t m{};
     m.has_accelerations = false;

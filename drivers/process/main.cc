@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "common/cli/args.h"
+#include "common/cli/lcm_url.h"
 #include "common/cli/process_main.h"
 #include "common/cli/run_guarded.h"
 #include "common/errors.h"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
                           "Reads a force/torque sensor and publishes FT_RAW, FT_WRENCH and FT_STATUS on LCM.");
     args.option("config", "driver configuration (YAML), e.g. config/ft_driver.yaml");
     args.option("lcm-url", "LCM URL (default: the config's lcm.url, $LCM_DEFAULT_URL, udpm://239.255.76.67:7667?ttl=0)");
+    args.flag("allow-network", cli::kAllowNetworkHelp);
     args.option("transport", "override transport.url (slcan:DEV, socketcan:IFACE, sim:CSV, candump:LOG, rdt:HOST[:PORT])");
     args.flag("realtime", "SCHED_FIFO, mlockall and CPU pinning (realtime: section of the config)");
     args.option("rt-priority", "SCHED_FIFO priority with --realtime (overrides the config)");
@@ -61,6 +63,7 @@ int main(int argc, char** argv) {
     }
 
     const std::string url = cli::resolve_lcm_url(args.has("lcm-url") ? args.get("lcm-url") : params.lcm_url);
+    cli::require_local_lcm_url(url, args.has("allow-network"));
     lcm::LCM lcm(url);
     if (!lcm.good()) throw IoError("LCM: cannot open '" + url + "'");
 

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "common/cli/args.h"
+#include "common/cli/lcm_url.h"
 #include "common/cli/process_main.h"
 #include "common/cli/run_guarded.h"
 #include "common/errors.h"
@@ -31,6 +32,7 @@ int run(int argc, char** argv) {
   parser.option("config", "estimator configuration (filter:, decoder:, process:)");
   parser.option("lcm-url", "LCM URL (default: $LCM_DEFAULT_URL, else " +
                                std::string(cli::kDefaultLcmUrl) + ")");
+  parser.flag("allow-network", cli::kAllowNetworkHelp);
   parser.flag("realtime", "SCHED_FIFO, mlockall and CPU affinity (needs privileges)");
   parser.flag("check", "load and check everything, print the memory plan, and exit");
   if (!parser.parse(std::vector<std::string>(argv + 1, argv + argc))) return kExitOk;
@@ -64,6 +66,7 @@ int run(int argc, char** argv) {
   if (parser.has("check")) return kExitOk;
 
   const std::string url = cli::resolve_lcm_url(parser.get("lcm-url"));
+  cli::require_local_lcm_url(url, parser.has("allow-network"));
   lcm::LCM lcm(url);
   if (!lcm.good())
     throw IoError("LCM: cannot open '" + url + "' (udpm needs a multicast route, e.g. "
