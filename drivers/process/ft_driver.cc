@@ -27,7 +27,13 @@ static_assert(flags::kIncomplete == cfid::wrench_t::INCOMPLETE, "wrench_t flags"
 
 std::unique_ptr<CanTransport> make_transport(const DriverParams& p) {
   if (p.transport_kind == "slcan") return std::make_unique<SlcanTransport>(p.slcan);
-  if (p.transport_kind == "socketcan") return std::make_unique<SocketCanTransport>(p.socketcan);
+  if (p.transport_kind == "socketcan") {
+    // The sensor's 16 IDs: (base_id << 4) | opcode (drivers/sensor/ati_netcan.h).
+    SocketCanParams sc = p.socketcan;
+    sc.receive_id = static_cast<uint32_t>(p.base_id) << 4;
+    sc.receive_mask = 0x7F0;
+    return std::make_unique<SocketCanTransport>(sc);
+  }
   if (p.transport_kind == "candump") return std::make_unique<CandumpTransport>(p.candump);
   if (p.transport_kind == "rdt") return nullptr;
   if (p.transport_kind == "sim") {

@@ -69,6 +69,18 @@ void SocketCanTransport::open() {
     }
     throw IoError(describe() + ": cannot look up the interface: " + std::strerror(err));
   }
+  if (params_.receive_mask != 0) {
+    // Extended and remote frames never match: the flags are in the mask and not in the ID.
+    can_filter filter{};
+    filter.can_id = params_.receive_id & CAN_SFF_MASK;
+    filter.can_mask = (params_.receive_mask & CAN_SFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    if (api_.setsockopt_fn(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filter, sizeof filter) < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw IoError(describe() + ": cannot set the receive filter (CAN_RAW_FILTER): " +
+                    std::strerror(err));
+    }
+  }
   const can_err_mask_t err_mask = CAN_ERR_MASK;
   api_.setsockopt_fn(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask);
   const int own = params_.receive_own ? 1 : 0;

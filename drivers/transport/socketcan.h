@@ -24,6 +24,11 @@ struct SocketCanApi {
 struct SocketCanParams {
   std::string interface;   // "can0"
   bool receive_own = false;
+  // CAN_RAW_FILTER: the socket receives only standard data frames whose ID matches
+  // receive_id under receive_mask (the sensor's IDs: a busy bus's other traffic never reaches
+  // the decoder). receive_mask 0: every frame.
+  uint32_t receive_id = 0;
+  uint32_t receive_mask = 0;
 };
 
 class SocketCanTransport : public CanTransport {

@@ -5,6 +5,7 @@
 
 #include <linux/can.h>
 #include <linux/can/error.h>
+#include <linux/can/raw.h>
 #include <net/if.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "common/errors.h"
 #include "drivers/transport/socketcan.h"
@@ -41,7 +43,58 @@ int eafnosupport_socket(int, int, int) {
   errno = EAFNOSUPPORT;
   return -1;
 }
+int ok_ioctl(int, unsigned long, void* arg) {
+  static_cast<ifreq*>(arg)->ifr_ifindex = 3;
+  return 0;
+}
+int any_bind(int, const void*, unsigned) { return 0; }
+std::vector<can_filter> g_filters;  // what the transport set with CAN_RAW_FILTER
+int recording_setsockopt(int, int level, int name, const void* value, unsigned len) {
+  if (level == SOL_CAN_RAW && name == CAN_RAW_FILTER) {
+    const auto* f = static_cast<const can_filter*>(value);
+    g_filters.assign(f, f + len / sizeof(can_filter));
+  }
+  return 0;
+}
+// The kernel's rule (net/can/af_can.c): a frame passes a filter when
+// (frame id & mask) == (filter id & mask), the flags being part of the id.
+bool passes(const std::vector<can_filter>& filters, uint32_t frame_id) {
+  if (filters.empty()) return true;
+  for (const can_filter& f : filters)
+    if ((frame_id & f.can_mask) == (f.can_id & f.can_mask)) return true;
+  return false;
+}
 }  // namespace
+
+TEST_CASE("socketcan: the receive filter lets the sensor's 16 IDs through and nothing else") {
+  SocketCanParams p;
+  p.interface = "can0";
+  p.receive_id = 0x1A << 4;
+  p.receive_mask = 0x7F0;
+  SocketCanApi api = SocketCanApi::system();
+  api.socket_fn = fake_socket;
+  api.ioctl_fn = ok_ioctl;
+  api.bind_fn = any_bind;
+  api.setsockopt_fn = recording_setsockopt;
+  g_filters.clear();
+  SocketCanTransport t(p, api);
+  t.open();
+  REQUIRE(g_filters.size() == 1);
+  for (uint32_t id = 0; id <= CAN_SFF_MASK; ++id) {
+    INFO(id);
+    CHECK(passes(g_filters, id) == ((id >> 4) == 0x1A));
+    CHECK_FALSE(passes(g_filters, id | CAN_RTR_FLAG));  // remote frames
+  }
+  CHECK_FALSE(passes(g_filters, (0x1A << 4) | CAN_EFF_FLAG));  // an extended frame
+  t.close();
+
+  SocketCanParams all = p;
+  all.receive_mask = 0;
+  g_filters.clear();
+  SocketCanTransport u(all, api);
+  u.open();
+  CHECK(g_filters.empty());  // no filter set: every frame
+}
 
 TEST_CASE("socketcan: no CAN support in this kernel, said plainly") {
   SocketCanParams p;
