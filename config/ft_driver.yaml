@@ -43,7 +43,7 @@ frames:
   gripper_to_object: {translation: [0.0, 0.0, 0.09], rpy: [0.0, 0.0, 0.0]}
 
 lcm:
-  url: ""                     # --lcm-url, $LCM_DEFAULT_URL, or udpm://239.255.76.67:7667?ttl=0
+  url: ""                     # --lcm-url, $LCM_DEFAULT_URL, or udpm://239.255.76.67:7667?ttl=0&recv_buf_size=2097152
   channels: {raw: FT_RAW, wrench: FT_WRENCH, status: FT_STATUS, command: FT_COMMAND}
 
 # B's pose in the base frame on OBJECT_POSE with every wrench (the estimator's motion witness),

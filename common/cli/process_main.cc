@@ -2,7 +2,10 @@
 
 #include <signal.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 
 namespace cfid::cli {
 
@@ -26,10 +29,54 @@ void install(int sig, void (*handler)(int)) {
 }  // namespace
 
 std::string resolve_lcm_url(const std::string& given) {
-  if (!given.empty()) return given;
+  std::string url = kDefaultLcmUrl;
   const char* env = std::getenv("LCM_DEFAULT_URL");
-  if (env && *env) return env;
-  return kDefaultLcmUrl;
+  if (!given.empty()) url = given;
+  else if (env && *env) url = env;
+  warn_recv_buf_limit(url);
+  return url;
+}
+
+long url_recv_buf_size(const std::string& url) {
+  const std::string key = "recv_buf_size=";
+  const size_t query = url.find('?');
+  if (query == std::string::npos) return -1;
+  // Options are `&`-separated after the `?`; match the key at an option's start only.
+  for (size_t at = query + 1; at < url.size();) {
+    const size_t end = std::min(url.find('&', at), url.size());
+    if (url.compare(at, key.size(), key) == 0) {
+      const std::string value = url.substr(at + key.size(), end - at - key.size());
+      if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos ||
+          value.size() > 15)
+        return -1;
+      return std::stol(value);
+    }
+    at = end + 1;
+  }
+  return -1;
+}
+
+std::string recv_buf_limit_warning(const std::string& url, long rmem_max) {
+  const long wanted = url_recv_buf_size(url);
+  if (wanted < 0 || rmem_max < 0 || wanted <= rmem_max) return "";
+  return "LCM URL " + url + " asks for a " + std::to_string(wanted) +
+         "-byte receive buffer, above the kernel's limit net.core.rmem_max = " +
+         std::to_string(rmem_max) + ": the buffer is capped and messages may be lost under load; "
+         "raise the limit with `sudo sysctl -w net.core.rmem_max=" + std::to_string(wanted) + "`";
+}
+
+long read_rmem_max() {
+  std::ifstream in("/proc/sys/net/core/rmem_max");
+  long value = -1;
+  if (!(in >> value)) return -1;
+  return value;
+}
+
+void warn_recv_buf_limit(const std::string& url) {
+  static std::atomic<bool> warned{false};
+  if (warned.exchange(true)) return;
+  const std::string text = recv_buf_limit_warning(url, read_rmem_max());
+  if (!text.empty()) std::fprintf(stderr, "warning: %s\n", text.c_str());
 }
 
 void install_stop_signals(bool flush_on_sigusr1) {

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
                           "cfid-ft-driver --config FILE [options]\n"
                           "Reads a force/torque sensor and publishes FT_RAW, FT_WRENCH and FT_STATUS on LCM.");
     args.option("config", "driver configuration (YAML), e.g. config/ft_driver.yaml");
-    args.option("lcm-url", "LCM URL (default: the config's lcm.url, $LCM_DEFAULT_URL, udpm://239.255.76.67:7667?ttl=0)");
+    args.option("lcm-url", std::string("LCM URL (default: the config's lcm.url, $LCM_DEFAULT_URL, ") + cli::kDefaultLcmUrl + ")");
     args.option("transport", "override transport.url (slcan:DEV, socketcan:IFACE, sim:CSV, candump:LOG, rdt:HOST[:PORT])");
     args.flag("realtime", "SCHED_FIFO, mlockall and CPU pinning (realtime: section of the config)");
     args.option("rt-priority", "SCHED_FIFO priority with --realtime (overrides the config)");
