@@ -181,7 +181,7 @@ template <> std::string check_wire<cfid::cf_status_t>(const void* d, size_t n) {
   w.string("model_hash");
   w.skip(8 + 8 + 8 + 4 + 4 + 8 + 1 + 8 + 8 + 4 + 8 + 8 + 4 + 4, "input_rate_hz .. step_time_max_us");
   w.string("last_error");
-  w.skip(8, "backlog_dropped");
+  w.skip(8 + 8, "backlog_dropped, wrenches_lost");
   return w.finish();
 }
 

@@ -257,6 +257,9 @@ void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     decode_errors_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
+  // Loss is the transport's: every wrench decoded counts, valid for the filter or not.
+  wrench_seqs_.add(msg.seq);
+  wrenches_lost_.store(wrench_seqs_.lost(), std::memory_order_relaxed);
   InputWrench in;
   in.utime = msg.utime;
   in.seq = msg.seq;
@@ -397,6 +400,7 @@ void Estimator::publish_status() {
   s.invalid_inputs = static_cast<int64_t>(invalid_);
   s.decode_errors = static_cast<int64_t>(decode_errors_.load(std::memory_order_relaxed));
   s.backlog_dropped = static_cast<int64_t>(backlog_dropped_);
+  s.wrenches_lost = static_cast<int64_t>(wrenches_lost_.load(std::memory_order_relaxed));
   if (step_time_count_ > 0) {
     auto* begin = step_times_.data();
     auto* end = begin + step_time_count_;
@@ -656,6 +660,13 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   receiver.join();
 
   report.wrenches_received = received_.load();
+  report.wrenches_lost = wrench_seqs_.lost();  // the receive thread has ended
+  report.seq_duplicates = wrench_seqs_.duplicates();
+  report.seq_restarts = wrench_seqs_.restarts();
+  if (!wrench_seqs_.empty()) {
+    report.first_seq = wrench_seqs_.first();
+    report.last_seq = wrench_seqs_.last();
+  }
   report.steps = steps_;
   report.invalid_inputs = invalid_;
   report.out_of_order = out_of_order_;

@@ -30,6 +30,11 @@
 //   INCOMPLETE / STALE ones: the last two are held values, not measurements) are counted as invalid inputs and skipped; messages that fail
 //   lcmtypes/wire_check.h are counted as decode errors. Both are reported in
 //   CF_STATUS.last_error, and the run's report breaks the invalid ones down.
+// - Loss: the LCM thread counts the FT_WRENCH seqs that never arrived (SeqGapCounter: gaps,
+//   less late arrivals; a count that starts again is a new stream), in
+//   CF_STATUS.wrenches_lost and the run's report. It drains the socket on its own thread and
+//   LCM queues up to lcm_queue_capacity wrenches for it, so the process itself drops none
+//   before the ring (whose overflows are counted apart).
 // - Stop (SIGINT / SIGTERM via the stop flag): the current step finishes, what is queued is
 //   stepped for up to 2 s (the backlog policy still applies; the rest is counted in
 //   dropped_at_stop), the decoder finishes (all steps final), CF_PATH and CF_STATUS are
@@ -56,6 +61,7 @@
 #include "common/motion.h"
 #include "estimator/process/doorbell.h"
 #include "estimator/process/process_params.h"
+#include "estimator/process/seq_gap_counter.h"
 #include "estimator/process/spsc_ring.h"
 
 namespace cfid::process {
@@ -95,6 +101,11 @@ void check_budget(const MemoryPlan& plan);
 
 struct RunReport {
   uint64_t wrenches_received = 0;
+  uint64_t wrenches_lost = 0;     // FT_WRENCH seqs that never arrived (CF_STATUS.wrenches_lost)
+  uint64_t seq_duplicates = 0;    // FT_WRENCH seqs received twice
+  uint64_t seq_restarts = 0;      // the driver's count started again (a new stream)
+  int64_t first_seq = 0;          // the last stream's first and newest seq (0 0: none received)
+  int64_t last_seq = 0;
   uint64_t steps = 0;
   uint64_t invalid_inputs = 0;    // every wrench skipped (CF_STATUS.invalid_inputs), of which
   uint64_t out_of_order = 0;      //   utime or seq did not increase
@@ -179,6 +190,8 @@ class Estimator {
   cfid::cf_path_t path_msg_;
 
   // Counters written by the LCM thread.
+  SeqGapCounter wrench_seqs_;              // the LCM thread's own until it is joined
+  std::atomic<uint64_t> wrenches_lost_{0};  // wrench_seqs_.lost(), for CF_STATUS
   std::atomic<uint64_t> decode_errors_{0};
   std::atomic<uint64_t> received_{0};
   std::atomic<uint64_t> published_{0};

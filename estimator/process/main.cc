@@ -73,12 +73,15 @@ int run(int argc, char** argv) {
               parser.has("realtime") ? "realtime" : "unprivileged");
   std::fflush(stdout);
   const process::RunReport r = estimator.run(cli::stop_flag(), parser.has("realtime"));
-  std::printf("%s: stopped: %llu wrenches received, %llu steps, %llu invalid (%llu out of order, "
+  std::printf("%s: stopped: %llu wrenches received, %llu lost (seq %lld..%lld, %llu duplicates, "
+              "%llu restarts), %llu steps, %llu invalid (%llu out of order, "
               "%llu implausible), %llu undecodable, "
               "%llu ring overflows, %llu deadline misses, %llu messages published (%llu dropped, "
               "%llu publish errors), %llu backlog dropped, %llu drained at stop, %llu dropped at stop, "
               "%llu poses (%llu with their wrench)\n",
-              kProgram, (unsigned long long)r.wrenches_received, (unsigned long long)r.steps,
+              kProgram, (unsigned long long)r.wrenches_received, (unsigned long long)r.wrenches_lost,
+              (long long)r.first_seq, (long long)r.last_seq, (unsigned long long)r.seq_duplicates,
+              (unsigned long long)r.seq_restarts, (unsigned long long)r.steps,
               (unsigned long long)r.invalid_inputs, (unsigned long long)r.out_of_order,
               (unsigned long long)r.implausible, (unsigned long long)r.decode_errors,
               (unsigned long long)r.queue_overflows, (unsigned long long)r.deadline_misses,

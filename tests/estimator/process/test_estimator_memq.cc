@@ -2,6 +2,7 @@
 // CF_MODEL per wrench, stale input, invalid and undecodable input, the memory budget.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -429,6 +430,30 @@ TEST_CASE("the LCM URL: flag, then LCM_DEFAULT_URL, then the default") {
   unsetenv("LCM_DEFAULT_URL");
 }
 
+TEST_CASE("the LCM URL: the default sizes the receive buffer; the kernel's limit is checked") {
+  CHECK(cli::url_recv_buf_size(cli::kDefaultLcmUrl) == cli::kDefaultRecvBufBytes);
+  CHECK(cli::url_recv_buf_size("udpm://239.255.76.67:7667?ttl=0") == -1);
+  CHECK(cli::url_recv_buf_size("udpm://239.255.76.67:7667?recv_buf_size=4096&ttl=0") == 4096);
+  CHECK(cli::url_recv_buf_size("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=") == -1);
+  CHECK(cli::url_recv_buf_size("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=2M") == -1);
+  CHECK(cli::url_recv_buf_size("udpm://239.255.76.67:7667?ttl=0&xrecv_buf_size=9") == -1);
+  CHECK(cli::url_recv_buf_size("memq://") == -1);
+  // A URL given is kept as it is, recv_buf_size or not.
+  CHECK(cli::resolve_lcm_url("udpm://239.255.76.67:7699?ttl=0") == "udpm://239.255.76.67:7699?ttl=0");
+
+  const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=2097152";
+  CHECK(cli::recv_buf_limit_warning(url, 2097152).empty());
+  CHECK(cli::recv_buf_limit_warning(url, 8388608).empty());
+  CHECK(cli::recv_buf_limit_warning(url, -1).empty());  // limit unknown: nothing to say
+  CHECK(cli::recv_buf_limit_warning("udpm://239.255.76.67:7667?ttl=0", 212992).empty());
+  const std::string w = cli::recv_buf_limit_warning(url, 212992);
+  CHECK_THAT(w, Catch::Contains("212992") && Catch::Contains("2097152") &&
+                    Catch::Contains("sudo sysctl -w net.core.rmem_max=2097152"));
+  // The value read is the kernel's (a number, or -1 where /proc is not there).
+  const long rmem_max = cli::read_rmem_max();
+  CHECK((rmem_max > 0 || rmem_max == -1));
+}
+
 TEST_CASE("CF_PATH is re-published at path_refresh_hz, unchanged, with its run and window place") {
   // A lost CF_PATH (the final one above all) is recovered by the next: the estimator sends
   // the path again and again while nothing changes, and t_now follows the input.
@@ -577,4 +602,48 @@ TEST_CASE("a backlog is not stale input; beyond max_backlog_ms the oldest are dr
     CHECK(run.report.dropped_at_stop == 0);
     CHECK(run.report.steps == run.report.wrenches_received);
   }
+}
+
+TEST_CASE("FT_WRENCH seqs that never arrived are counted in CF_STATUS.wrenches_lost and the report") {
+  const model::Model m = test::corner_model_with_facets();
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  test::Collector col(lcm);
+  Running run(lcm, m, small_filter(), test_params());
+  Wrench w = Wrench::Zero();
+  w << 0.5, 4.0, 0, 0, 0, -0.2;
+  // Seqs 1..300 with 50, 51 and 120 missing (lost), 200 sent twice (no loss), then the count
+  // restarting at 1 after a second's pause (a restarted driver: no loss) with 5 missing.
+  const std::vector<int64_t> missing = {50, 51, 120};
+  int sent = 0;
+  int64_t utime = 1000000;
+  auto send = [&](int64_t seq) {
+    const auto msg = test::make_wrench(seq, w, utime);
+    utime += 1000;
+    lcm.publish("FT_WRENCH", &msg);
+    ++sent;
+    pace();
+  };
+  for (int64_t s = 1; s <= 300; ++s) {
+    if (std::find(missing.begin(), missing.end(), s) != missing.end()) continue;
+    send(s);
+    if (s == 200) send(s);
+  }
+  const uint8_t garbage[5] = {1, 2, 3, 4, 5};  // undecodable: no seq, no loss
+  lcm.publish("FT_WRENCH", garbage, sizeof garbage);
+  utime += 1000000;
+  for (int64_t s = 1; s <= 10; ++s)
+    if (s != 5) send(s);
+  REQUIRE(col.wait_for([&] {
+    const auto st = col.statuses();
+    return !st.empty() && st.back().wrenches_lost == 4;
+  }, 20));
+  run.finish();
+  CHECK(run.report.wrenches_received == static_cast<uint64_t>(sent));
+  CHECK(run.report.wrenches_lost == 4);
+  CHECK(run.report.seq_duplicates == 1);
+  CHECK(run.report.seq_restarts == 1);
+  CHECK(run.report.first_seq == 1);
+  CHECK(run.report.last_seq == 10);
+  CHECK(col.statuses().back().wrenches_lost == 4);
 }
