@@ -2,12 +2,19 @@
 # Record and replay: the chain runs once live on the 2D task (simulated sensor ->
 # cfid-ft-driver -> cfid-estimator -> cfid-exporter, recorded by lcm-logger); then
 # lcm-logplayer plays only the driver's channels (FT_WRENCH, FT_RAW, FT_STATUS) of that log
-# into a FRESH cfid-estimator and cfid-exporter on another port. Checks:
+# into a FRESH cfid-estimator and cfid-exporter on another port. Every URL asks for a 2 MiB
+# socket receive buffer, as the processes' default URL does (docs/running.md, "LCM under
+# load"). Checks:
+# - FT_WRENCH loss, live and in the replay (tests/chain/wrench_loss.py): each estimator's own
+#   count of lost wrenches (exit summary and its final CF_STATUS.wrenches_lost) equals the loss
+#   measured by comparing what was published (live: every seq the driver published; replay:
+#   the live log's FT_WRENCH, which the player plays) with what arrived; and no more than
+#   5 % (max_loss) of what was published is lost (a generous bound: under load a datagram may be
+#   lost, and the test says how many, but it must be counted);
 # - the replay carried the driver's channels only: the replay's CF_* messages are all
 #   published by the fresh estimator (the wall-clock utime of CF_STATUS, CF_PATH and CF_MODEL
-#   is after the fresh processes started),
-#   and the live log's FT_WRENCH reached the replay's logger (all but 1%: an instrument that
-#   drops datagrams when starved of CPU);
+#   is after the fresh processes started); the replay logger's count of FT_WRENCH is reported
+#   (an instrument, not checked);
 # - both plans check against the model (`cfid plan check`);
 # - the replayed plan has the same CF sequence as the live one, and its step boundaries lie
 #   within a few samples of the live ones (the wrench utimes travel in the messages, so the
@@ -15,8 +22,10 @@
 #   test_chain_replay.sh [LIVE_PORT] [REPLAY_PORT]
 source "$(dirname "${BASH_SOURCE[0]}")/chain_lib.sh"
 chain_init chain_replay "${1:-7682}"
-live_url=$url
-replay_url="udpm://239.255.76.67:${2:-7683}?ttl=0"
+recv_buf="recv_buf_size=2097152"
+live_url="$url&$recv_buf"
+replay_url="udpm://239.255.76.67:${2:-7683}?ttl=0&$recv_buf"
+max_loss=0.05
 sequence="B.v0/A.e2;B.e0/A.e2;B.v1/A.e2;B.v0/A.e3 + B.v1/A.e2;B.e0/A.e2 + B.e3/A.e3"
 max_shift_s=0.25
 
@@ -28,6 +37,8 @@ start_logger "$out/live.lcmlog" "$live_url"; live_logger=$logger_pid
 start_exporter "$out/live_plans" live_exporter "$live_url"; live_exporter=$exporter_pid
 start_estimator live_estimator "$live_url"; live_estimator=$estimator_pid
 run_driver "$out/demo.csv" live_driver "$live_url"
+driver_samples=$(sed -n 's/.* after \([0-9][0-9]*\) samples.*/\1/p' "$out/live_driver.err" | tail -1)
+[ -n "$driver_samples" ] || fail "no sample count in the driver's summary: $(tail -3 "$out/live_driver.err")"
 sleep 1.0   # the last samples through the estimator
 stop_child "$live_estimator" TERM || fail "live cfid-estimator exit $?: $(tail -3 "$out/live_estimator.err")"
 sleep 0.5   # the final CF_PATH reaches the exporter
@@ -54,9 +65,22 @@ replay_plan=$(plans_of "$out/replay_exporter.out" | tail -1)
 [ -n "$replay_plan" ] && [ -f "$replay_plan" ] || fail "the replay exporter wrote no plan: $(cat "$out/replay_exporter.err")"
 plan_check "$replay_plan"
 
-# What went over the replay port: FT_* from the player, CF_* from the fresh estimator only.
 "$py" "$here/chain_lcm.py" dump "$out/live.lcmlog" --channel FT_WRENCH > "$out/live_wrench.jsonl"
+"$py" "$here/chain_lcm.py" dump "$out/live.lcmlog" --channel CF_STATUS > "$out/live_status.jsonl"
 "$py" "$here/chain_lcm.py" dump "$out/replay.lcmlog" > "$out/replay_all.jsonl"
+
+# FT_WRENCH loss against the estimators' own counts. Live, the driver published every seq
+# from its first wrench (after the start tare) to its last sample.
+loss_ok=1
+"$py" "$here/wrench_loss.py" live --summary "$out/live_estimator.out" \
+  --published-log "$out/live_wrench.jsonl" --published-upto "$driver_samples" \
+  --status-log "$out/live_status.jsonl" --max-share "$max_loss" || loss_ok=0
+"$py" "$here/wrench_loss.py" replay --summary "$out/replay_estimator.out" \
+  --published-log "$out/live_wrench.jsonl" \
+  --status-log "$out/replay_all.jsonl" --max-share "$max_loss" || loss_ok=0
+[ "$loss_ok" = 1 ] || fail "FT_WRENCH loss: an estimator's count disagrees with the measured loss, or the loss is beyond $max_loss"
+
+# What went over the replay port: FT_* from the player, CF_* from the fresh estimator only.
 "$py" - "$out/live_wrench.jsonl" "$out/replay_all.jsonl" "$replay_start_us" <<'EOF' || fail "replay traffic"
 import json, sys
 live = [json.loads(l) for l in open(sys.argv[1])]
@@ -69,18 +93,14 @@ replay_wrench = {e["msg"]["seq"] for e in replay if e["channel"] == "FT_WRENCH"}
 old_cf = [e for e in replay if e["channel"] in ("CF_STATUS", "CF_PATH", "CF_MODEL") and e["msg"]["utime"] < start]
 channels = sorted({e["channel"] for e in replay})
 print("replay channels:", " ".join(channels))
-print("FT_WRENCH: %d live, %d replayed, %d of the live ones missing" %
+print("FT_WRENCH in the replay logger's log: %d live, %d replayed, %d of the live ones missing" %
       (len(live_seqs), len(replay_wrench), len(live_seqs - replay_wrench)))
 ok = True
 if old_cf:
     print("the player replayed %d CF_* messages from the live run (e.g. %s)" % (len(old_cf), old_cf[0]["channel"]))
     ok = False
-# The count is taken by the replay's lcm-logger, an instrument: starved of CPU (CI runs the 3D
-# model tests beside this one) it misses datagrams the estimator got; 0.1% measured 9 of 8869.
-# The plans below are the strict check.
-if len(live_seqs - replay_wrench) > 0.01 * len(live_seqs):
-    print("more than 1% of the live wrenches did not reach the replay port")
-    ok = False
+# The replay logger's count is an instrument's (starved of CPU it misses datagrams the
+# estimator got): reported only. The estimators' counts above are the check.
 if not any(e["channel"] == "CF_PATH" for e in replay):
     print("the fresh estimator published no CF_PATH")
     ok = False
