@@ -18,7 +18,8 @@ against the estimator's own count (its exit summary and CF_STATUS.wrenches_lost)
   is measured but no counter can see it.
 - The last CF_STATUS of the run in --status-log (a dump of the run's whole log) must carry the
   same count when it is the final one (its steps are the summary's), and never more.
-Prints one line `NAME: ...` and `loss NAME published=P lost=L share=S` for scripts; exits 1
+Prints one line `NAME: ...` and `loss NAME published=P lost=L counted=C unpublished=H share=S`
+for scripts; exits 1
 when a count disagrees, when more arrived than was published, or when the share of the
 published that did not arrive exceeds --max-share.
 """
@@ -132,8 +133,8 @@ def main():
         problems.append("%.3f %% of the published wrenches did not arrive (bound %.1f %%)" %
                         (100 * share, 100 * a.max_share))
         ok = False
-    print("loss %s published=%d lost=%d counted=%d share=%.6f" % (a.name, len(published), measured,
-                                                                  s["lost"], share))
+    print("loss %s published=%d lost=%d counted=%d unpublished=%d share=%.6f" %
+          (a.name, len(published), measured, s["lost"], holes, share))
     for p in problems:
         print("%s: %s" % (a.name, p))
     return 0 if ok else 1
