@@ -15,6 +15,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+include(GNUInstallDirs)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # The libFuzzer harnesses (tests/fuzz/): with clang only. Everything compiled in this build
@@ -31,6 +32,22 @@ if(CFID_FUZZ)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${CFID_SANITIZERS})
 endif()
+
+# The libraries a downstream project links (cfid::common, cfid::model, cfid::filter,
+# cfid::plan, cfid::wire_check; cmake/install.cmake) are shared, with a SONAME, as a .deb
+# ships them: what they link PRIVATE (FCL, OctoMap, qhull, OpenSSL) stays out of a
+# consumer's link line and find_package. The programs' own libraries stay static, linked into
+# the programs and not installed. The fuzz build links everything statically.
+option(CFID_SHARED "Build the public libraries as shared libraries" ON)
+if(CFID_SHARED AND NOT CFID_FUZZ)
+  set(CFID_PUBLIC_LIBRARY_TYPE SHARED)
+else()
+  set(CFID_PUBLIC_LIBRARY_TYPE STATIC)
+endif()
+# Installed programs find the installed libraries beside them (bin/ and lib/ of one prefix),
+# wherever the prefix is.
+file(RELATIVE_PATH CFID_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${CFID_BIN_TO_LIB}")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -70,3 +87,7 @@ add_subdirectory(planner_export)
 add_subdirectory(tools)
 add_subdirectory(tests)
 add_subdirectory(benchmarks)
+
+# cmake --install, the CMake package cfid::, pkg-config files, CPack's .deb.
+include(cmake/install.cmake)
+include(cmake/package.cmake)

@@ -1,5 +1,5 @@
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-add_library(cfid_common
+add_library(cfid_common ${CFID_PUBLIC_LIBRARY_TYPE}
   atomic_file.cc
   demo_csv.cc
   demand.cc

@@ -37,7 +37,8 @@ add_custom_target(cfid_lcmtypes_jar ALL DEPENDS ${CFID_TYPES_JAR})
 
 add_library(cfid_lcmtypes INTERFACE)
 add_dependencies(cfid_lcmtypes cfid_lcmtypes_gen)
-target_include_directories(cfid_lcmtypes INTERFACE ${LCM_CPP_DIR})
+target_include_directories(cfid_lcmtypes INTERFACE $<BUILD_INTERFACE:${LCM_CPP_DIR}>)
+set(CFID_LCM_CPP_DIR ${LCM_CPP_DIR} PARENT_SCOPE)
 target_link_libraries(cfid_lcmtypes INTERFACE PkgConfig::LCM)
 # LCM 1.3.1's lcm_coretypes.h decodes doubles through an (int64_t*) cast: with -O2 and strict
 # aliasing, GCC drops the stores and decoded doubles read as 0. Everything that includes the
@@ -46,7 +47,7 @@ target_compile_options(cfid_lcmtypes INTERFACE -fno-strict-aliasing)
 
 # cfid_wire_check: the bounded pre-decode check of every type (wire_check.h), which every
 # process and command runs on what it receives before the generated decoder sees it.
-add_library(cfid_wire_check wire_check.cc)
-target_include_directories(cfid_wire_check PUBLIC ${CMAKE_SOURCE_DIR})
+add_library(cfid_wire_check ${CFID_PUBLIC_LIBRARY_TYPE} wire_check.cc)
+target_include_directories(cfid_wire_check PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>)
 target_link_libraries(cfid_wire_check PUBLIC cfid_lcmtypes)
 target_link_libraries(cfid_all INTERFACE cfid_wire_check)

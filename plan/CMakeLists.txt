@@ -1,5 +1,5 @@
 # cfid_plan: the plan format (cfid-plan/1): read, write, check against a model. It needs
 # nothing of the estimator, so that a robot executor can link it alone.
-add_library(cfid_plan plan_file.cc check.cc)
+add_library(cfid_plan ${CFID_PUBLIC_LIBRARY_TYPE} plan_file.cc check.cc)
 target_link_libraries(cfid_plan PUBLIC cfid_model cfid_common Eigen3::Eigen PRIVATE yaml-cpp)
 target_link_libraries(cfid_all INTERFACE cfid_plan)
