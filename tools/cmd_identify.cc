@@ -27,23 +27,12 @@
 #include "plan/plan_file.h"
 #include "planner_export/make_plan.h"
 #include "tools/command.h"
+#include "tools/data_dir.h"
 #include "tools/identify_options.h"
 
 namespace cfid::tools {
 
 namespace {
-
-// Where this binary lives (build/bin/cfid): the repository is two levels up.
-std::string source_dir() {
-  if (const char* env = std::getenv("CFID_SOURCE_DIR"); env && *env) return env;
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (auto dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
-      if (std::filesystem::exists(dir / "tools" / "plot_identify.py")) return dir.string();
-  }
-  return ".";
-}
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
@@ -54,7 +43,7 @@ std::string shell_quote(const std::string& s) {
 // The project's venv python (scripts/setup.sh), else python3 on PATH; refuses when it has no
 // matplotlib.
 std::string plotting_python() {
-  const std::string venv = source_dir() + "/.venv/bin/python";
+  const std::string venv = data_dir() + "/.venv/bin/python";
   const std::string py = ::access(venv.c_str(), X_OK) == 0 ? venv : "python3";
   const std::string probe = shell_quote(py) + " -c 'import matplotlib' >/dev/null 2>&1";
   if (std::system(probe.c_str()) != 0)
@@ -74,7 +63,7 @@ void draw_plot(const model::Model& model, const decode::BeliefTrace& trace,
   const std::string data = tmpl;
   write_file_atomically(data, csv);
   const std::string cmd = shell_quote(python) + " " +
-                          shell_quote(source_dir() + "/tools/plot_identify.py") + " " +
+                          shell_quote(data_dir() + "/tools/plot_identify.py") + " " +
                           shell_quote(data) + " " + shell_quote(png);
   const int rc = std::system(cmd.c_str());
   std::remove(data.c_str());
