@@ -39,6 +39,8 @@ endfunction()
 
 # Every test folder is added when it has a CMakeLists.txt (each area owns its own).
 file(GLOB_RECURSE CFID_TEST_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+# A downstream project that a test builds against the installed tree is a project of its own.
+list(FILTER CFID_TEST_LISTS EXCLUDE REGEX "/downstream/")
 foreach(list_file ${CFID_TEST_LISTS})
   get_filename_component(dir ${list_file} DIRECTORY)
   add_subdirectory(${dir})
