@@ -2,7 +2,7 @@
 # (find_package(cfid CONFIG)) and pkg-config files a downstream project links with. Layout and
 # use: docs/install.md.
 #
-#   bin/                      cfid, cfid-estimator, cfid-ft-driver, cfid-exporter, lcm-spy
+#   bin/                      cfid, cfid-estimator, cfid-ft-driver, cfid-exporter, cfid-lcm-spy
 #   lib/                      libcfid_{common,model,filter,plan,wire_check}.so (SONAME .so.0.1)
 #   lib/cmake/cfid/           cfid-config.cmake, cfid-config-version.cmake, the targets
 #   lib/pkgconfig/            cfid-plan.pc, cfid-filter.pc, cfid-lcmtypes.pc
@@ -11,7 +11,7 @@
 #   share/cfid/config/        estimator.yaml, ft_driver*.yaml, tasks/, demos/
 #   share/cfid/lcmtypes/      the .lcm definitions
 #   share/cfid/tools/         plot_identify.py (cfid identify --plot)
-#   share/java/               cfid_lcmtypes.jar (lcm-spy)
+#   share/java/               cfid_lcmtypes.jar (cfid-lcm-spy)
 #   share/doc/cfid/           README and docs
 #
 # The fuzz build (static, sanitized) installs nothing.
@@ -83,7 +83,9 @@ endforeach()
 # The programs. They find the libraries through their RPATH ($ORIGIN/../lib) and their data
 # (plot_identify.py) as share/cfid beside bin/ (tools/data_dir.h).
 install(TARGETS cfid cfid-estimator cfid-ft-driver cfid-exporter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS ${CMAKE_BINARY_DIR}/tools/installed/lcm-spy DESTINATION ${CMAKE_INSTALL_BINDIR})
+# As cfid-lcm-spy: Debian's liblcm-bin owns /usr/bin/lcm-spy.
+install(PROGRAMS ${CMAKE_BINARY_DIR}/tools/installed/lcm-spy DESTINATION ${CMAKE_INSTALL_BINDIR}
+  RENAME cfid-lcm-spy)
 install(FILES ${CMAKE_BINARY_DIR}/share/java/cfid_lcmtypes.jar DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 
 # The data: the bundled tasks, configs and demonstration (the same layout as config/, so the

@@ -33,6 +33,13 @@ depends=$(field Depends)
 echo "ok: Package cfid, Version $version, Maintainer $(field Maintainer)"
 echo "    Depends: $depends"
 
+# No file of the package is a file of another Debian package installed here (liblcm-bin owns
+# /usr/bin/lcm-spy, say): apt would refuse to install it beside that package.
+files=$(dpkg-deb -c "$deb" | awk '$1 !~ /^d/ { sub(/^\./, "", $6); print $6 }')
+owners=$(dpkg -S $files 2>/dev/null | grep -v '^cfid:' || true)
+[ -z "$owners" ] || fail "the package has files of other packages: $owners"
+echo "ok: none of its $(echo "$files" | wc -l) files belongs to another installed package"
+
 # 2. Unpacked into a fresh root.
 root=$tmp/root
 dpkg-deb -x "$deb" "$root"

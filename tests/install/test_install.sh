@@ -8,7 +8,12 @@ set -euo pipefail
 BUILD=${CFID_BUILD_DIR:-build}
 SRC=${CFID_SOURCE_DIR:-.}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-python3 -c 'import yaml' 2>/dev/null ||
+# PyYAML: Debian's python3-yaml (the project's .venv, first on PATH in scripts/test.sh, has none).
+yaml_python=""
+for py in python3 /usr/bin/python3; do
+  if "$py" -c 'import yaml' 2>/dev/null; then yaml_python=$py; break; fi
+done
+[ -n "$yaml_python" ] ||
   { echo "SKIPPED: install_test_tree needs python3 with PyYAML (apt-get install python3-yaml)"; exit 77; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -20,7 +25,7 @@ unset CFID_SOURCE_DIR
 # 1. Install.
 cmake --install "$BUILD" --prefix "$P" >"$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install"; }
 libdir=$(cd "$P" && ls -d lib*/cmake/cfid | head -1); libdir=${libdir%/cmake/cfid}
-for f in bin/cfid bin/cfid-estimator bin/cfid-ft-driver bin/cfid-exporter bin/lcm-spy \
+for f in bin/cfid bin/cfid-estimator bin/cfid-ft-driver bin/cfid-exporter bin/cfid-lcm-spy \
          "$libdir/libcfid_plan.so" "$libdir/cmake/cfid/cfid-config.cmake" \
          "$libdir/cmake/cfid/cfid-config-version.cmake" "$libdir/pkgconfig/cfid-plan.pc" \
          include/cfid/plan/plan_file.h include/cfid/estimator/model/model.h \
@@ -44,15 +49,15 @@ soname=$(readelf -d "$P/$libdir/libcfid_plan.so" | sed -n 's/.*(SONAME).*\[\(.*\
 (cd "$P/include/cfid" && grep -rhoE '#include "[^"]+"' . | sed 's/#include "\(.*\)"/\1/' | sort -u) |
   while read -r inc; do [ -f "$P/include/cfid/$inc" ] || fail "an installed header includes \"$inc\", not installed"; done
 
-# lcm-spy finds the types jar of its own prefix.
+# cfid-lcm-spy (the lcm-spy launcher) finds the types jar of its own prefix.
 mkdir "$tmp/fakebin"
 printf '#!/bin/sh\necho "CLASSPATH=$CLASSPATH"\n' > "$tmp/fakebin/java"; chmod +x "$tmp/fakebin/java"
 if [ -f /usr/share/java/lcm.jar ] && [ -f /usr/share/java/jchart2d.jar ]; then
-  PATH="$tmp/fakebin:$PATH" "$P/bin/lcm-spy" > "$tmp/spy.txt" || fail "installed lcm-spy: $(cat "$tmp/spy.txt")"
+  PATH="$tmp/fakebin:$PATH" "$P/bin/cfid-lcm-spy" > "$tmp/spy.txt" || fail "installed cfid-lcm-spy: $(cat "$tmp/spy.txt")"
   jar=$(sed -n 's/^CLASSPATH=\([^:]*\):.*/\1/p' "$tmp/spy.txt")
   [ "$(readlink -f "$jar")" = "$(readlink -f "$P/share/java/cfid_lcmtypes.jar")" ] ||
-    fail "installed lcm-spy does not use the prefix's types jar: $(cat "$tmp/spy.txt")"
-  echo "ok: installed lcm-spy runs java with $P/share/java/cfid_lcmtypes.jar"
+    fail "installed cfid-lcm-spy does not use the prefix's types jar: $(cat "$tmp/spy.txt")"
+  echo "ok: installed cfid-lcm-spy runs java with $P/share/java/cfid_lcmtypes.jar"
 fi
 
 # 2. The quick start from the installed files, in a folder outside the repository.
@@ -70,7 +75,7 @@ if python3 -c 'import matplotlib' 2>/dev/null; then
 fi
 
 # What the plan file says, read by PyYAML: the reader's output must be exactly this.
-python3 - plan.yaml > expected.txt <<'PY'
+"$yaml_python" - plan.yaml > expected.txt <<'PY'
 import sys, yaml
 p = yaml.safe_load(open(sys.argv[1]))
 assert p["format"] == "cfid-plan/1", p["format"]
