@@ -41,6 +41,8 @@ endif()
 option(CFID_SHARED "Build the public libraries as shared libraries" ON)
 if(CFID_SHARED AND NOT CFID_FUZZ)
   set(CFID_PUBLIC_LIBRARY_TYPE SHARED)
+  # A shared library names every library it needs: a consumer links it alone.
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " -Wl,--no-undefined")
 else()
   set(CFID_PUBLIC_LIBRARY_TYPE STATIC)
 endif()
