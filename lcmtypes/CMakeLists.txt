@@ -38,6 +38,7 @@ add_custom_target(cfid_lcmtypes_jar ALL DEPENDS ${CFID_TYPES_JAR})
 add_library(cfid_lcmtypes INTERFACE)
 add_dependencies(cfid_lcmtypes cfid_lcmtypes_gen)
 target_include_directories(cfid_lcmtypes INTERFACE $<BUILD_INTERFACE:${LCM_CPP_DIR}>)
+# The generated headers' folder, which cmake/install.cmake installs.
 set(CFID_LCM_CPP_DIR ${LCM_CPP_DIR} PARENT_SCOPE)
 target_link_libraries(cfid_lcmtypes INTERFACE PkgConfig::LCM)
 # LCM 1.3.1's lcm_coretypes.h decodes doubles through an (int64_t*) cast: with -O2 and strict
