@@ -24,7 +24,9 @@ unset CFID_SOURCE_DIR
 
 # 1. Install.
 cmake --install "$BUILD" --prefix "$P" >"$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install"; }
-libdir=$(cd "$P" && ls -d lib*/cmake/cfid | head -1); libdir=${libdir%/cmake/cfid}
+config=$(cd "$P" && find . -path '*/cmake/cfid/cfid-config.cmake' | head -1)
+[ -n "$config" ] || fail "no cmake/cfid/cfid-config.cmake installed"
+libdir=${config#./}; libdir=${libdir%/cmake/cfid/cfid-config.cmake}   # lib, or lib/<multiarch>
 for f in bin/cfid bin/cfid-estimator bin/cfid-ft-driver bin/cfid-exporter bin/cfid-lcm-spy \
          "$libdir/libcfid_plan.so" "$libdir/cmake/cfid/cfid-config.cmake" \
          "$libdir/cmake/cfid/cfid-config-version.cmake" "$libdir/pkgconfig/cfid-plan.pc" \
