@@ -86,8 +86,11 @@ add_subdirectory(estimator)
 add_subdirectory(drivers)
 add_subdirectory(plan)
 add_subdirectory(planner_export)
+add_subdirectory(monitor)
 add_subdirectory(tools)
 add_subdirectory(tests)
+# The examples build in-tree too (and their test runs them: tests/examples).
+add_subdirectory(examples/follow_plan)
 add_subdirectory(benchmarks)
 
 # cmake --install, the CMake package cfid::, pkg-config files, CPack's .deb.

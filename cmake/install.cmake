@@ -2,7 +2,8 @@
 # (find_package(cfid CONFIG)) and pkg-config files a downstream project links with. Layout and
 # use: docs/install.md.
 #
-#   bin/                      cfid, cfid-estimator, cfid-ft-driver, cfid-exporter, cfid-lcm-spy
+#   bin/                      cfid, cfid-estimator, cfid-ft-driver, cfid-exporter, cfid-monitor,
+#                             cfid-lcm-spy
 #   lib/                      libcfid_{common,model,filter,plan,wire_check}.so (SONAME .so.0.1)
 #   lib/cmake/cfid/           cfid-config.cmake, cfid-config-version.cmake, the targets
 #   lib/pkgconfig/            cfid-plan.pc, cfid-filter.pc, cfid-lcmtypes.pc
@@ -82,7 +83,7 @@ endforeach()
 
 # The programs. They find the libraries through their RPATH ($ORIGIN/../lib) and their data
 # (plot_identify.py) as share/cfid beside bin/ (tools/data_dir.h).
-install(TARGETS cfid cfid-estimator cfid-ft-driver cfid-exporter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS cfid cfid-estimator cfid-ft-driver cfid-exporter cfid-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # As cfid-lcm-spy: Debian's liblcm-bin owns /usr/bin/lcm-spy.
 install(PROGRAMS ${CMAKE_BINARY_DIR}/tools/installed/lcm-spy DESTINATION ${CMAKE_INSTALL_BINDIR}
   RENAME cfid-lcm-spy)

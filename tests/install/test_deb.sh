@@ -46,7 +46,7 @@ dpkg-deb -x "$deb" "$root"
 U=$root/usr
 "$U/bin/cfid" --help > "$tmp/help.txt" 2>&1 || { cat "$tmp/help.txt"; fail "the unpacked cfid --help"; }
 grep -q 'identify' "$tmp/help.txt" || fail "cfid --help names no identify: $(cat "$tmp/help.txt")"
-for p in cfid-estimator cfid-ft-driver cfid-exporter; do
+for p in cfid-estimator cfid-ft-driver cfid-exporter cfid-monitor; do
   "$U/bin/$p" --help >/dev/null 2>&1 || fail "the unpacked $p --help"
 done
 ldd "$U/bin/cfid" | grep 'libcfid_' | grep -v "$root/" && fail "the unpacked cfid resolves a cfid library outside the unpacked root"

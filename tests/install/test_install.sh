@@ -6,7 +6,7 @@
 # file as PyYAML reads it. Nothing here reads the source tree's config/.
 set -euo pipefail
 BUILD=${CFID_BUILD_DIR:-build}
-SRC=${CFID_SOURCE_DIR:-.}
+SRC=$(cd "${CFID_SOURCE_DIR:-.}" && pwd)
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 # PyYAML: Debian's python3-yaml (the project's .venv, first on PATH in scripts/test.sh, has none).
 yaml_python=""
@@ -27,7 +27,7 @@ cmake --install "$BUILD" --prefix "$P" >"$tmp/install.log" || { cat "$tmp/instal
 config=$(cd "$P" && find . -path '*/cmake/cfid/cfid-config.cmake' | head -1)
 [ -n "$config" ] || fail "no cmake/cfid/cfid-config.cmake installed"
 libdir=${config#./}; libdir=${libdir%/cmake/cfid/cfid-config.cmake}   # lib, or lib/<multiarch>
-for f in bin/cfid bin/cfid-estimator bin/cfid-ft-driver bin/cfid-exporter bin/cfid-lcm-spy \
+for f in bin/cfid bin/cfid-estimator bin/cfid-ft-driver bin/cfid-exporter bin/cfid-monitor bin/cfid-lcm-spy \
          "$libdir/libcfid_plan.so" "$libdir/cmake/cfid/cfid-config.cmake" \
          "$libdir/cmake/cfid/cfid-config-version.cmake" "$libdir/pkgconfig/cfid-plan.pc" \
          include/cfid/plan/plan_file.h include/cfid/estimator/model/model.h \
@@ -107,6 +107,16 @@ down/wire_roundtrip || fail "downstream wire_roundtrip (cfid::lcmtypes, cfid::wi
 sed '0,/^  - cf: /s/^  - cf: .*/  - cf: "B.v9\/A.e9"/' plan.yaml > bad.yaml
 if down/plan_steps bad.yaml rect.cfm > bad.txt; then fail "plan_steps accepted a plan with an unknown CF"; fi
 grep -q '^problem .*B.v9/A.e9' bad.txt || fail "plan_steps did not name the unknown CF: $(cat bad.txt)"
+
+# The plan-following example (examples/follow_plan), on its own against the prefix: it
+# reaches every step of the plan through the installed demonstration's wrenches.
+cmake -S "$SRC/examples/follow_plan" -B follow -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$P" \
+  >follow-configure.log 2>&1 || { cat follow-configure.log; fail "examples/follow_plan configure"; }
+cmake --build follow >follow-build.log 2>&1 || { cat follow-build.log; fail "examples/follow_plan build"; }
+follow/follow_plan plan.yaml rect.cfm "$D/demos/rect_corner_2d.csv" > follow.txt || fail "follow_plan exited $?"
+[ "$(grep -c '^t=' follow.txt)" = "$(grep -c '^step ' expected.txt)" ] ||
+  fail "follow_plan (installed cfid::plan) reached $(grep -c '^t=' follow.txt) steps of $(grep -c '^step ' expected.txt): $(cat follow.txt)"
+echo "ok: examples/follow_plan built against the prefix reaches every step"
 
 # 4. The same reader compiled with pkg-config.
 export PKG_CONFIG_PATH="$P/$libdir/pkgconfig"
