@@ -4,12 +4,12 @@
 # input gives exit 2 with the place, and leaves no plan behind.
 set -euo pipefail
 BIN=${CFID_BIN:-build/bin}
-DATA=${CFID_SHARED_DIR:-../shared}/data/physics-dev/rect_corner_2d
-# The physics demonstrations live outside the repository: without them, skipped by name (77).
-[ -d "$DATA" ] || { echo "SKIPPED: tools_test_identify needs $DATA (physics-dev, not in the repository)"; exit 77; }
+# Two physics demonstrations the repository carries (tests/data/physics/README.md).
+DATA=${CFID_SOURCE_DIR:-.}/tests/data/physics/rect_corner_2d
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+skipped=""
 
 # 1. A demonstration to a plan, with beliefs and labels.
 "$BIN/cfid" identify --task "$DATA/demo_000.task.yaml" --cache-dir "$tmp/cache" \
@@ -91,8 +91,7 @@ else
   # scripts/setup.sh installs matplotlib into .venv: in CI (CI set) its absence is a failure;
   # elsewhere the test says SKIPPED (77) rather than pass with --plot unchecked.
   if [ -n "${CI:-}" ]; then fail "matplotlib missing in CI (scripts/setup.sh installs it into .venv)"; fi
-  echo "SKIPPED: matplotlib missing, --plot not checked"
-  exit 77
+  skipped="matplotlib missing, --plot not checked"
 fi
 
 # 5. eval over a folder of two demonstrations with their own tasks.
@@ -134,4 +133,6 @@ cp "$tmp/grip.labels.csv" "$tmp/gripdemos/demo_000.labels.csv"
   --decoders viterbi --demos "$tmp/gripdemos" >"$tmp/grip_eval.txt" 2>/dev/null || fail "eval --estimate-grip"
 grep -q 'demo_000 *grip offset +0.00[5-7]' "$tmp/grip_eval.txt" ||
   fail "eval --estimate-grip: $(cat "$tmp/grip_eval.txt")"
+# The rest ran; a part that could not is reported as a skip (77), by what was missing.
+if [ -n "$skipped" ]; then echo "SKIPPED: tools_test_identify: $skipped"; exit 77; fi
 echo "ok"

@@ -10,7 +10,6 @@ endforeach()
 # TV within 3 times the Monte Carlo floor, and below 0.02. The 3D ones build their models into the build's
 # cache (build/cache) and set up the fixture the 3D chain test needs, so that it reuses the
 # model instead of building it again.
-set(CFID_TEST_ENV "CFID_SOURCE_DIR=${CMAKE_SOURCE_DIR};CFID_BUILD_DIR=${CMAKE_BINARY_DIR};CFID_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
 set_tests_properties(filter_test_bundled_models PROPERTIES
   ENVIRONMENT "${CFID_TEST_ENV};CFID_TEST_TASKS=rect_corner_2d.yaml")
 foreach(task block_corner_3d peg_hole_3d)

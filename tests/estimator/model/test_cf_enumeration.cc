@@ -223,33 +223,52 @@ TEST_CASE("peg_hole_3d: a manageable graph at the hole's entrance") {
     }
 }
 
-TEST_CASE("physics demonstrations: every demonstrated transition is a graph edge") {
-  for (const char* set : {"rect_corner_2d", "box_corner_3d"}) {
-    const std::string dir = cfid::test::shared_dir() + "/data/physics-dev/" + set;
-    if (!std::ifstream(dir + "/demo_000.task.yaml")) {
-      WARN("SKIPPED: " << dir << " (physics-dev, not in the repository) is absent");
-      continue;
+namespace {
+
+// Every demonstrated CF of each demo_XXX.task.yaml in DIR (up to 10) is a CF of its task's
+// graph, and every demonstrated transition an edge. Returns the number of demonstrations.
+int check_demonstrated_transitions(const std::string& dir) {
+  int checked = 0;
+  for (int d = 0; d < 10; ++d) {
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "/demo_%03d", d);
+    const std::string task_path = dir + stem + ".task.yaml";
+    if (!std::ifstream(task_path)) continue;
+    INFO(task_path);
+    const Task task = load_task(task_path);
+    EnumerationParams params;
+    params.poses_per_cf = 4;
+    const CfGraph graph = enumerate_contact_formations(task, params);
+    const auto seq = truth_sequence(dir + stem + ".truth.json");
+    CHECK(!seq.empty());
+    for (size_t k = 0; k < seq.size(); ++k) {
+      INFO(seq[k]);
+      CHECK(find(graph, seq[k]) >= 0);
     }
-    for (int d = 0; d < 10; ++d) {
-      char stem[32];
-      std::snprintf(stem, sizeof stem, "/demo_%03d", d);
-      const std::string task_path = dir + stem + ".task.yaml";
-      if (!std::ifstream(task_path)) continue;
-      INFO(task_path);
-      const Task task = load_task(task_path);
-      EnumerationParams params;
-      params.poses_per_cf = 4;
-      const CfGraph graph = enumerate_contact_formations(task, params);
-      const auto seq = truth_sequence(dir + stem + ".truth.json");
-      for (size_t k = 0; k < seq.size(); ++k) {
-        INFO(seq[k]);
-        CHECK(find(graph, seq[k]) >= 0);
-      }
-      for (size_t k = 1; k < seq.size(); ++k) {
-        INFO(seq[k - 1] + " -> " + seq[k]);
-        const int i = find(graph, seq[k - 1]), j = find(graph, seq[k]);
-        if (i >= 0 && j >= 0) CHECK(has_edge(graph, i, j));
-      }
+    for (size_t k = 1; k < seq.size(); ++k) {
+      INFO(seq[k - 1] + " -> " + seq[k]);
+      const int i = find(graph, seq[k - 1]), j = find(graph, seq[k]);
+      if (i >= 0 && j >= 0) CHECK(has_edge(graph, i, j));
     }
+    ++checked;
   }
+  return checked;
+}
+
+}  // namespace
+
+TEST_CASE("physics demonstrations (bundled): every demonstrated transition is a graph edge") {
+  const std::string dir = cfid::test::bundled_physics_dir();
+  CHECK(check_demonstrated_transitions(dir + "/rect_corner_2d") == 2);
+  CHECK(check_demonstrated_transitions(dir + "/box_corner_3d") == 1);
+}
+
+// All of physics-dev: its own CTest test (model_test_cf_enumeration_physics_dev), skipped
+// without the set.
+TEST_CASE("physics-dev: every demonstrated transition is a graph edge", "[.shared]") {
+  const std::string test = "model_test_cf_enumeration_physics_dev";
+  const std::string rect = cfid::test::shared_data_or_skip(test, "physics-dev/rect_corner_2d", "demo_000.task.yaml");
+  const std::string box = cfid::test::shared_data_or_skip(test, "physics-dev/box_corner_3d", "demo_000.task.yaml");
+  CHECK(check_demonstrated_transitions(rect) == 10);
+  CHECK(check_demonstrated_transitions(box) == 6);
 }
