@@ -38,22 +38,34 @@ find_package(fcl REQUIRED)
 find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(Qhull REQUIRED)
-find_package(Catch2 2 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Java REQUIRED COMPONENTS Development)
 find_package(PkgConfig REQUIRED)
 # Debian's LCM 1.3.1 ships no CMake package: use its pkg-config file.
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
-find_file(LCM_JAR lcm.jar PATHS /usr/share/java REQUIRED)
+# The types jar (for lcm-spy) needs a JDK and LCM's jar; the programs do not, so the quick
+# start (scripts/demo.sh) builds without them and scripts/test.sh installs them.
+find_package(Java COMPONENTS Development)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java)
+if(Java_FOUND AND LCM_JAR)
+  set(CFID_TYPES_JAR_ENABLED ON)
+else()
+  set(CFID_TYPES_JAR_ENABLED OFF)
+  message(STATUS "cfid: no JDK or no /usr/share/java/lcm.jar: the types jar for lcm-spy is not "
+                 "built (apt-get install default-jdk-headless liblcm-java)")
+endif()
 
 # octomap's config exports variables, not targets.
 add_library(cfid_octomap INTERFACE)
 target_include_directories(cfid_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(cfid_octomap INTERFACE ${OCTOMAP_LIBRARIES})
 
+# BUILD_TESTING (CTest's option, default ON): the tests and the benchmarks; OFF builds the
+# product only.
 include(CTest)
-enable_testing()
+if(BUILD_TESTING)
+  find_package(Catch2 2 REQUIRED)
+endif()
 
 # Sources include headers by their path from the repository root: "estimator/model/task.h".
 include_directories(${CMAKE_SOURCE_DIR})
@@ -68,5 +80,12 @@ add_subdirectory(drivers)
 add_subdirectory(plan)
 add_subdirectory(planner_export)
 add_subdirectory(tools)
-add_subdirectory(tests)
-add_subdirectory(benchmarks)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+  add_subdirectory(benchmarks)
+endif()
+
+# The programs of the main job (scripts/run_chain.sh: the chain and the `cfid` command), built
+# alone by the quick start: `cmake --build build --target cfid_chain`.
+add_custom_target(cfid_chain)
+add_dependencies(cfid_chain cfid cfid-ft-driver cfid-estimator cfid-exporter)

@@ -1,4 +1,5 @@
-# The LCM wire types: C++ headers and a Java jar (for lcm-spy), generated at build time.
+# The LCM wire types: C++ headers and, when a JDK is there, a Java jar (for lcm-spy), generated
+# at build time.
 file(GLOB CFID_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
 set(LCM_CPP_DIR ${CMAKE_CURRENT_BINARY_DIR}/cpp)
 set(LCM_JAVA_DIR ${CMAKE_CURRENT_BINARY_DIR}/java)
@@ -22,18 +23,20 @@ add_custom_command(
   DEPENDS ${CFID_LCM_TYPES}
   COMMENT "lcm-gen: Java types")
 
-set(CFID_TYPES_JAR ${CMAKE_BINARY_DIR}/share/java/cfid_lcmtypes.jar)
-add_custom_command(
-  OUTPUT ${CFID_TYPES_JAR}
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/classes
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/classes ${CMAKE_BINARY_DIR}/share/java
-  COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -source 8 -target 8 -cp ${LCM_JAR} -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${CFID_LCM_JAVA}
-  COMMAND ${Java_JAR_EXECUTABLE} cf ${CFID_TYPES_JAR} -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
-  DEPENDS ${CFID_LCM_JAVA}
-  COMMENT "javac + jar: ${CFID_TYPES_JAR}")
+if(CFID_TYPES_JAR_ENABLED)
+  set(CFID_TYPES_JAR ${CMAKE_BINARY_DIR}/share/java/cfid_lcmtypes.jar)
+  add_custom_command(
+    OUTPUT ${CFID_TYPES_JAR}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/classes
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/classes ${CMAKE_BINARY_DIR}/share/java
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -source 8 -target 8 -cp ${LCM_JAR} -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${CFID_LCM_JAVA}
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${CFID_TYPES_JAR} -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
+    DEPENDS ${CFID_LCM_JAVA}
+    COMMENT "javac + jar: ${CFID_TYPES_JAR}")
+  add_custom_target(cfid_lcmtypes_jar ALL DEPENDS ${CFID_TYPES_JAR})
+endif()
 
 add_custom_target(cfid_lcmtypes_gen DEPENDS ${CFID_LCM_HEADERS})
-add_custom_target(cfid_lcmtypes_jar ALL DEPENDS ${CFID_TYPES_JAR})
 
 add_library(cfid_lcmtypes INTERFACE)
 add_dependencies(cfid_lcmtypes cfid_lcmtypes_gen)
