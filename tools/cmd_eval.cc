@@ -1,5 +1,9 @@
 // `cfid eval`: identify every labelled demonstration in a folder and score each decoder.
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -14,6 +18,7 @@
 #include "estimator/decode/decoder.h"
 #include "estimator/decode/metrics.h"
 #include "estimator/filter/filter.h"
+#include "estimator/model/progress.h"
 #include "estimator/offline/demo_folder.h"
 #include "estimator/offline/demo_input.h"
 #include "estimator/offline/grip_estimate.h"
@@ -110,7 +115,8 @@ std::string grip_line(const offline::DemoFiles& d, const offline::GripCorrection
 // With estimate_grip the filter runs on the grip-corrected samples with the correction's
 // params.
 DemoResult evaluate_demo(const offline::DemoFiles& d, const offline::IdentifySetup& setup,
-                         const std::vector<Scored>& scored, bool use_motion, bool estimate_grip) {
+                         const std::vector<Scored>& scored, bool use_motion, bool estimate_grip,
+                         const offline::SampleProgressFn& progress) {
   DemoResult out;
   const auto samples = offline::read_demo(d.demo);
   const auto labels = read_labels_csv(d.labels);
@@ -127,7 +133,7 @@ DemoResult evaluate_demo(const offline::DemoFiles& d, const offline::IdentifySet
     fp = g.params;
   }
   const auto filter = filter::make_filter(setup.model, fp);
-  const decode::BeliefTrace trace = offline::run_filter(*filter, *input, use_motion ? &motion : nullptr);
+  const decode::BeliefTrace trace = offline::run_filter(*filter, *input, use_motion ? &motion : nullptr, progress);
   out.rows.resize(scored.size());
   for (size_t m = 0; m < scored.size(); ++m) {
     decode::DecoderParams dp = config::decoder_with(setup.decoder, scored[m].overrides);
@@ -190,12 +196,13 @@ int run_eval(const Args& args) {
     cli::ArgParser p("cfid eval",
                 "cfid eval (--model M.cfm | --task-per-demo) --demos DIR [--decoders paper,viterbi,fixed-lag] "
                 "[--config estimator.yaml] [--particles N] [--seed N] [--set KEYS] [--estimate-grip] "
-                "[--motion] [--jobs N] [--results R.csv]");
+                "[--motion] [--jobs N] [--results R.csv] [--quiet]");
     add_identify_options(p);
     p.flag("task-per-demo", "each demo_XXX has its own demo_XXX.task.yaml (built and cached)");
     p.option("demos", "folder of demo_XXX.csv (or .lcmlog) + demo_XXX.labels.csv [+ .truth.json]");
     p.option("decoders", "decoders to score, comma-separated", "paper,viterbi,fixed-lag");
     p.flag("verbose", "one line per demonstration and decoder");
+    p.flag("quiet", "no progress on stderr");
     p.flag("motion", "the robot's motion as a second witness: each demo_XXX.motion.csv (every "
                      "demonstration needs one)");
     p.option("results", "CSV to write: one row per demonstration and decoder (scores, sequences)");
@@ -224,27 +231,60 @@ int run_eval(const Args& args) {
 
     const int jobs = p.has("jobs") ? static_cast<int>(p.get_int("jobs")) : 1;
     if (jobs < 1 || jobs > 64) throw InputError("--jobs: must be in 1..64");
+    // Progress on stderr (stdout carries the scores): the model builds' lines, and one bar
+    // (plain lines when stderr is not a terminal) over the folder's filter work, in units of
+    // the demonstrations' file sizes (their samples) so that the time left is the share left.
+    const bool quiet = p.has("quiet");
+    const bool terminal = isatty(STDERR_FILENO) != 0;
     std::mutex print_mutex;
+    model::ProgressPrinter printer(stderr, terminal);
     auto progress = [&](const std::string& line) {
+      if (quiet) return;
       std::lock_guard<std::mutex> lock(print_mutex);
-      std::fprintf(stderr, "%s\n", line.c_str());
+      std::fprintf(stderr, "%s%s\n", terminal ? "\r\033[K" : "", line.c_str());
     };
+    model::StageFn folder_stage;
+    if (!quiet)
+      folder_stage = [&](const std::string& name, long done, long total) {
+        std::lock_guard<std::mutex> lock(print_mutex);
+        printer(name, done, total);
+      };
+    std::vector<long> units(demos.size());
+    long all_units = 0;
+    for (size_t i = 0; i < demos.size(); ++i) {
+      std::error_code ec;
+      const auto bytes = std::filesystem::file_size(demos[i].demo, ec);
+      units[i] = std::max(1L, ec ? 1L : static_cast<long>(bytes / 1024));
+      all_units += units[i];
+    }
 
     offline::IdentifySetup shared;
     if (!per_demo) shared = offline::load_identify_setup(base, progress);
     // Filled by the workers, printed in order.
     std::vector<DemoResult> results(demos.size());
-    parallel_for(static_cast<int>(demos.size()), jobs, [&](int i, int) {
-      const offline::DemoFiles& d = demos[static_cast<size_t>(i)];
-      offline::IdentifySetup own;
-      if (per_demo) {
-        offline::IdentifyConfig c = base;
-        c.task_path = d.task;
-        own = offline::load_identify_setup(c, progress);
-      }
-      results[static_cast<size_t>(i)] =
-          evaluate_demo(d, per_demo ? own : shared, scored, use_motion, p.has("estimate-grip"));
-    });
+    {
+      model::StageCounter counter(folder_stage,
+                                  "eval (" + std::to_string(demos.size()) + " demonstrations)", all_units);
+      parallel_for(static_cast<int>(demos.size()), jobs, [&](int i, int) {
+        const offline::DemoFiles& d = demos[static_cast<size_t>(i)];
+        const long mine = units[static_cast<size_t>(i)];
+        long counted = 0;  // of `mine`, passed to the counter
+        const offline::SampleProgressFn demo_progress = [&](long done, long total) {
+          const long now = total > 0 ? mine * done / total : 0;
+          if (now > counted) counter.add(now - counted);
+          counted = std::max(counted, now);
+        };
+        offline::IdentifySetup own;
+        if (per_demo) {
+          offline::IdentifyConfig c = base;
+          c.task_path = d.task;
+          own = offline::load_identify_setup(c, progress);
+        }
+        results[static_cast<size_t>(i)] = evaluate_demo(d, per_demo ? own : shared, scored, use_motion,
+                                                        p.has("estimate-grip"), demo_progress);
+        if (counted < mine) counter.add(mine - counted);
+      });
+    }
     std::vector<offline::Totals> totals(scored.size());
     const std::string csv = tabulate(demos, results, scored, p.has("verbose"), totals);
     if (p.has("results")) write_file_atomically(p.get("results"), csv);

@@ -20,6 +20,7 @@
 #include "estimator/filter/particle_filter.h"
 #include "estimator/model/model_cache.h"
 #include "estimator/model/model_file.h"
+#include "estimator/model/progress.h"
 #include "estimator/offline/demo_input.h"
 #include "estimator/offline/grip_estimate.h"
 #include "estimator/offline/identify.h"
@@ -87,7 +88,7 @@ int run_identify(const Args& args) {
                 "cfid identify (--model M.cfm | --task TASK.yaml) --demo D.csv|D.lcmlog --plan P.yaml "
                 "[--beliefs B.csv] [--plot P.png] [--labels L.csv] [--decoder paper|viterbi|fixed-lag] "
                 "[--motion D.motion.csv] [--config estimator.yaml] [--particles N] [--seed N] "
-                "[--estimate-grip]");
+                "[--estimate-grip] [--quiet]");
     add_identify_options(p);
     p.option("demo", "demonstration: demo CSV or LCM log (channel --channel, cfid.wrench_t)");
     p.option("channel", "LCM log channel of the wrenches", "FT_WRENCH");
@@ -103,6 +104,7 @@ int run_identify(const Args& args) {
     p.flag("estimate-grip",
            "estimate the grip offset from a first identification (filter.grip_sigma_position: "
            "the prior), then identify the corrected demonstration; beliefs and plot show that run");
+    p.flag("quiet", "no progress on stderr (the model build's stages, the filter)");
     if (!p.parse(args)) return kExitOk;
     if (!p.has("demo")) throw InputError("cfid identify: --demo is required");
     if (!p.has("plan")) throw InputError("cfid identify: --plan is required");
@@ -112,8 +114,18 @@ int run_identify(const Args& args) {
     std::optional<decode::Method> method;
     if (p.has("decoder")) method = decode::parse_method(p.get("decoder"), "--decoder");
     config.need_similarity = method == decode::Method::kPaper;
+    // Progress on stderr (stdout carries the results): a bar with the time left on a
+    // terminal, plain lines otherwise; stages under a second show nothing.
+    const bool quiet = p.has("quiet");
+    model::ProgressPrinter printer(stderr, isatty(STDERR_FILENO) != 0);
+    model::StageFn stage;
+    if (!quiet) stage = [&](const std::string& name, long done, long total) { printer(name, done, total); };
     offline::IdentifySetup setup = offline::load_identify_setup(
-        config, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+        config,
+        [quiet](const std::string& line) {
+          if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
+        },
+        stage);
     if (method) setup.decoder.method = *method;
     offline::DemoReadReport read_report;
     auto samples = offline::read_demo(p.get("demo"), p.get("channel"), &read_report, &setup.filter);
@@ -155,9 +167,11 @@ int run_identify(const Args& args) {
       setup.filter = g.params;
     }
     const auto filter = filter::make_filter(setup.model, setup.filter);
-    std::fprintf(stderr, "%s\n", filter->memory().describe().c_str());
+    if (!quiet) std::fprintf(stderr, "%s\n", filter->memory().describe().c_str());
+    offline::SampleProgressFn filter_progress;
+    if (!quiet) filter_progress = [&](long done, long total) { printer("filter", done, total); };
     const decode::BeliefTrace trace =
-        offline::run_filter(*filter, samples, p.has("motion") ? &motion : nullptr);
+        offline::run_filter(*filter, samples, p.has("motion") ? &motion : nullptr, filter_progress);
     const auto steps = decode::decode(trace, setup.model, setup.decoder);
     const plan::Plan plan = planner_export::make_plan(
         setup.model, steps, std::filesystem::path(p.get("demo")).filename().string(),

@@ -18,6 +18,11 @@ std::string format_duration(double seconds) {
   return buf;
 }
 
+double seconds_left(double elapsed, long done, long total) {
+  if (done <= 0) return -1;
+  return elapsed / static_cast<double>(done) * static_cast<double>(std::max(0L, total - done));
+}
+
 ProgressPrinter::ProgressPrinter(std::FILE* out, bool terminal, Clock clock, double after,
                                  double line_every)
     : out_(out), terminal_(terminal), clock_(std::move(clock)), after_(after), line_every_(line_every) {
@@ -35,6 +40,7 @@ void ProgressPrinter::operator()(const std::string& stage, long done, long total
     stage_ = stage;
     start_ = now;
     last_ = -1e300;
+    last_share_ = -1;
     drawn_ = false;
   }
   const bool end = total > 0 && done >= total;
@@ -49,13 +55,17 @@ void ProgressPrinter::operator()(const std::string& stage, long done, long total
   }
   const double elapsed = now - start_;
   if (elapsed < after_ || total <= 0) return;
-  if (now - last_ < (terminal_ ? 0.1 : line_every_)) return;
-  last_ = now;
   const double share = std::clamp(static_cast<double>(done) / static_cast<double>(total), 0.0, 1.0);
+  if (terminal_) {
+    if (now - last_ < 0.1) return;
+  } else if (now - last_ < line_every_ || (share < last_share_ + 0.1 && now - last_ < 6 * line_every_)) {
+    return;
+  }
+  last_ = now;
+  last_share_ = share;
+  const double left_s = seconds_left(elapsed, done, total);
   const std::string left =
-      done > 0 ? "about " + format_duration(elapsed / static_cast<double>(done) *
-                                            static_cast<double>(total - done)) + " left"
-               : "estimating the time left";
+      left_s >= 0 ? "about " + format_duration(left_s) + " left" : "estimating the time left";
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(std::lround(share * kWidth));

@@ -52,9 +52,10 @@ namespace cfid::model {
 
 // Shows StageFn progress to a person: on a terminal one bar line (stage, bar, percentage, time
 // left) redrawn in place at most every 0.1 s and cleared when the stage ends; otherwise a plain
-// line ("cones: 27%, about 8 s left") at most every `line_every` seconds. Either
-// only once the stage has run for `after` seconds, so short stages show nothing. The time left
-// is the elapsed time per finished item times the items left.
+// line ("cones: 27%, about 8 s left") once 10 % more is done or 6 times `line_every` has
+// passed, but never within `line_every` seconds of the last (a log gets about ten lines a
+// stage). Either only once the stage has run for `after` seconds, so short stages show
+// nothing. The time left is seconds_left().
 class ProgressPrinter {
  public:
   using Clock = std::function<double()>;  // seconds, monotonic
@@ -68,9 +69,13 @@ class ProgressPrinter {
   Clock clock_;
   double after_, line_every_;
   std::string stage_;
-  double start_ = 0, last_ = -1e300;
+  double start_ = 0, last_ = -1e300, last_share_ = -1;
   bool drawn_ = false;
 };
+
+// The time left of a stage that has done `done` of `total` units in `elapsed` seconds, at the
+// rate so far: elapsed / done * (total - done); negative when nothing is done yet.
+double seconds_left(double elapsed, long done, long total);
 
 // "12 s", "3 min 05 s".
 std::string format_duration(double seconds);

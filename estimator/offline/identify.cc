@@ -13,7 +13,8 @@
 namespace cfid::offline {
 
 IdentifySetup load_identify_setup(const IdentifyConfig& c,
-                                  const std::function<void(const std::string&)>& progress) {
+                                  const std::function<void(const std::string&)>& progress,
+                                  const model::StageFn& stage) {
   if (c.model_path.empty() == c.task_path.empty())
     throw InputError("give exactly one of --model M.cfm and --task TASK.yaml");
   IdentifySetup s;
@@ -33,7 +34,7 @@ IdentifySetup load_identify_setup(const IdentifyConfig& c,
   filter::validate(s.filter, c.config_path.empty() ? "filter" : c.config_path);
   const bool similarity = c.need_similarity || s.decoder.method == decode::Method::kPaper;
   s.model = c.model_path.empty()
-                ? model::load_or_build_model(c.task_path, c.cache_dir, progress, {},
+                ? model::load_or_build_model(c.task_path, c.cache_dir, progress, stage,
                                              similarity ? model::SimilarityMode::kOn
                                                         : model::SimilarityMode::kAuto)
                 : model::load_model(c.model_path);
@@ -60,13 +61,19 @@ filter::FilterParams at_input_rate(const filter::FilterParams& params,
 }
 
 decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples,
-                               const std::vector<MotionSample>* motion) {
+                               const std::vector<MotionSample>* motion,
+                               const SampleProgressFn& progress) {
   decode::BeliefTrace trace;
   trace.n_cf = filter.states().n_cf();
   trace.t.reserve(samples.size());
   trace.p.reserve(samples.size() * trace.n_cf);
+  const long total = static_cast<long>(samples.size());
+  const long every = std::max(1L, total / 200);
+  if (progress) progress(0, total);
   size_t next = 0;  // the first motion sample not yet passed
-  for (const auto& s : samples) {
+  for (long k = 0; k < total; ++k) {
+    const WrenchSample& s = samples[static_cast<size_t>(k)];
+    if (progress && k > 0 && k % every == 0) progress(k, total);
     const MotionSample* pose = nullptr;
     if (motion != nullptr) {
       while (next < motion->size() && (*motion)[next].t <= s.t + kMotionClockSlack) ++next;
@@ -75,6 +82,7 @@ decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchS
     const filter::StepStatus st = filter.step(s.w, pose);
     trace.push(s.t, filter.cf_belief(), filter.p_none(), st.in_contact, s.w);
   }
+  if (progress) progress(total, total);
   return trace;
 }
 

@@ -13,6 +13,7 @@
 #include "estimator/filter/filter_params.h"
 #include "estimator/filter/filter.h"
 #include "estimator/model/model.h"
+#include "estimator/model/progress.h"
 
 namespace cfid::offline {
 
@@ -36,9 +37,11 @@ struct IdentifySetup {
   decode::DecoderParams decoder;
 };
 // Throws cfid::InputError naming the input (a missing file, a bad key, both or neither of
-// model and task given).
+// model and task given). `progress` gets the model builder's summary lines, `stage` its
+// progress within stages (estimator/model/progress.h), when a task's model is built.
 IdentifySetup load_identify_setup(const IdentifyConfig& config,
-                                  const std::function<void(const std::string&)>& progress = {});
+                                  const std::function<void(const std::string&)>& progress = {},
+                                  const model::StageFn& stage = {});
 
 // The demonstration's sample rate (1 / the median interval of its times; 0 for fewer than
 // two samples or no positive interval).
@@ -53,8 +56,12 @@ filter::FilterParams at_input_rate(const filter::FilterParams& params,
 // is older than kMotionMaxAge: a stream that stops or lags leaves the wrench alone.
 constexpr double kMotionClockSlack = 0.0005;  // s: the files' times are rounded to 1 ms
 constexpr double kMotionMaxAge = 0.01;        // s
+// `progress` (optional) gets (samples done, samples in all): 0 at the start, then about every
+// half percent, and the end.
+using SampleProgressFn = std::function<void(long done, long total)>;
 decode::BeliefTrace run_filter(filter::Filter& filter, const std::vector<WrenchSample>& samples,
-                               const std::vector<MotionSample>* motion = nullptr);
+                               const std::vector<MotionSample>* motion = nullptr,
+                               const SampleProgressFn& progress = {});
 
 // Beliefs CSV: t,p_none,<one column per CF, named by index: p0,p1,...>, with a comment line
 // per CF naming it ("# p3 = B.e0/A.e2 + B.e3/A.e3").

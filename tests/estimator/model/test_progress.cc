@@ -5,7 +5,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -82,6 +85,52 @@ TEST_CASE("terminal bar: drawn in place, cleared at the end of the stage") {
   p("cones", 0, 10);
   p("cones", 10, 10);
   CHECK(out.str() == bar + "\r\033[K");
+}
+
+TEST_CASE("the time left of a linear run is the time it still needs") {
+  // Any rate, any total, any moment: done units after done / rate seconds leave (total - done)
+  // / rate seconds.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 1000; ++k) {
+    const double rate = 0.5 + 1000 * u(rng);  // units per second
+    const long total = 1 + static_cast<long>(1e6 * u(rng));
+    const long done = static_cast<long>(total * u(rng));
+    const double elapsed = done / rate;
+    if (done == 0) {
+      CHECK(seconds_left(elapsed, done, total) < 0);  // nothing to go by yet
+      continue;
+    }
+    CHECK(seconds_left(elapsed, done, total) == Approx((total - done) / rate).epsilon(1e-9).margin(1e-9));
+  }
+  CHECK(seconds_left(10, 100, 100) == 0);
+  CHECK(seconds_left(10, 50, 100) == Approx(10));
+}
+
+TEST_CASE("plain lines of a long linear stage: about one per 10 %, each with the true time left") {
+  Capture out;
+  double now = 0;
+  ProgressPrinter p(out.file, false, [&] { return now; });
+  const long total = 2000;  // 200 s at 10 units a second, updated every 0.1 s
+  p("similarity pairs", 0, total);
+  for (long done = 1; done < total; ++done) {
+    now = done / 10.0;
+    p("similarity pairs", done, total);
+  }
+  p("similarity pairs", total, total);
+  const std::string text = out.str();
+  const size_t lines = count(text, "\n");
+  CHECK(lines >= 9);
+  CHECK(lines <= 11);
+  // Every line's time left is the run's remaining time, to the second it is rounded up to.
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    int pct = 0, left = 0;
+    REQUIRE(std::sscanf(line.c_str(), "similarity pairs: %d%%, about %d s left", &pct, &left) == 2);
+    const double remaining = 200.0 * (100 - pct) / 100;
+    CHECK(std::abs(left - remaining) <= 1.0 + 200 * 0.005);  // the share is rounded to 1 %
+  }
 }
 
 TEST_CASE("durations read as seconds, then minutes") {
