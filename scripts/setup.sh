@@ -29,10 +29,11 @@ MAIN_PACKAGES=(
   graphviz python3 python3-pip python3-venv
 )
 # The rest of the tests: the types jar and lcm-spy (a JDK, LCM's and jchart2d's jars), an X
-# server and screenshots for lcm-spy's test.
+# server and screenshots for lcm-spy's test, the Python module (pybind11, numpy).
 TEST_PACKAGES=(
   liblcm-java libjchart2d-java default-jdk-headless
   xvfb x11-apps imagemagick
+  pybind11-dev python3-dev python3-numpy
 )
 # The fuzz harnesses need clang's libFuzzer and sanitizer runtimes (libclang-rt-dev); only the
 # test set-up asks for them, so the quick start does not wait for a second compiler.
