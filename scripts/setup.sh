@@ -48,15 +48,18 @@ tty=0; [ -t 1 ] && tty=1
 # Reads apt-get's status lines (APT::Status-Fd: "dlstatus|pmstatus:ITEM:PERCENT:TEXT") and
 # shows them: one line redrawn on a terminal, otherwise a line per 10 %.
 apt_progress() {
-  local kind item pct text last=-10 shown
+  local kind item pct text shown last_dlstatus=-10 last_pmstatus=-10 last
   while IFS=: read -r kind item pct text; do
     case "$kind" in dlstatus) shown="downloading" ;; pmstatus) shown="installing" ;; *) continue ;; esac
     pct=${pct%%.*}
     if [ "$tty" = 1 ]; then
       printf '\r\033[K  apt-get: %s %3s%% %s' "$shown" "$pct" "${text:0:50}"
-    elif [ "$kind" = pmstatus ] && [ "$pct" -ge $((last + 10)) ]; then
-      echo "  apt-get: $shown $pct% ($text)"
-      last=$pct
+    else
+      last=last_$kind
+      if [ "$pct" -ge $((${!last} + 10)) ]; then
+        echo "  apt-get: $shown $pct% ($text)"
+        printf -v "$last" '%s' "$pct"
+      fi
     fi
   done
   [ "$tty" = 0 ] || printf '\r\033[K'
@@ -76,9 +79,11 @@ if [ "${CFID_SKIP_INSTALL:-0}" != 1 ]; then
     log=$(mktemp /tmp/cfid_setup_apt_XXXXXX.log)
     echo "  apt-get update"
     $SUDO apt-get update -qq
-    # apt-get's own output goes to the log (shown if it fails); its progress to apt_progress.
+    # apt-get's status lines (on stdout, among its other lines, which apt_progress drops) show
+    # its progress; its errors go to the log, shown if it fails. (Not a descriptor of its own:
+    # sudo closes those.)
     if ! { DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends \
-             -o APT::Status-Fd=3 "${missing[@]}" 3>&1 1>"$log" 2>&1 | apt_progress; }; then
+             -o APT::Status-Fd=1 "${missing[@]}" 2>"$log" | apt_progress; }; then
       tail -20 "$log" >&2
       echo "setup: apt-get install failed (its output: $log)" >&2
       exit 1
