@@ -63,7 +63,8 @@ void ProgressPrinter::operator()(const std::string& stage, long done, long total
   }
   last_ = now;
   last_share_ = share;
-  const double left_s = seconds_left(elapsed, done, total);
+  // Under 1 % done the rate so far says little (a stage's set-up, a first slow item).
+  const double left_s = share >= 0.01 ? seconds_left(elapsed, done, total) : -1;
   const std::string left =
       left_s >= 0 ? "about " + format_duration(left_s) + " left" : "estimating the time left";
   if (terminal_) {

@@ -55,7 +55,7 @@ namespace cfid::model {
 // line ("cones: 27%, about 8 s left") once 10 % more is done or 6 times `line_every` has
 // passed, but never within `line_every` seconds of the last (a log gets about ten lines a
 // stage). Either only once the stage has run for `after` seconds, so short stages show
-// nothing. The time left is seconds_left().
+// nothing. The time left is seconds_left(), once 1 % is done.
 class ProgressPrinter {
  public:
   using Clock = std::function<double()>;  // seconds, monotonic
