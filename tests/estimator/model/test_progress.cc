@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -123,11 +124,17 @@ TEST_CASE("plain lines of a long linear stage: about one per 10 %, each with the
   CHECK(lines >= 9);
   CHECK(lines <= 11);
   // Every line's time left is the run's remaining time, to the second it is rounded up to.
+  // The first, a second in (0.5 % done), has no rate to go by yet.
   std::istringstream in(text);
   std::string line;
+  REQUIRE(std::getline(in, line));
+  CHECK(line == "similarity pairs: 0%, estimating the time left");
+  const std::regex form(R"(similarity pairs: (\d+)%, about (?:(\d+) min )?(\d+) s left)");
   while (std::getline(in, line)) {
-    int pct = 0, left = 0;
-    REQUIRE(std::sscanf(line.c_str(), "similarity pairs: %d%%, about %d s left", &pct, &left) == 2);
+    std::smatch m;
+    REQUIRE(std::regex_match(line, m, form));
+    const int pct = std::stoi(m[1]);
+    const int left = (m[2].matched ? 60 * std::stoi(m[2]) : 0) + std::stoi(m[3]);
     const double remaining = 200.0 * (100 - pct) / 100;
     CHECK(std::abs(left - remaining) <= 1.0 + 200 * 0.005);  // the share is rounded to 1 %
   }
