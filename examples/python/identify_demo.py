@@ -25,8 +25,9 @@ for step in result.steps:
     print(f"{step['t_start']:7.3f} - {step['t_end']:7.3f} s  {step['cf']:30s} confidence {step['confidence']:.2f}")
 
 # The belief per CF and sample (columns in result.cf_names' order), e.g. the CF most believed
-# at each sample, and how long each CF led.
-leader = np.argmax(result.beliefs, axis=1)
+# at each sample in contact, and how long each CF led.
+in_contact = result.p_none < 0.5
+leader = np.argmax(result.beliefs[in_contact], axis=1)
 dt = np.median(np.diff(result.t))
 for i in np.unique(leader):
     print(f"{result.cf_names[i]:30s} led {np.sum(leader == i) * dt:6.2f} s")
