@@ -12,7 +12,7 @@ target_compile_definitions(cfid PRIVATE CFID_BIN_TO_DATA="${CFID_BIN_TO_DATA}")
 # lcm-spy launcher (Debian's fails on Java 17): one next to the build's binaries with the
 # build's types jar, one for the installed tree with the jar of its own prefix.
 set(CFID_SPY_TYPES_JAR ${CMAKE_BINARY_DIR}/share/java/cfid_lcmtypes.jar)
-set(CFID_SPY_MISSING_HINT "build first (cmake --build build)")
+set(CFID_SPY_MISSING_HINT "it needs a JDK and LCM's jar (scripts/setup.sh installs them and builds it)")
 configure_file(lcm-spy.in ${CMAKE_BINARY_DIR}/bin/lcm-spy @ONLY
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 file(RELATIVE_PATH CFID_BIN_TO_JAVA ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/java)
