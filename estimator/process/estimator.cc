@@ -278,20 +278,26 @@ void Estimator::on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   input_bell_.ring();
 }
 
+void Estimator::fail_io(const std::string& what) {
+  // The receive and the publish thread may both fail: the first one's words are kept, written
+  // before io_failed_ releases them to the filter thread.
+  if (!io_error_claimed_.exchange(true, std::memory_order_acq_rel)) {
+    io_error_ = what;
+    io_failed_.store(true, std::memory_order_release);
+  }
+  input_bell_.ring();
+}
+
 void Estimator::receive_loop(bool realtime) {
   try {
     apply_realtime(realtime_for_io(params_, realtime), "cfid-lcm-recv");
   } catch (const std::exception& e) {
-    io_error_ = std::string("receive thread: ") + e.what();
-    io_failed_ = true;
-    input_bell_.ring();
+    fail_io(std::string("receive thread: ") + e.what());
     return;
   }
   while (!threads_stop_.load(std::memory_order_acquire)) {
     if (lcm_.handleTimeout(20) < 0) {
-      io_error_ = "LCM: receive failed (lcm_handle)";
-      io_failed_ = true;
-      input_bell_.ring();
+      fail_io("LCM: receive failed (lcm_handle)");
       return;
     }
   }
@@ -301,9 +307,7 @@ void Estimator::publish_loop(bool realtime) {
   try {
     apply_realtime(realtime_for_io(params_, realtime), "cfid-lcm-pub");
   } catch (const std::exception& e) {
-    io_error_ = std::string("publish thread: ") + e.what();
-    io_failed_ = true;
-    input_bell_.ring();
+    fail_io(std::string("publish thread: ") + e.what());
     return;
   }
   for (;;) {
@@ -681,7 +685,7 @@ RunReport Estimator::run(const std::atomic<bool>& stop, bool realtime) {
   report.messages_dropped = belief_status_out_.overflows() + path_model_out_.overflows();
   report.publish_errors = publish_errors_.load();
   report.io_failed = io_failed_.load();
-  report.error = io_error_;
+  if (io_failed_.load(std::memory_order_acquire)) report.error = io_error_;
   return report;
 }
 

@@ -147,6 +147,8 @@ class Estimator {
  private:
   enum Channel { kBelief = 0, kStatus, kPath, kModel, kChannels };
 
+  // An I/O thread's end: records the first failure's words, sets io_failed_, wakes the filter.
+  void fail_io(const std::string& what);
   void receive_loop(bool realtime);
   void publish_loop(bool realtime);
   void on_wrench(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
@@ -199,7 +201,8 @@ class Estimator {
   std::atomic<bool> threads_stop_{false};
   std::atomic<int64_t> last_receipt_ns_{0};  // monotonic, of the newest wrench decoded
   std::atomic<bool> io_failed_{false};
-  std::string io_error_;  // written once before io_failed_ is set
+  std::atomic<bool> io_error_claimed_{false};  // by the first thread that fails (fail_io)
+  std::string io_error_;  // written once, by that thread, before io_failed_ is set
 
   // Filter-thread state.
   bool have_belief_ = false;
