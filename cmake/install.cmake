@@ -87,7 +87,10 @@ install(TARGETS cfid cfid-estimator cfid-ft-driver cfid-exporter cfid-monitor RU
 # As cfid-lcm-spy: Debian's liblcm-bin owns /usr/bin/lcm-spy.
 install(PROGRAMS ${CMAKE_BINARY_DIR}/tools/installed/lcm-spy DESTINATION ${CMAKE_INSTALL_BINDIR}
   RENAME cfid-lcm-spy)
-install(FILES ${CMAKE_BINARY_DIR}/share/java/cfid_lcmtypes.jar DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
+# The types jar exists only when a JDK was found (lcmtypes/CMakeLists.txt).
+if(CFID_TYPES_JAR_ENABLED)
+  install(FILES ${CMAKE_BINARY_DIR}/share/java/cfid_lcmtypes.jar DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
+endif()
 
 # The data: the bundled tasks, configs and demonstration (the same layout as config/, so the
 # configs' relative paths hold), the LCM definitions, the plot script.

@@ -29,11 +29,13 @@ MAIN_PACKAGES=(
   graphviz python3 python3-pip python3-venv
 )
 # The rest of the tests: the types jar and lcm-spy (a JDK, LCM's and jchart2d's jars), an X
-# server and screenshots for lcm-spy's test, the Python module (pybind11, numpy).
+# server and screenshots for lcm-spy's test, the Python module (pybind11, numpy), PyYAML for the
+# install test (it reads plans independently of cfid).
 TEST_PACKAGES=(
   liblcm-java libjchart2d-java default-jdk-headless
   xvfb x11-apps imagemagick
   pybind11-dev python3-dev python3-numpy
+  python3-yaml
 )
 # The fuzz harnesses need clang's libFuzzer and sanitizer runtimes (libclang-rt-dev); only the
 # test set-up asks for them, so the quick start does not wait for a second compiler.
