@@ -110,8 +110,10 @@ size_t path_model_slot_bytes(const model::Model& m, const ProcessParams& p) {
   return round_up(std::max<size_t>(sized_path(m, p).getEncodedSize(), model_message(m).getEncodedSize()));
 }
 
+// The step-time sample per status period: every step at up to twice the nominal rate, a
+// uniform sample of them beyond (step_time_stats.h).
 size_t step_time_slots(const ProcessParams& p) {
-  return std::max<size_t>(64, static_cast<size_t>(4 * p.nominal_rate_hz / p.status_rate_hz));
+  return std::max<size_t>(64, static_cast<size_t>(2 * p.nominal_rate_hz / p.status_rate_hz));
 }
 
 }  // namespace
@@ -178,7 +180,8 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
       filter_((check_budget(plan_), filter::make_filter(model, filter_params))),
       input_(static_cast<size_t>(params.ring_capacity)),
       belief_status_out_(static_cast<size_t>(params.out_queue_slots), belief_status_slot_bytes(model)),
-      path_model_out_(kPathModelSlots, path_model_slot_bytes(model, params)) {
+      path_model_out_(kPathModelSlots, path_model_slot_bytes(model, params)),
+      step_times_(step_time_slots(params)) {
   validate(params_);
   channel_names_[kBelief] = params_.channels.belief;
   channel_names_[kStatus] = params_.channels.status;
@@ -200,7 +203,6 @@ Estimator::Estimator(const model::Model& model, const filter::FilterParams& filt
   if (path_msg_.decoder.size() > kDecoderNameCapacity) path_msg_.decoder.resize(kDecoderNameCapacity);
   path_msg_.steps.clear();  // capacity stays
   path_msg_.n_steps = 0;
-  step_times_.assign(step_time_slots(params_), 0.f);
 
   status_period_ns_ = static_cast<int64_t>(1e9 / params_.status_rate_hz);
   model_period_ns_ = static_cast<int64_t>(1e9 / params_.model_rate_hz);
@@ -405,14 +407,7 @@ void Estimator::publish_status() {
   s.decode_errors = static_cast<int64_t>(decode_errors_.load(std::memory_order_relaxed));
   s.backlog_dropped = static_cast<int64_t>(backlog_dropped_);
   s.wrenches_lost = static_cast<int64_t>(wrenches_lost_.load(std::memory_order_relaxed));
-  if (step_time_count_ > 0) {
-    auto* begin = step_times_.data();
-    auto* end = begin + step_time_count_;
-    s.step_time_max_us = *std::max_element(begin, end);
-    std::nth_element(begin, begin + step_time_count_ / 2, end);
-    s.step_time_median_us = begin[step_time_count_ / 2];
-  }
-  step_time_count_ = 0;
+  step_times_.take(s.step_time_median_us, s.step_time_max_us);
   enqueue(belief_status_out_, kStatus, s);
 }
 
@@ -502,7 +497,6 @@ void Estimator::handle(const InputWrench& in) {
   const int64_t t1 = mono_ns();
   ++steps_;
   const float step_us = static_cast<float>((t1 - t0) * 1e-3);
-  if (step_time_count_ < step_times_.size()) step_times_[step_time_count_++] = step_us;
 
   const Eigen::VectorXd& belief = filter_->cf_belief();
   belief_msg_.utime = in.utime;
@@ -529,7 +523,11 @@ void Estimator::handle(const InputWrench& in) {
     else
       path_dirty_ = true;
   }
-  if ((mono_ns() - t0) * 1e-3 > deadline_us_) ++deadline_misses_;
+  // The whole step (filter, CF_BELIEF, decoder, CF_PATH) for CF_STATUS and the deadline;
+  // CF_BELIEF's step_time_us is the filter's part.
+  const double whole_us = (mono_ns() - t0) * 1e-3;
+  step_times_.add(static_cast<float>(whole_us));
+  if (whole_us > deadline_us_) ++deadline_misses_;
 }
 
 int64_t Estimator::last_receipt() const {

@@ -63,6 +63,7 @@
 #include "estimator/process/process_params.h"
 #include "estimator/process/seq_gap_counter.h"
 #include "estimator/process/spsc_ring.h"
+#include "estimator/process/step_time_stats.h"
 
 namespace cfid::process {
 
@@ -237,8 +238,7 @@ class Estimator {
   // What the last CF_PATH carried (to publish on structural changes only).
   int path_sent_steps_ = 0, path_sent_cf_ = -1;
   bool path_sent_final_ = false, path_dirty_ = false;
-  std::vector<float> step_times_;  // this status period's step times (us), sized once
-  size_t step_time_count_ = 0;
+  StepTimeStats step_times_;  // this status period's whole-step times (us)
   char error_text_[256] = {0};
 };
 
