@@ -24,6 +24,9 @@ Subcommands (all print one JSON object per line, or a summary line):
                                       on each channel (fuzz_plan); how many of each kind
   robot-state --url U [--channel C] [--rate HZ] [--duration S]
                                       well-formed robot states (identity orientation)
+  wait-for --url U --channel C [--timeout S]
+                                      returns when the first message on C arrives (exit 1
+                                      after S seconds without one)
   kill-on-create --dir D --pid P [--delay S] [--timeout S]
                                       SIGKILLs P S seconds after the first file appears in D
                                       (inotify: the moment a writer creates its temporary)
@@ -656,6 +659,40 @@ def cmd_fuzz(a):
                       "seconds": round(time.monotonic() - start, 2)}))
 
 
+def cmd_wait_for(a):
+    """Joins the udpm group and returns at the first message on a.channel (LCM's short
+    messages: "LC02", a sequence number, the channel, NUL, the payload)."""
+    u = urllib.parse.urlparse(a.url)
+    if u.scheme != "udpm":
+        raise SystemExit("chain_lcm: only udpm:// URLs, not " + a.url)
+    group, port = u.hostname, u.port or 7667
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM, socket.IPPROTO_UDP)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    if hasattr(socket, "SO_REUSEPORT"):
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEPORT, 1)
+    sock.bind(("", port))
+    sock.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP,
+                    struct.pack("4s4s", socket.inet_aton(group), socket.inet_aton("0.0.0.0")))
+    start = time.monotonic()
+    wanted = a.channel.encode()
+    while True:
+        left = a.timeout - (time.monotonic() - start)
+        if left <= 0:
+            print(json.dumps({"channel": a.channel, "arrived": False, "waited_s": a.timeout}))
+            sys.exit(1)
+        sock.settimeout(left)
+        try:
+            data = sock.recv(65536)
+        except socket.timeout:
+            continue
+        if len(data) > 8 and struct.unpack(">I", data[:4])[0] == LCM_SHORT_MAGIC:
+            end = data.find(b"\0", 8)
+            if end > 8 and data[8:end] == wanted:
+                print(json.dumps({"channel": a.channel, "arrived": True,
+                                  "waited_s": round(time.monotonic() - start, 3)}))
+                return
+
+
 def cmd_robot_state(a):
     """Well-formed robot states (identity orientation, no accelerations) at --rate Hz."""
     pub = UdpmPublisher(a.url)
@@ -711,6 +748,10 @@ def main():
     fz.add_argument("--rate", type=float, default=400)
     fz.add_argument("--duration", type=float, default=3.0)
     fz.add_argument("--seed", type=int, default=1)
+    wf = sub.add_parser("wait-for")
+    wf.add_argument("--url", required=True)
+    wf.add_argument("--channel", required=True)
+    wf.add_argument("--timeout", type=float, default=60.0)
     rs = sub.add_parser("robot-state")
     rs.add_argument("--url", required=True)
     rs.add_argument("--channel", default="ROBOT_STATE")
@@ -720,7 +761,7 @@ def main():
     try:
         {"dump": cmd_dump, "cut": cmd_cut, "garbage": cmd_garbage, "path": cmd_path,
          "model": cmd_model, "kill-on-create": cmd_kill_on_create, "fuzz": cmd_fuzz,
-         "robot-state": cmd_robot_state}[a.command](a)
+         "robot-state": cmd_robot_state, "wait-for": cmd_wait_for}[a.command](a)
     finally:
         cleanup_types()
 

@@ -36,7 +36,9 @@ chain_cleanup() {
 chain_init() {
   local name=$1 port=$2
   out=$(mktemp -d "/tmp/cfid_${name}_XXXXXX")
-  url="udpm://239.255.76.67:${port}?ttl=0"
+  # The processes' own default buffer (common/cli/process_main.h), for lcm-logger too: a busy
+  # machine must not make the recording lose what the processes received.
+  url="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=2097152"
   trap chain_cleanup EXIT
   cd "$src"
 }

@@ -77,12 +77,20 @@ scenario_driver_restart() {
   start_exporter "$out/plans" exporter
   start_estimator estimator
   lead_in=$(sed -n 's/^  lead_in_s: *\([0-9.]*\).*/\1/p' config/ft_driver.yaml)
+  tare=$(sed -n 's/^  tare_samples: *\([0-9]*\).*/\1/p' config/ft_driver.yaml)
+  rate=$(sed -n 's/^  poll_rate_hz: *\([0-9.]*\).*/\1/p' config/ft_driver.yaml)
   note "driver 1 on the demo; SIGKILL at t = $split s of it (in $split_cf), lead-in $lead_in s"
+  # The kill is timed from driver 1's first FT_WRENCH (the end of its start tare, tare_samples
+  # into the lead-in), not from its launch: a slow start on a busy machine moves both alike.
+  "$py" "$here/chain_lcm.py" wait-for --url "$url" --channel FT_WRENCH --timeout 60 \
+    > "$out/driver1_first.json" & waiter=$!
+  sleep 0.2  # the waiter joins the group first
   "$bin/cfid-ft-driver" --config config/ft_driver.yaml --transport "sim:$out/demo.csv" --lcm-url "$url" \
     > "$out/driver1.out" 2> "$out/driver1.err" & driver1=$!
   children+=("$driver1")
+  wait "$waiter" || fail "driver 1 published no FT_WRENCH within 60 s: $(tail -2 "$out/driver1.err")"
   # The sim plays in real time from its first poll: lead-in, then the file from its start.
-  sleep "$(awk -v a="$lead_in" -v b="$split" 'BEGIN {print a + b}')"
+  sleep "$(awk -v a="$lead_in" -v b="$split" -v n="$tare" -v r="$rate" 'BEGIN {d = a - n / r; if (d < 0) d = 0; print d + b}')"
   kill -KILL "$driver1" 2>/dev/null || true
   rc=0; wait "$driver1" || rc=$?
   [ "$rc" = 137 ] || fail "driver 1 was not running at the kill (exit $rc): $(tail -2 "$out/driver1.err")"
@@ -470,12 +478,20 @@ recorded_foreign = len(by_hash[foreign]) + len(by_hash[near])
 # Each foreign path the logger saw the exporter saw too, give or take a lost datagram.
 if counted < 0.9 * recorded_foreign or counted < sent // 2:
     bad("the exporter counted %d foreign paths; the recording has %d" % (counted, recorded_foreign))
-final = by_hash[ours][-1]["steps"]
+# The final path: the last one of ours whose steps are all final (the estimator re-publishes
+# it at path_refresh_hz, so the recording holds it unless the logger lost every copy). Without
+# one, the last recorded path: the plan's steps must match it, but for the last step's end,
+# which may have grown after that path.
+finals = [p for p in by_hash[ours] if p["steps"] and all(s["is_final"] for s in p["steps"])]
+final = (finals or by_hash[ours])[-1]["steps"]
 expected = [(s["t_start"], s["t_end"], names[s["cf"]].replace(" ", "_")) for s in final]
 got = [(float(a), float(b), c) for a, b, c in plan]
-print("plan: %d steps; our estimator's final CF_PATH: %d steps" % (len(got), len(expected)))
-if len(got) != len(expected) or any(abs(g[0] - e[0]) > 1e-5 or abs(g[1] - e[1]) > 1e-5 or g[2] != e[2]
-                                    for g, e in zip(got, expected)):
+print("plan: %d steps; our estimator's final CF_PATH: %d steps (%s)" %
+      (len(got), len(expected), "all final" if finals else "the last recorded, not all final"))
+def same(g, e, last):
+    end_ok = abs(g[1] - e[1]) <= 1e-5 or (last and not finals and g[1] >= e[1] - 1e-5)
+    return abs(g[0] - e[0]) <= 1e-5 and end_ok and g[2] == e[2]
+if len(got) != len(expected) or not all(same(g, e, k == len(got) - 1) for k, (g, e) in enumerate(zip(got, expected))):
     bad("the plan's steps are not our estimator's final path:\n  plan %s\n  ours %s" % (got, expected))
 if any(g[1] >= 1e10 for g in got):  # the near-hash paths start at t = 1e10 (host clock: 1.8e9)
     bad("the plan holds a step of the near-hash foreign paths")
