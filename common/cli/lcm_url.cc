@@ -7,29 +7,33 @@
 
 namespace cfid::cli {
 
-int udpm_ttl(const std::string& url) {
-  if (url.rfind("udpm://", 0) != 0) return -1;
+bool lcm_url_option(const std::string& url, const std::string& key, std::string& value) {
   const size_t query = url.find('?');
-  if (query == std::string::npos) return 0;
-  // Options are key=value pairs joined by '&'; the last ttl given is the one LCM takes.
-  int ttl = 0;
-  size_t at = query + 1;
-  while (at <= url.size()) {
+  if (query == std::string::npos) return false;
+  bool found = false;
+  for (size_t at = query + 1; at <= url.size();) {
     size_t end = url.find('&', at);
     if (end == std::string::npos) end = url.size();
-    const std::string pair = url.substr(at, end - at);
-    if (pair.rfind("ttl=", 0) == 0) {
-      const std::string value = pair.substr(4);
-      char* stop = nullptr;
-      errno = 0;
-      const long v = value.empty() ? -1 : std::strtol(value.c_str(), &stop, 10);
-      if (value.empty() || errno != 0 || *stop != '\0' || v < 0 || v > 255)
-        throw InputError("LCM URL '" + url + "': ttl '" + value + "' is not an integer in 0..255");
-      ttl = static_cast<int>(v);
+    // The key at an option's start only, followed by '='.
+    if (end - at > key.size() && url.compare(at, key.size(), key) == 0 && url[at + key.size()] == '=') {
+      value = url.substr(at + key.size() + 1, end - at - key.size() - 1);
+      found = true;
     }
     at = end + 1;
   }
-  return ttl;
+  return found;
+}
+
+int udpm_ttl(const std::string& url) {
+  if (url.rfind("udpm://", 0) != 0) return -1;
+  std::string value;
+  if (!lcm_url_option(url, "ttl", value)) return 0;
+  char* stop = nullptr;
+  errno = 0;
+  const long v = value.empty() ? -1 : std::strtol(value.c_str(), &stop, 10);
+  if (value.empty() || errno != 0 || *stop != '\0' || v < 0 || v > 255)
+    throw InputError("LCM URL '" + url + "': ttl '" + value + "' is not an integer in 0..255");
+  return static_cast<int>(v);
 }
 
 void require_local_lcm_url(const std::string& url, bool allow_network) {

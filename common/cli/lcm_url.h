@@ -8,6 +8,10 @@
 
 namespace cfid::cli {
 
+// The value of option `key` in an LCM URL's query (after '?', options joined by '&'): the last
+// one given, as LCM takes it. False when the URL has no such option.
+bool lcm_url_option(const std::string& url, const std::string& key, std::string& value);
+
 // The ttl of a udpm URL (its `ttl=` option; 0 when absent, as LCM takes it); -1 for a URL of
 // another provider (memq, file, tcpq).
 // @throw InputError a udpm URL whose ttl is not an integer in 0..255.

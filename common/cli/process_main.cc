@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "common/cli/lcm_url.h"
+
 namespace cfid::cli {
 
 namespace {
@@ -38,22 +40,11 @@ std::string resolve_lcm_url(const std::string& given) {
 }
 
 long url_recv_buf_size(const std::string& url) {
-  const std::string key = "recv_buf_size=";
-  const size_t query = url.find('?');
-  if (query == std::string::npos) return -1;
-  // Options are `&`-separated after the `?`; match the key at an option's start only.
-  for (size_t at = query + 1; at < url.size();) {
-    const size_t end = std::min(url.find('&', at), url.size());
-    if (url.compare(at, key.size(), key) == 0) {
-      const std::string value = url.substr(at + key.size(), end - at - key.size());
-      if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos ||
-          value.size() > 15)
-        return -1;
-      return std::stol(value);
-    }
-    at = end + 1;
-  }
-  return -1;
+  std::string value;
+  if (!lcm_url_option(url, "recv_buf_size", value)) return -1;
+  if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos || value.size() > 15)
+    return -1;
+  return std::stol(value);
 }
 
 std::string recv_buf_limit_warning(const std::string& url, long rmem_max) {
